@@ -1,0 +1,36 @@
+# Body of the MultiMaterial::Filters module. Not add_subdirectory()'d: the top-level
+# CMakeLists.txt copies the root vtk.module into the build tree beside a CMakeLists.txt that
+# include()s this file, so paths here are absolute.
+set(_mm_dir "${CMAKE_CURRENT_LIST_DIR}")
+set(classes
+  vtkTinyRegionCure
+  vtkNonManifoldCure
+  vtkMultiMaterialPartition)
+set(mm_classes)
+foreach(c IN LISTS classes)
+  list(APPEND mm_classes "${_mm_dir}/${c}")
+endforeach()
+set(mm_kernel_sources
+  "${_mm_dir}/Kernels/mmVoxelCures.cxx"
+  "${_mm_dir}/Kernels/mmInterfaceComplex.cxx"
+  "${_mm_dir}/mmVTKLabels.cxx"
+  "${_mm_dir}/mmVTKComplex.cxx"
+  "${_mm_dir}/mmVTKStatistics.cxx")
+set(mm_kernel_headers
+  "${_mm_dir}/Kernels/mmGrid.h"
+  "${_mm_dir}/Kernels/mmLabels.h"
+  "${_mm_dir}/Kernels/mmVoxelCures.h"
+  "${_mm_dir}/Kernels/mmInterfaceComplex.h")
+vtk_module_add_module(MultiMaterial::Filters
+  CLASSES ${mm_classes}
+  SOURCES ${mm_kernel_sources}
+  PRIVATE_HEADERS
+    "${_mm_dir}/mmVTKLabels.h"
+    "${_mm_dir}/mmVTKComplex.h"
+    "${_mm_dir}/mmVTKStatistics.h")
+# Kernel headers are public (plain C++, usable without a pipeline), installed under Kernels/.
+install(FILES ${mm_kernel_headers}
+  DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/MultiMaterialMeshing/Kernels")
+vtk_module_include(MultiMaterial::Filters PUBLIC
+  "$<BUILD_INTERFACE:${_mm_dir}>")
+vtk_module_compile_options(MultiMaterial::Filters PRIVATE ${MM_WARNINGS})

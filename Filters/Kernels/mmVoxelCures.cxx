@@ -1,0 +1,810 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "mmVoxelCures.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <numeric>
+
+namespace mm
+{
+namespace
+{
+
+//---------------------------------------------------------------- union-find on voxels
+// Roots are always the smallest voxel index of their set (deterministic, and the root doubles
+// as the seed of a flood fill).
+struct UnionFind
+{
+  std::vector<std::int32_t> Parent;
+  std::vector<std::int32_t> Size; // valid at roots
+
+  std::int32_t Find(std::int32_t x)
+  {
+    while (Parent[x] != x)
+    {
+      Parent[x] = Parent[Parent[x]];
+      x = Parent[x];
+    }
+    return x;
+  }
+  void Unite(std::int32_t a, std::int32_t b)
+  {
+    a = Find(a);
+    b = Find(b);
+    if (a == b)
+    {
+      return;
+    }
+    if (b < a)
+    {
+      std::swap(a, b);
+    }
+    Parent[b] = a;
+    Size[a] += Size[b];
+  }
+};
+
+// Build the 6-connected components of equal labels.
+void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
+{
+  const std::size_t n = d.Size();
+  uf.Parent.resize(n);
+  uf.Size.assign(n, 1);
+  const std::int64_t sx = 1, sy = d.nx, sz = static_cast<std::int64_t>(d.nx) * d.ny;
+  std::int64_t v = 0;
+  for (int k = 0; k < d.nz; ++k)
+  {
+    for (int j = 0; j < d.ny; ++j)
+    {
+      for (int i = 0; i < d.nx; ++i, ++v)
+      {
+        uf.Parent[v] = static_cast<std::int32_t>(v);
+        const std::int32_t l = ids[v];
+        if (i > 0 && ids[v - sx] == l)
+        {
+          uf.Unite(static_cast<std::int32_t>(v - sx), static_cast<std::int32_t>(v));
+        }
+        if (j > 0 && ids[v - sy] == l)
+        {
+          uf.Unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
+        }
+        if (k > 0 && ids[v - sz] == l)
+        {
+          uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
+        }
+      }
+    }
+  }
+}
+
+// The 6 face neighbours of voxel v; returns how many are inside the image.
+inline int FaceNeighbours(const Dims& d, std::int64_t v, std::int64_t out[6])
+{
+  const int i = static_cast<int>(v % d.nx);
+  const int j = static_cast<int>((v / d.nx) % d.ny);
+  const int k = static_cast<int>(v / (static_cast<std::int64_t>(d.nx) * d.ny));
+  const std::int64_t sy = d.nx, sz = static_cast<std::int64_t>(d.nx) * d.ny;
+  int c = 0;
+  if (i > 0)
+    out[c++] = v - 1;
+  if (i + 1 < d.nx)
+    out[c++] = v + 1;
+  if (j > 0)
+    out[c++] = v - sy;
+  if (j + 1 < d.ny)
+    out[c++] = v + sy;
+  if (k > 0)
+    out[c++] = v - sz;
+  if (k + 1 < d.nz)
+    out[c++] = v + sz;
+  return c;
+}
+
+//---------------------------------------------------------------- 2x2x2 tables
+// Cube voxel c has bits (x, y, z). Two cube voxels are face neighbours when they differ in one bit.
+struct CubeTables
+{
+  std::array<bool, 256> VertexBad{};
+  std::array<std::uint8_t, 256> EdgeBad{}; // bit e set: edge e is diagonal for this mask
+  // Edges: 0..2 = +x,+y,+z (counted at this vertex), 3..5 = -x,-y,-z.
+  CubeTables()
+  {
+    auto connected = [](int m) {
+      if (m == 0)
+        return true;
+      int first = 0;
+      while (!(m & (1 << first)))
+        ++first;
+      int seen = 1 << first, frontier = seen;
+      while (frontier)
+      {
+        int next = 0;
+        for (int c = 0; c < 8; ++c)
+        {
+          if (frontier & (1 << c))
+          {
+            for (int b = 0; b < 3; ++b)
+            {
+              const int nb = c ^ (1 << b);
+              if ((m & (1 << nb)) && !(seen & (1 << nb)))
+              {
+                next |= 1 << nb;
+              }
+            }
+          }
+        }
+        seen |= next;
+        frontier = next;
+      }
+      return seen == m;
+    };
+    // Diagonal pairs of the 4 voxels around each edge.
+    const int diag[6][2][2] = {
+      { { 1, 7 }, { 3, 5 } }, // +x: voxels 1,3,5,7
+      { { 2, 7 }, { 3, 6 } }, // +y: voxels 2,3,6,7
+      { { 4, 7 }, { 5, 6 } }, // +z: voxels 4,5,6,7
+      { { 0, 6 }, { 2, 4 } }, // -x: voxels 0,2,4,6
+      { { 0, 5 }, { 1, 4 } }, // -y: voxels 0,1,4,5
+      { { 0, 3 }, { 1, 2 } }, // -z: voxels 0,1,2,3
+    };
+    const int ring[6] = { 0xAA, 0xCC, 0xF0, 0x55, 0x33, 0x0F };
+    for (int m = 0; m < 256; ++m)
+    {
+      VertexBad[m] = m != 0 && m != 255 && (!connected(m) || !connected(~m & 255));
+      std::uint8_t e = 0;
+      for (int k = 0; k < 6; ++k)
+      {
+        const int sub = m & ring[k];
+        for (int p = 0; p < 2; ++p)
+        {
+          if (sub == ((1 << diag[k][p][0]) | (1 << diag[k][p][1])))
+          {
+            e |= static_cast<std::uint8_t>(1 << k);
+          }
+        }
+      }
+      EdgeBad[m] = e;
+    }
+  }
+};
+const CubeTables& Tables()
+{
+  static const CubeTables t;
+  return t;
+}
+
+struct CubeState
+{
+  bool Vertex = false;
+  std::uint8_t Edges = 0; // 6 bits
+  int Score() const { return (Vertex ? 1 : 0) + __builtin_popcount(Edges); }
+  bool Bad() const { return Vertex || Edges; }
+};
+
+// Evaluate a cube of 8 labels; badLabels (optional) receives the masks of labels that are bad.
+inline CubeState EvaluateCube(const std::int32_t c[8], std::int32_t* badLabels = nullptr,
+  int* numBadLabels = nullptr)
+{
+  CubeState s;
+  if (numBadLabels)
+    *numBadLabels = 0;
+  if (c[0] == c[1] && c[0] == c[2] && c[0] == c[3] && c[0] == c[4] && c[0] == c[5] &&
+    c[0] == c[6] && c[0] == c[7])
+  {
+    return s;
+  }
+  const CubeTables& t = Tables();
+  int done = 0;
+  for (int a = 0; a < 8; ++a)
+  {
+    if (done & (1 << a))
+      continue;
+    int m = 0;
+    for (int b = a; b < 8; ++b)
+    {
+      if (c[b] == c[a])
+        m |= 1 << b;
+    }
+    done |= m;
+    const bool vb = t.VertexBad[m];
+    const std::uint8_t eb = t.EdgeBad[m];
+    s.Vertex = s.Vertex || vb;
+    s.Edges |= eb;
+    if ((vb || eb) && badLabels)
+    {
+      badLabels[(*numBadLabels)++] = c[a];
+    }
+  }
+  return s;
+}
+
+// Gather the cube around lattice vertex (i,j,k) with a fast path inside the grid.
+inline void Gather(const std::int32_t* ids, const Dims& d, int i, int j, int k,
+  std::int32_t outside, std::int32_t c[8])
+{
+  if (i > 0 && j > 0 && k > 0 && i < d.nx && j < d.ny && k < d.nz)
+  {
+    const std::int64_t v = d.Index(i - 1, j - 1, k - 1);
+    const std::int64_t sy = d.nx, sz = static_cast<std::int64_t>(d.nx) * d.ny;
+    c[0] = ids[v];
+    c[1] = ids[v + 1];
+    c[2] = ids[v + sy];
+    c[3] = ids[v + sy + 1];
+    c[4] = ids[v + sz];
+    c[5] = ids[v + sz + 1];
+    c[6] = ids[v + sz + sy];
+    c[7] = ids[v + sz + sy + 1];
+  }
+  else
+  {
+    GatherCube(ids, d, i, j, k, outside, c);
+  }
+}
+
+inline std::uint32_t Hash(std::uint32_t a, std::uint32_t b, std::uint32_t c)
+{
+  std::uint32_t h = a * 0x9E3779B1u ^ (b + 0x7F4A7C15u) * 0x85EBCA77u ^ (c + 0x165667B1u) * 0xC2B2AE3Du;
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  return h;
+}
+
+struct Lattice
+{
+  int Lx, Ly, Lz; // lattice vertices per axis (voxels + 1)
+  explicit Lattice(const Dims& d)
+    : Lx(d.nx + 1)
+    , Ly(d.ny + 1)
+    , Lz(d.nz + 1)
+  {
+  }
+  std::int64_t Index(int i, int j, int k) const
+  {
+    return (static_cast<std::int64_t>(k) * Ly + j) * Lx + i;
+  }
+  void Coords(std::int64_t v, int& i, int& j, int& k) const
+  {
+    i = static_cast<int>(v % Lx);
+    j = static_cast<int>((v / Lx) % Ly);
+    k = static_cast<int>(v / (static_cast<std::int64_t>(Lx) * Ly));
+  }
+};
+
+} // namespace
+
+//---------------------------------------------------------------- public: detection
+bool IsNonManifoldVertexCube(const std::int32_t cube[8])
+{
+  return EvaluateCube(cube).Vertex;
+}
+
+int NonManifoldPlusEdges(const std::int32_t cube[8])
+{
+  return __builtin_popcount(EvaluateCube(cube).Edges & 7);
+}
+
+NonManifoldCount CountNonManifold(const std::int32_t* ids, const Dims& d, std::int32_t background)
+{
+  NonManifoldCount n;
+  if (d.Empty())
+    return n;
+  std::int32_t c[8];
+  for (int k = 0; k <= d.nz; ++k)
+  {
+    for (int j = 0; j <= d.ny; ++j)
+    {
+      for (int i = 0; i <= d.nx; ++i)
+      {
+        Gather(ids, d, i, j, k, background, c);
+        const CubeState s = EvaluateCube(c);
+        n.Vertices += s.Vertex ? 1 : 0;
+        n.Edges += __builtin_popcount(s.Edges & 7);
+      }
+    }
+  }
+  return n;
+}
+
+RegionCount CountRegions(const std::int32_t* ids, const Dims& d, int numLabels)
+{
+  RegionCount r;
+  if (d.Empty())
+    return r;
+  UnionFind uf;
+  BuildComponents(ids, d, uf);
+  std::vector<std::int64_t> largest(static_cast<std::size_t>(numLabels), 0);
+  const std::size_t n = d.Size();
+  r.SmallestSize = static_cast<std::int64_t>(n);
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    if (uf.Parent[v] == static_cast<std::int32_t>(v))
+    {
+      ++r.Regions;
+      r.SmallestSize = std::min<std::int64_t>(r.SmallestSize, uf.Size[v]);
+      largest[ids[v]] = std::max<std::int64_t>(largest[ids[v]], uf.Size[v]);
+    }
+  }
+  // Smallest region that is not the (first) largest of its label.
+  std::vector<bool> keptSeen(static_cast<std::size_t>(numLabels), false);
+  r.SmallestUnkeptSize = 0;
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    if (uf.Parent[v] == static_cast<std::int32_t>(v))
+    {
+      const std::int32_t l = ids[v];
+      if (!keptSeen[l] && uf.Size[v] == largest[l])
+      {
+        keptSeen[l] = true;
+        continue;
+      }
+      if (r.SmallestUnkeptSize == 0 || uf.Size[v] < r.SmallestUnkeptSize)
+        r.SmallestUnkeptSize = uf.Size[v];
+    }
+  }
+  return r;
+}
+
+//---------------------------------------------------------------- public: tiny regions
+TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels,
+  const TinyRegionParameters& p, const ProgressFunction& progress)
+{
+  TinyRegionResult result;
+  if (d.Empty() || p.MinimumRegionSize <= 1)
+  {
+    return result;
+  }
+  const std::size_t n = d.Size();
+  UnionFind uf;
+  BuildComponents(ids, d, uf);
+
+  std::vector<std::uint32_t> stamp(n, 0);
+  std::uint32_t currentStamp = 0;
+  std::vector<std::int32_t> region;  // voxels of the region being absorbed
+  std::vector<std::int32_t> pending; // not yet relabelled
+  std::vector<std::pair<std::int32_t, std::int32_t>> layer;
+  std::vector<std::int32_t> small;
+  std::vector<std::int32_t> keptRoot(static_cast<std::size_t>(numLabels), -1);
+
+  std::vector<std::int64_t> thresholds;
+  for (std::int64_t t = 2;; t *= 2)
+  {
+    const std::int64_t te = std::min(t, p.MinimumRegionSize);
+    thresholds.push_back(te);
+    if (te == p.MinimumRegionSize)
+      break;
+  }
+
+  for (std::size_t loop = 0; loop < thresholds.size(); ++loop)
+  {
+    if (!ReportProgress(progress, static_cast<double>(loop) / thresholds.size()))
+    {
+      result.Aborted = true;
+      return result;
+    }
+    const std::int64_t threshold = thresholds[loop];
+    TinyRegionLoop stats;
+    stats.Threshold = threshold;
+    // Regions, the largest of each label, and the small ones.
+    std::fill(keptRoot.begin(), keptRoot.end(), -1);
+    small.clear();
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      if (uf.Parent[v] != static_cast<std::int32_t>(v))
+        continue;
+      ++stats.Regions;
+      const std::int32_t l = ids[v];
+      if (keptRoot[l] < 0 || uf.Size[v] > uf.Size[keptRoot[l]])
+        keptRoot[l] = static_cast<std::int32_t>(v);
+      if (uf.Size[v] < threshold)
+        small.push_back(static_cast<std::int32_t>(v));
+    }
+    for (const std::int32_t seed : small)
+    {
+      const std::int32_t root = uf.Find(seed);
+      const std::int32_t label = ids[root];
+      if (uf.Size[root] >= threshold)
+        continue;
+      if (p.KeepLargestRegion && keptRoot[label] >= 0 && uf.Find(keptRoot[label]) == root)
+        continue;
+      // Flood fill the region (6-connected, same label) from its root.
+      ++currentStamp;
+      region.clear();
+      region.push_back(root);
+      stamp[root] = currentStamp;
+      for (std::size_t q = 0; q < region.size(); ++q)
+      {
+        std::int64_t nb[6];
+        const int cnt = FaceNeighbours(d, region[q], nb);
+        for (int a = 0; a < cnt; ++a)
+        {
+          if (ids[nb[a]] == label && stamp[nb[a]] != currentStamp)
+          {
+            stamp[nb[a]] = currentStamp;
+            region.push_back(static_cast<std::int32_t>(nb[a]));
+          }
+        }
+      }
+      // Peel: every layer of voxels with a neighbour outside the region takes the most frequent
+      // outside label (ties: smallest id); relabelled voxels count as outside for the next layer.
+      pending = region;
+      bool absorbed = true;
+      while (!pending.empty())
+      {
+        layer.clear();
+        for (const std::int32_t v : pending)
+        {
+          std::int64_t nb[6];
+          const int cnt = FaceNeighbours(d, v, nb);
+          std::int32_t lab[6];
+          int num[6];
+          int distinct = 0;
+          for (int a = 0; a < cnt; ++a)
+          {
+            const std::int32_t u = static_cast<std::int32_t>(nb[a]);
+            if (stamp[u] == currentStamp && ids[u] == label)
+              continue; // still part of the region
+            const std::int32_t l = ids[u];
+            int b = 0;
+            while (b < distinct && lab[b] != l)
+              ++b;
+            if (b == distinct)
+            {
+              lab[distinct] = l;
+              num[distinct++] = 0;
+            }
+            ++num[b];
+          }
+          if (distinct == 0)
+            continue;
+          int best = 0;
+          for (int b = 1; b < distinct; ++b)
+          {
+            if (num[b] > num[best] || (num[b] == num[best] && lab[b] < lab[best]))
+              best = b;
+          }
+          layer.emplace_back(v, lab[best]);
+        }
+        if (layer.empty())
+        {
+          absorbed = false; // the region has no neighbour at all: the image is this region
+          break;
+        }
+        for (const auto& a : layer)
+          ids[a.first] = a.second;
+        std::size_t w = 0;
+        for (const std::int32_t v : pending)
+        {
+          if (ids[v] == label)
+            pending[w++] = v;
+        }
+        pending.resize(w);
+      }
+      if (!absorbed)
+      {
+        for (const std::int32_t v : region)
+          ids[v] = label;
+        continue;
+      }
+      // Rebuild the union-find for the relabelled voxels: singletons, then join equal neighbours.
+      for (const std::int32_t v : region)
+      {
+        uf.Parent[v] = v;
+        uf.Size[v] = 1;
+      }
+      for (const std::int32_t v : region)
+      {
+        std::int64_t nb[6];
+        const int cnt = FaceNeighbours(d, v, nb);
+        for (int a = 0; a < cnt; ++a)
+        {
+          if (ids[nb[a]] == ids[v])
+            uf.Unite(v, static_cast<std::int32_t>(nb[a]));
+        }
+      }
+      ++stats.RegionsRemoved;
+      stats.VoxelsRelabelled += static_cast<std::int64_t>(region.size());
+    }
+    result.VoxelsRelabelled += stats.VoxelsRelabelled;
+    result.Loops.push_back(stats);
+  }
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    if (uf.Parent[v] == static_cast<std::int32_t>(v))
+      ++result.FinalRegions;
+  }
+  ReportProgress(progress, 1.0);
+  return result;
+}
+
+//---------------------------------------------------------------- public: non-manifold cure
+NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t background,
+  int numLabels, const NonManifoldParameters& p, const ProgressFunction& progress)
+{
+  NonManifoldResult result;
+  if (d.Empty())
+  {
+    result.Converged = true;
+    return result;
+  }
+  const Lattice lat(d);
+  const std::size_t n = d.Size();
+
+  // Priority of the monotone phase: background highest, then larger labels (by voxel count).
+  std::vector<std::int64_t> count(static_cast<std::size_t>(numLabels), 0);
+  for (std::size_t v = 0; v < n; ++v)
+    ++count[ids[v]];
+  std::vector<std::int32_t> order(static_cast<std::size_t>(numLabels));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+    if ((a == background) != (b == background))
+      return b == background;
+    if (count[a] != count[b])
+      return count[a] < count[b];
+    return a < b;
+  });
+  std::vector<std::int32_t> priority(static_cast<std::size_t>(numLabels));
+  for (std::size_t r = 0; r < order.size(); ++r)
+    priority[order[r]] = static_cast<std::int32_t>(r);
+
+  // Candidate lattice vertices: all in the first loop, then those around changed voxels.
+  std::vector<std::int64_t> candidates;
+  bool all = true;
+  std::vector<std::int64_t> bad;
+  std::vector<std::int64_t> changed;
+
+  auto scoreAroundVoxel = [&](int vi, int vj, int vk) {
+    int s = 0;
+    std::int32_t c[8];
+    for (int q = 0; q < 8; ++q)
+    {
+      Gather(ids, d, vi + (q & 1), vj + ((q >> 1) & 1), vk + ((q >> 2) & 1), background, c);
+      s += EvaluateCube(c).Score();
+    }
+    return s;
+  };
+
+  for (int loop = 0;; ++loop)
+  {
+    if (loop >= p.MaximumLoops)
+    {
+      result.Remaining = CountNonManifold(ids, d, background);
+      return result; // not converged: the caller reports it as an error
+    }
+    const double frac = loop < 8 ? loop / 10.0 : 0.8 + 0.2 * (1.0 - 8.0 / (loop + 1));
+    if (!ReportProgress(progress, frac))
+    {
+      result.Aborted = true;
+      result.Remaining = CountNonManifold(ids, d, background);
+      return result;
+    }
+    // 1. Detect.
+    NonManifoldLoop stats;
+    bad.clear();
+    std::int32_t c[8];
+    auto visit = [&](std::int64_t lv, int i, int j, int k) {
+      Gather(ids, d, i, j, k, background, c);
+      const CubeState s = EvaluateCube(c);
+      if (s.Bad())
+      {
+        stats.Vertices += s.Vertex ? 1 : 0;
+        stats.Edges += __builtin_popcount(s.Edges & 7);
+        bad.push_back(lv);
+      }
+    };
+    if (all)
+    {
+      std::int64_t lv = 0;
+      for (int k = 0; k <= d.nz; ++k)
+        for (int j = 0; j <= d.ny; ++j)
+          for (int i = 0; i <= d.nx; ++i, ++lv)
+            visit(lv, i, j, k);
+    }
+    else
+    {
+      for (const std::int64_t lv : candidates)
+      {
+        int i, j, k;
+        lat.Coords(lv, i, j, k);
+        visit(lv, i, j, k);
+      }
+    }
+    all = false;
+    if (bad.empty())
+    {
+      result.Loops.push_back(stats);
+      result.Converged = true;
+      break;
+    }
+    // 2. Cure each bad vertex (re-evaluated: an earlier fix of this loop may have cured it).
+    const bool monotone = loop >= p.JoinLoops;
+    changed.clear();
+    for (const std::int64_t lv : bad)
+    {
+      int i, j, k;
+      lat.Coords(lv, i, j, k);
+      Gather(ids, d, i, j, k, background, c);
+      std::int32_t badLabels[8];
+      int numBad = 0;
+      const CubeState before = EvaluateCube(c, badLabels, &numBad);
+      if (!before.Bad())
+        continue;
+      std::int32_t distinct[8];
+      int nd = 0;
+      for (int q = 0; q < 8; ++q)
+      {
+        int b = 0;
+        while (b < nd && distinct[b] != c[q])
+          ++b;
+        if (b == nd)
+          distinct[nd++] = c[q];
+      }
+      // Best single move: voxel q of the cube takes label l.
+      int bestQ = -1;
+      std::int32_t bestL = -1;
+      long long bestKey = 0;
+      for (int q = 0; q < 8; ++q)
+      {
+        const int vi = i - 1 + (q & 1), vj = j - 1 + ((q >> 1) & 1), vk = k - 1 + ((q >> 2) & 1);
+        if (!d.Inside(vi, vj, vk))
+          continue;
+        const std::int64_t v = d.Index(vi, vj, vk);
+        const std::int32_t old = ids[v];
+        const int scoreBefore = scoreAroundVoxel(vi, vj, vk);
+        for (int b = 0; b < nd; ++b)
+        {
+          const std::int32_t l = distinct[b];
+          if (l == old || (monotone && priority[l] <= priority[old]))
+            continue;
+          std::int32_t trial[8];
+          std::memcpy(trial, c, sizeof(trial));
+          trial[q] = l;
+          const int target = EvaluateCube(trial).Score();
+          if (target >= before.Score())
+            continue;
+          ids[v] = l;
+          const int delta = scoreAroundVoxel(vi, vj, vk) - scoreBefore;
+          ids[v] = old;
+          bool join = false;
+          for (int a = 0; a < numBad; ++a)
+            join = join || badLabels[a] == l;
+          // Lexicographic key: total badness change, cured target, join preference, hash.
+          const long long key = (static_cast<long long>(delta + 64) << 40) |
+            (static_cast<long long>(target) << 36) | (static_cast<long long>(join ? 0 : 1) << 32) |
+            Hash(p.Seed, static_cast<std::uint32_t>(lv), static_cast<std::uint32_t>(q * 8 + b));
+          if (bestQ < 0 || key < bestKey)
+          {
+            bestQ = q;
+            bestL = l;
+            bestKey = key;
+          }
+        }
+      }
+      if (bestQ >= 0)
+      {
+        const int vi = i - 1 + (bestQ & 1), vj = j - 1 + ((bestQ >> 1) & 1),
+                  vk = k - 1 + ((bestQ >> 2) & 1);
+        const std::int64_t v = d.Index(vi, vj, vk);
+        ids[v] = bestL;
+        changed.push_back(v);
+      }
+      else if (monotone)
+      {
+        // No single raise helps: raise every voxel of the cube to the cube's top label. The
+        // outside is background, the top priority, so the cube becomes uniform.
+        std::int32_t top = c[0];
+        for (int q = 1; q < 8; ++q)
+          if (priority[c[q]] > priority[top])
+            top = c[q];
+        for (int q = 0; q < 8; ++q)
+        {
+          const int vi = i - 1 + (q & 1), vj = j - 1 + ((q >> 1) & 1), vk = k - 1 + ((q >> 2) & 1);
+          if (d.Inside(vi, vj, vk) && c[q] != top)
+          {
+            const std::int64_t v = d.Index(vi, vj, vk);
+            ids[v] = top;
+            changed.push_back(v);
+          }
+        }
+      }
+    }
+    stats.VoxelsRelabelled = static_cast<std::int64_t>(changed.size());
+    result.VoxelsRelabelled += stats.VoxelsRelabelled;
+    result.Loops.push_back(stats);
+    // Next candidates: the 8 lattice vertices of every changed voxel, and the bad vertices
+    // that were left unchanged (phase 1 may find no improving move for them).
+    candidates.clear();
+    for (const std::int64_t v : changed)
+    {
+      const int vi = static_cast<int>(v % d.nx);
+      const int vj = static_cast<int>((v / d.nx) % d.ny);
+      const int vk = static_cast<int>(v / (static_cast<std::int64_t>(d.nx) * d.ny));
+      for (int q = 0; q < 8; ++q)
+        candidates.push_back(lat.Index(vi + (q & 1), vj + ((q >> 1) & 1), vk + ((q >> 2) & 1)));
+    }
+    candidates.insert(candidates.end(), bad.begin(), bad.end());
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  }
+  result.Remaining = CountNonManifold(ids, d, background);
+  result.Converged = result.Remaining.Total() == 0;
+  ReportProgress(progress, 1.0);
+  return result;
+}
+
+//---------------------------------------------------------------- public: alternation
+CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background, int numLabels,
+  const CureParameters& p, const ProgressFunction& progress)
+{
+  CureResult result;
+  if (d.Empty())
+  {
+    result.Converged = true;
+    return result;
+  }
+  const std::size_t n = d.Size();
+  const std::vector<std::int32_t> input(ids, ids + n);
+  for (int it = 0; it < p.MaximumIterations; ++it)
+  {
+    const double base = it == 0 ? 0.0 : 0.5 + 0.5 * (1.0 - 1.0 / (it + 1));
+    const double span = it == 0 ? 0.5 : 0.5 / ((it + 1) * (it + 2));
+    CureIteration iteration;
+    if (p.CureTinyRegions)
+    {
+      iteration.Tiny = mm::CureTinyRegions(ids, d, numLabels, p.Tiny,
+        [&](double f) { return ReportProgress(progress, base + 0.5 * span * f); });
+      if (iteration.Tiny.Aborted)
+      {
+        result.Aborted = true;
+        result.Iterations.push_back(iteration);
+        return result;
+      }
+    }
+    if (p.CureNonManifold)
+    {
+      iteration.NonManifold = mm::CureNonManifold(ids, d, background, numLabels, p.NonManifold,
+        [&](double f) { return ReportProgress(progress, base + span * (0.5 + 0.5 * f)); });
+      result.Iterations.push_back(iteration);
+      if (iteration.NonManifold.Aborted)
+      {
+        result.Aborted = true;
+        return result;
+      }
+      if (!iteration.NonManifold.Converged)
+      {
+        result.Remaining = iteration.NonManifold.Remaining;
+        result.Error = "non-manifold cure did not converge within " +
+          std::to_string(p.NonManifold.MaximumLoops) + " loops: " +
+          std::to_string(result.Remaining.Vertices) + " vertices and " +
+          std::to_string(result.Remaining.Edges) + " edges remain";
+        return result;
+      }
+      if (iteration.NonManifold.VoxelsRelabelled == 0 || !p.CureTinyRegions)
+      {
+        result.Converged = true;
+        break;
+      }
+    }
+    else
+    {
+      result.Iterations.push_back(iteration);
+      result.Converged = true;
+      break;
+    }
+  }
+  if (!result.Converged)
+  {
+    result.Error = "the tiny-region and non-manifold cures did not settle within " +
+      std::to_string(p.MaximumIterations) + " iterations";
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    result.VoxelsRelabelled += ids[v] != input[v] ? 1 : 0;
+  result.FinalRegions = CountRegions(ids, d, numLabels).Regions;
+  if (p.CureNonManifold)
+    result.Remaining = CountNonManifold(ids, d, background);
+  ReportProgress(progress, 1.0);
+  return result;
+}
+
+} // namespace mm

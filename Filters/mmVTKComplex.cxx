@@ -1,0 +1,340 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "mmVTKComplex.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkDataObjectTreeIterator.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkIntArray.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <unordered_map>
+
+namespace
+{
+vtkSmartPointer<vtkDataArray> LabelTuple(const mmComplexLabels& labels, const char* name,
+  std::int32_t a, std::int32_t b, int components)
+{
+  vtkSmartPointer<vtkDataArray> arr;
+  if (labels.Values)
+  {
+    arr = vtkSmartPointer<vtkDataArray>::Take(labels.Values->NewInstance());
+  }
+  else
+  {
+    arr = vtkSmartPointer<vtkIntArray>::New();
+  }
+  arr->SetName(name);
+  arr->SetNumberOfComponents(components);
+  arr->SetNumberOfTuples(1);
+  const std::int32_t ids[2] = { a, b };
+  for (int c = 0; c < components; ++c)
+  {
+    if (labels.Values && ids[c] >= 0)
+      arr->SetComponent(0, c, labels.Values->GetComponent(ids[c], 0));
+    else
+      arr->SetComponent(0, c, ids[c]);
+  }
+  // Exact copy for 64-bit labels (SetComponent goes through double).
+  if (labels.Values && labels.Values->GetDataTypeSize() == 8)
+  {
+    for (int c = 0; c < components; ++c)
+      if (ids[c] >= 0)
+        std::memcpy(static_cast<char*>(arr->GetVoidPointer(0)) + 8 * c,
+          labels.Values->GetVoidPointer(ids[c]), 8);
+  }
+  return arr;
+}
+
+std::string Name(const mmComplexLabels& labels, std::int32_t id)
+{
+  if (id >= 0 && static_cast<std::size_t>(id) < labels.Names.size())
+    return labels.Names[id];
+  return id < 0 ? std::string("exterior") : std::to_string(id);
+}
+
+// Build one polydata from a list of (triangle, flipped) entries.
+vtkSmartPointer<vtkPolyData> MakeMesh(const mm::InterfaceComplex& c, const std::int64_t* entries,
+  std::int64_t count, std::vector<std::int32_t>& local, std::vector<std::int32_t>& stamp,
+  std::int32_t stampValue, const mmComplexLabels& labels, std::int32_t self, bool boundaryLabels)
+{
+  std::vector<std::int32_t> used;
+  for (std::int64_t e = 0; e < count; ++e)
+  {
+    const std::int64_t t = entries[e] >> 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      const std::int32_t v = c.Triangles[3 * t + a];
+      if (stamp[v] != stampValue)
+      {
+        stamp[v] = stampValue;
+        used.push_back(v);
+      }
+    }
+  }
+  std::sort(used.begin(), used.end()); // local order follows the complex's (deterministic)
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(used.size()));
+  double* p = static_cast<double*>(points->GetVoidPointer(0));
+  vtkNew<vtkIdTypeArray> gids;
+  gids->SetName("GlobalIds");
+  gids->SetNumberOfTuples(static_cast<vtkIdType>(used.size()));
+  vtkNew<vtkUnsignedCharArray> classes;
+  classes->SetName("LabelCount");
+  classes->SetNumberOfTuples(static_cast<vtkIdType>(used.size()));
+  for (std::size_t q = 0; q < used.size(); ++q)
+  {
+    const std::int32_t v = used[q];
+    local[v] = static_cast<std::int32_t>(q);
+    std::memcpy(p + 3 * q, &c.Points[3 * static_cast<std::size_t>(v)], 3 * sizeof(double));
+    gids->SetValue(static_cast<vtkIdType>(q), v);
+    classes->SetValue(static_cast<vtkIdType>(q), c.LabelCount[v]);
+  }
+  vtkNew<vtkIdTypeArray> offsets, conn;
+  offsets->SetNumberOfTuples(count + 1);
+  conn->SetNumberOfTuples(3 * count);
+  vtkSmartPointer<vtkDataArray> bl;
+  if (boundaryLabels)
+  {
+    bl = labels.Values ? vtkSmartPointer<vtkDataArray>::Take(labels.Values->NewInstance())
+                       : vtkSmartPointer<vtkDataArray>(vtkSmartPointer<vtkIntArray>::New());
+    bl->SetName("BoundaryLabels");
+    bl->SetNumberOfComponents(2);
+    bl->SetNumberOfTuples(count);
+  }
+  const int es = labels.Values ? labels.Values->GetDataTypeSize() : 4;
+  for (std::int64_t e = 0; e < count; ++e)
+  {
+    const std::int64_t t = entries[e] >> 1;
+    const bool flip = entries[e] & 1;
+    const std::int32_t* tri = &c.Triangles[3 * t];
+    offsets->SetValue(e, 3 * e);
+    conn->SetValue(3 * e, local[tri[0]]);
+    conn->SetValue(3 * e + 1, local[flip ? tri[2] : tri[1]]);
+    conn->SetValue(3 * e + 2, local[flip ? tri[1] : tri[2]]);
+    if (bl)
+    {
+      const std::int32_t other = flip ? c.Inner[t] : c.Outer[t];
+      const std::int32_t two[2] = { self, other };
+      for (int k = 0; k < 2; ++k)
+      {
+        if (labels.Values && two[k] >= 0)
+          std::memcpy(static_cast<char*>(bl->GetVoidPointer(0)) + es * (2 * e + k),
+            labels.Values->GetVoidPointer(two[k]), es);
+        else
+          bl->SetComponent(e, k, two[k]);
+      }
+    }
+  }
+  offsets->SetValue(count, 3 * count);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, conn);
+  auto mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->SetPoints(points);
+  mesh->SetPolys(polys);
+  mesh->GetPointData()->SetGlobalIds(gids);
+  mesh->GetPointData()->AddArray(classes);
+  if (bl)
+    mesh->GetCellData()->AddArray(bl);
+  if (labels.VoxelSize > 0)
+  {
+    vtkNew<vtkDoubleArray> vs;
+    vs->SetName("VoxelSize");
+    vs->InsertNextValue(labels.VoxelSize);
+    mesh->GetFieldData()->AddArray(vs);
+  }
+  return mesh;
+}
+} // namespace
+
+void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& labels,
+  bool includeBackground, vtkMultiBlockDataSet* out)
+{
+  out->Initialize();
+  mm::MaterialTriangles groups;
+  mm::GroupByMaterial(c, groups);
+  std::vector<std::int32_t> local(c.NumberOfPoints(), -1), stamp(c.NumberOfPoints(), -2);
+  unsigned int block = 0;
+  for (std::int32_t l = 0; l < c.NumberOfLabels; ++l)
+  {
+    const std::int64_t b = groups.Begin(l), e = groups.End(l);
+    if (b == e || (l == labels.Background && !includeBackground))
+      continue;
+    auto mesh = MakeMesh(c, groups.Triangles.data() + b, e - b, local, stamp, l, labels, l, true);
+    mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
+    out->SetBlock(block, mesh);
+    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), Name(labels, l).c_str());
+    ++block;
+  }
+}
+
+void mmComplexToPatches(
+  const mm::InterfaceComplex& c, const mmComplexLabels& labels, vtkMultiBlockDataSet* out)
+{
+  out->Initialize();
+  const std::size_t nt = c.NumberOfTriangles();
+  std::vector<std::int64_t> order(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    order[t] = static_cast<std::int64_t>(t) * 2;
+  std::stable_sort(order.begin(), order.end(), [&](std::int64_t x, std::int64_t y) {
+    const std::int64_t a = x >> 1, b = y >> 1;
+    return c.Inner[a] != c.Inner[b] ? c.Inner[a] < c.Inner[b] : c.Outer[a] < c.Outer[b];
+  });
+  std::vector<std::int32_t> local(c.NumberOfPoints(), -1), stamp(c.NumberOfPoints(), -2);
+  unsigned int block = 0;
+  for (std::size_t s = 0; s < nt;)
+  {
+    const std::int64_t t0 = order[s] >> 1;
+    std::size_t e = s + 1;
+    while (e < nt && c.Inner[order[e] >> 1] == c.Inner[t0] && c.Outer[order[e] >> 1] == c.Outer[t0])
+      ++e;
+    auto mesh = MakeMesh(c, order.data() + s, static_cast<std::int64_t>(e - s), local, stamp,
+      static_cast<std::int32_t>(block), labels, c.Inner[t0], false);
+    mesh->GetFieldData()->AddArray(LabelTuple(labels, "BoundaryLabels", c.Inner[t0], c.Outer[t0], 2));
+    out->SetBlock(block, mesh);
+    const std::string name = Name(labels, c.Inner[t0]) + "_" + Name(labels, c.Outer[t0]);
+    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), name.c_str());
+    ++block;
+    s = e;
+  }
+}
+
+bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
+  mmComplexMapping& mapping, std::string& error)
+{
+  mapping = mmComplexMapping();
+  c.Clear();
+  // Leaves and their labels.
+  std::vector<double> labelValues;
+  {
+    vtkSmartPointer<vtkDataObjectTreeIterator> it;
+    it.TakeReference(in->NewTreeIterator());
+    it->VisitOnlyLeavesOn();
+    int leaf = 0;
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem(), ++leaf)
+    {
+      vtkPolyData* pd = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
+      if (!pd)
+      {
+        error = "every block must be a vtkPolyData of one material";
+        return false;
+      }
+      mapping.Blocks.push_back(pd);
+      vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
+      labelValues.push_back(lab && lab->GetNumberOfTuples() > 0 ? lab->GetComponent(0, 0) : leaf);
+      vtkDataArray* vs = pd->GetFieldData()->GetArray("VoxelSize");
+      if (vs && vs->GetNumberOfTuples() > 0)
+        mapping.VoxelSize = vs->GetComponent(0, 0);
+    }
+  }
+  std::vector<double> sortedValues = labelValues;
+  std::sort(sortedValues.begin(), sortedValues.end());
+  if (std::adjacent_find(sortedValues.begin(), sortedValues.end()) != sortedValues.end())
+  {
+    error = "two blocks have the same Label";
+    return false;
+  }
+  bool haveGlobalIds = !mapping.Blocks.empty();
+  for (vtkPolyData* pd : mapping.Blocks)
+    haveGlobalIds = haveGlobalIds && (pd->GetNumberOfPoints() == 0 || pd->GetPointData()->GetGlobalIds());
+  // Complex vertices.
+  std::vector<double> points;
+  std::unordered_map<long long, std::int32_t> byId;
+  struct Key
+  {
+    double X[3];
+    bool operator==(const Key& o) const { return std::memcmp(X, o.X, sizeof(X)) == 0; }
+  };
+  struct KeyHash
+  {
+    std::size_t operator()(const Key& k) const
+    {
+      std::size_t h = 1469598103934665603ull;
+      const unsigned char* b = reinterpret_cast<const unsigned char*>(k.X);
+      for (std::size_t i = 0; i < sizeof(k.X); ++i)
+        h = (h ^ b[i]) * 1099511628211ull;
+      return h;
+    }
+  };
+  std::unordered_map<Key, std::int32_t, KeyHash> byCoord;
+  mapping.PointToVertex.resize(mapping.Blocks.size());
+  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
+  {
+    vtkPolyData* pd = mapping.Blocks[b];
+    const vtkIdType np = pd->GetNumberOfPoints();
+    auto& map = mapping.PointToVertex[b];
+    map.resize(static_cast<std::size_t>(np));
+    vtkDataArray* gid = haveGlobalIds ? pd->GetPointData()->GetGlobalIds() : nullptr;
+    for (vtkIdType q = 0; q < np; ++q)
+    {
+      Key k;
+      pd->GetPoint(q, k.X);
+      std::int32_t id;
+      if (gid)
+      {
+        auto r = byId.emplace(static_cast<long long>(gid->GetComponent(q, 0)),
+          static_cast<std::int32_t>(points.size() / 3));
+        id = r.first->second;
+        if (r.second)
+          points.insert(points.end(), k.X, k.X + 3);
+      }
+      else
+      {
+        auto r = byCoord.emplace(k, static_cast<std::int32_t>(points.size() / 3));
+        id = r.first->second;
+        if (r.second)
+          points.insert(points.end(), k.X, k.X + 3);
+      }
+      map[q] = id;
+    }
+  }
+  mm::ComplexBuilder builder(points.size() / 3);
+  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
+  {
+    vtkPolyData* pd = mapping.Blocks[b];
+    if (pd->GetNumberOfVerts() || pd->GetNumberOfLines() || pd->GetNumberOfStrips())
+    {
+      error = "blocks must hold triangles only (no vertices, lines or strips)";
+      return false;
+    }
+    const std::int32_t label = static_cast<std::int32_t>(
+      std::lower_bound(sortedValues.begin(), sortedValues.end(), labelValues[b]) -
+      sortedValues.begin());
+    vtkCellArray* polys = pd->GetPolys();
+    vtkIdType npts;
+    const vtkIdType* pts;
+    for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+    {
+      if (npts != 3)
+      {
+        error = "blocks must hold triangles only (found a polygon with " + std::to_string(npts) +
+          " points)";
+        return false;
+      }
+      const auto& map = mapping.PointToVertex[b];
+      builder.AddTriangle(map[pts[0]], map[pts[1]], map[pts[2]], label);
+    }
+  }
+  if (!builder.Finish(points, static_cast<int>(sortedValues.size()), c))
+  {
+    error = "the meshes do not form a shared interface complex (a triangle is shared by more "
+            "than two blocks or with the same orientation)";
+    return false;
+  }
+  return true;
+}

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file mmVTKComplex.h
+ * @brief Private: the shared interface complex <-> VTK multiblocks of per-material meshes.
+ *
+ * Material blocks (vtkPolyData, one per label): double points, triangles oriented outward, point
+ * data "GlobalIds" (the complex vertex id, set as global ids) and "LabelCount" (labels meeting at
+ * the vertex), cell data "BoundaryLabels" (this material, the other side), field data "Label".
+ * Patch blocks: one per interface (A, B) with A < B, normals from A to B, field data
+ * "BoundaryLabels" (A, B).
+ */
+#ifndef mmVTKComplex_h
+#define mmVTKComplex_h
+
+#include "Kernels/mmInterfaceComplex.h"
+
+#include <string>
+#include <vector>
+
+class vtkDataArray;
+class vtkMultiBlockDataSet;
+class vtkPolyData;
+
+/// Labels of a complex: value array (compact id -> label value, any integral type) and names.
+struct mmComplexLabels
+{
+  vtkDataArray* Values = nullptr;     ///< Tuple id = compact id; the exterior -1 has none.
+  std::vector<std::string> Names;     ///< Names[id]
+  std::int32_t Background = -1;       ///< Compact id of the background (-1: none)
+  double VoxelSize = 0;               ///< Stored as field data "VoxelSize" when > 0
+};
+
+/// One block per material present (the background only when includeBackground).
+void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& labels,
+  bool includeBackground, vtkMultiBlockDataSet* out);
+
+/// One block per interface patch (A, B), each interface once.
+void mmComplexToPatches(
+  const mm::InterfaceComplex& c, const mmComplexLabels& labels, vtkMultiBlockDataSet* out);
+
+/// Where each point of each leaf block of a multiblock lives in the complex.
+struct mmComplexMapping
+{
+  std::vector<vtkPolyData*> Blocks;
+  std::vector<std::vector<std::int32_t>> PointToVertex;
+  double VoxelSize = 0; ///< From field data "VoxelSize" when present.
+};
+
+/**
+ * Rebuild the shared complex from a multiblock of per-material triangle meshes. Shared vertices
+ * are identified by "GlobalIds" when every block has them, else by identical coordinates. Each
+ * block's label is its field data "Label" (else its leaf index). Returns false with a reason on
+ * non-triangle cells or inconsistent sharing.
+ */
+bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
+  mmComplexMapping& mapping, std::string& error);
+
+#endif

@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkMultiMaterialPartition.h"
+
+#include "Kernels/mmVoxelCures.h"
+#include "mmVTKComplex.h"
+#include "mmVTKLabels.h"
+
+#include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+
+vtkStandardNewMacro(vtkMultiMaterialPartition);
+
+vtkMultiMaterialPartition::vtkMultiMaterialPartition()
+{
+  this->SetNumberOfOutputPorts(2);
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+vtkMultiMaterialPartition::~vtkMultiMaterialPartition() = default;
+
+int vtkMultiMaterialPartition::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+int vtkMultiMaterialPartition::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkMultiBlockDataSet* materials = vtkMultiBlockDataSet::GetData(outputVector, 0);
+  vtkMultiBlockDataSet* patches = vtkMultiBlockDataSet::GetData(outputVector, 1);
+  this->NumberOfNonManifoldVertices = this->NumberOfNonManifoldEdges = 0;
+  if (!input || !materials || !patches)
+  {
+    vtkErrorMacro("Input must be vtkImageData; outputs are vtkMultiBlockDataSet.");
+    return 0;
+  }
+  materials->Initialize();
+  patches->Initialize();
+  mmLabelField field;
+  std::string error;
+  if (!mmGetLabelsOfFilter(inputVector, input, field, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  if (field.Dims.Empty())
+  {
+    return 1;
+  }
+  this->SetProgressText("Partition: shared interface complex");
+  const mm::NonManifoldCount nm = mm::CountNonManifold(field.Ids.data(), field.Dims, field.Background);
+  this->NumberOfNonManifoldVertices = nm.Vertices;
+  this->NumberOfNonManifoldEdges = nm.Edges;
+  if (nm.Total() > 0)
+  {
+    vtkWarningMacro(<< "input is not manifold-cured: " << nm.Vertices << " non-manifold vertices and "
+                    << nm.Edges << " non-manifold edges; the meshes will not be 2-manifolds "
+                    << "there (run vtkNonManifoldCure first)");
+  }
+  mm::InterfaceComplex complex;
+  bool aborted = false;
+  mm::BuildFromVoxels(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels,
+    field.Map, complex, [this, &aborted](double f) {
+      this->UpdateProgress(0.8 * f);
+      aborted = this->GetAbortExecute() != 0;
+      return !aborted;
+    });
+  if (aborted)
+  {
+    return 1;
+  }
+  mmComplexLabels labels;
+  labels.Values = field.Values;
+  labels.Background = field.Background;
+  labels.VoxelSize = field.VoxelSize;
+  for (int l = 0; l < field.NumberOfLabels; ++l)
+    labels.Names.push_back(mmLabelText(field, l));
+  mmComplexToMaterials(complex, labels, this->IncludeBackground, materials);
+  this->UpdateProgress(0.9);
+  if (this->GenerateInterfacePatches)
+  {
+    mmComplexToPatches(complex, labels, patches);
+  }
+  for (vtkMultiBlockDataSet* out : { materials, patches })
+  {
+    vtkNew<vtkIdTypeArray> v, e;
+    v->SetName("NonManifoldVertices");
+    v->InsertNextValue(nm.Vertices);
+    e->SetName("NonManifoldEdges");
+    e->InsertNextValue(nm.Edges);
+    out->GetFieldData()->AddArray(v);
+    out->GetFieldData()->AddArray(e);
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkMultiMaterialPartition::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
+  os << indent << "IncludeBackground: " << this->IncludeBackground << "\n";
+  os << indent << "GenerateInterfacePatches: " << this->GenerateInterfacePatches << "\n";
+  os << indent << "NumberOfNonManifoldVertices: " << this->NumberOfNonManifoldVertices << "\n";
+  os << indent << "NumberOfNonManifoldEdges: " << this->NumberOfNonManifoldEdges << "\n";
+}

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkTinyRegionCure.h"
+
+#include "Kernels/mmVoxelCures.h"
+#include "mmVTKLabels.h"
+#include "mmVTKStatistics.h"
+
+#include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkTable.h"
+
+vtkStandardNewMacro(vtkTinyRegionCure);
+
+vtkTinyRegionCure::vtkTinyRegionCure()
+{
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+vtkTinyRegionCure::~vtkTinyRegionCure() = default;
+
+vtkTable* vtkTinyRegionCure::GetLoopStatistics()
+{
+  return this->LoopStatistics;
+}
+
+int vtkTinyRegionCure::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  this->LoopStatistics->Initialize();
+  this->NumberOfVoxelsRelabelled = 0;
+  this->NumberOfRegions = 0;
+  if (!input || !output)
+  {
+    vtkErrorMacro("Input and output must be vtkImageData.");
+    return 0;
+  }
+  mmLabelField field;
+  std::string error;
+  if (!mmGetLabelsOfFilter(inputVector, input, field, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  output->ShallowCopy(input);
+  if (field.Dims.Empty())
+  {
+    return 1;
+  }
+  this->SetProgressText("Tiny-region cure");
+  mm::CureParameters p;
+  p.CureNonManifold = false;
+  p.Tiny.MinimumRegionSize = this->MinimumRegionSize;
+  p.Tiny.KeepLargestRegion = this->KeepLargestRegion;
+  const mm::CureResult r = mm::CureLabels(field.Ids.data(), field.Dims, field.Background,
+    field.NumberOfLabels, p, [this](double f) {
+      this->UpdateProgress(f);
+      return !this->GetAbortExecute();
+    });
+  if (r.Aborted)
+  {
+    output->Initialize();
+    return 1;
+  }
+  this->NumberOfVoxelsRelabelled = r.VoxelsRelabelled;
+  this->NumberOfRegions = r.FinalRegions;
+  mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
+  mmTinyRegionTable(r, this->LoopStatistics);
+  mmAddTableToFieldData(this->LoopStatistics, "TinyRegion", output->GetFieldData());
+  return 1;
+}
+
+void vtkTinyRegionCure::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "MinimumRegionSize: " << this->MinimumRegionSize << "\n";
+  os << indent << "KeepLargestRegion: " << this->KeepLargestRegion << "\n";
+  os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
+  os << indent << "NumberOfVoxelsRelabelled: " << this->NumberOfVoxelsRelabelled << "\n";
+  os << indent << "NumberOfRegions: " << this->NumberOfRegions << "\n";
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Install, idempotently, every Debian 12 package MultiMaterialMeshing needs to build, test and run.
+# Run as root, or as a user with sudo. Packages already present are not reinstalled.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make ninja-build ccache
+  libgtest-dev
+  paraview-dev python3-paraview mpi-default-dev libdouble-conversion-dev
+  xvfb xauth
+  mricron-data
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null 2>&1 || { echo "setup: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
