@@ -5,7 +5,8 @@ set(_mm_dir "${CMAKE_CURRENT_LIST_DIR}")
 set(classes
   vtkTinyRegionCure
   vtkNonManifoldCure
-  vtkMultiMaterialPartition)
+  vtkMultiMaterialPartition
+  vtkConstrainedGeometricFlow)
 set(mm_classes)
 foreach(c IN LISTS classes)
   list(APPEND mm_classes "${_mm_dir}/${c}")
@@ -13,6 +14,8 @@ endforeach()
 set(mm_kernel_sources
   "${_mm_dir}/Kernels/mmVoxelCures.cxx"
   "${_mm_dir}/Kernels/mmInterfaceComplex.cxx"
+  "${_mm_dir}/Kernels/mmGeometricFlow.cxx"
+  "${_mm_dir}/Kernels/mmMeshChecks.cxx"
   "${_mm_dir}/mmVTKLabels.cxx"
   "${_mm_dir}/mmVTKComplex.cxx"
   "${_mm_dir}/mmVTKStatistics.cxx")
@@ -20,7 +23,9 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmGrid.h"
   "${_mm_dir}/Kernels/mmLabels.h"
   "${_mm_dir}/Kernels/mmVoxelCures.h"
-  "${_mm_dir}/Kernels/mmInterfaceComplex.h")
+  "${_mm_dir}/Kernels/mmInterfaceComplex.h"
+  "${_mm_dir}/Kernels/mmGeometricFlow.h"
+  "${_mm_dir}/Kernels/mmMeshChecks.h")
 vtk_module_add_module(MultiMaterial::Filters
   CLASSES ${mm_classes}
   SOURCES ${mm_kernel_sources}

@@ -1,0 +1,558 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "mmGeometricFlow.h"
+
+#include "mmMeshChecks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace mm
+{
+namespace
+{
+enum VertexClass : std::uint8_t
+{
+  Surface = 0,
+  Curve = 1,
+  Fixed = 2
+};
+
+inline void Sub(const double* a, const double* b, double* r)
+{
+  r[0] = a[0] - b[0];
+  r[1] = a[1] - b[1];
+  r[2] = a[2] - b[2];
+}
+inline double Dot(const double* a, const double* b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline void Cross(const double* a, const double* b, double* r)
+{
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+inline double Norm(const double* a)
+{
+  return std::sqrt(Dot(a, a));
+}
+
+struct Flow
+{
+  InterfaceComplex& C;
+  const FlowParameters& P;
+  FlowResult& R;
+  VertexTriangles VT;
+  std::vector<std::uint8_t> Class;
+  std::vector<std::int32_t> CurveA, CurveB;
+  std::vector<std::int32_t> Patch;                         // per vertex, -1 unless surface
+  std::vector<std::pair<std::int32_t, std::int32_t>> Patches; // (inner, outer)
+  std::vector<double> X0;
+  std::vector<double> N0; // unit start normal per triangle
+  std::vector<double> V0; // start volume per label (+1)
+  std::vector<bool> FreeVolume;
+  double H = 1;
+
+  Flow(InterfaceComplex& c, const FlowParameters& p, FlowResult& r)
+    : C(c)
+    , P(p)
+    , R(r)
+  {
+  }
+
+  const double* X(std::int32_t v) const { return &C.Points[3 * static_cast<std::size_t>(v)]; }
+
+  void Classify()
+  {
+    BuildVertexTriangles(C, VT);
+    const std::size_t np = C.NumberOfPoints();
+    Class.assign(np, Fixed);
+    CurveA.assign(np, -1);
+    CurveB.assign(np, -1);
+    Patch.assign(np, -1);
+    std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> patchIds;
+    std::vector<std::int32_t> nbrs, labels;
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
+      if (b == e)
+        continue;
+      if (C.LabelCount[v] == 2)
+      {
+        const std::int32_t t = VT.Triangles[b];
+        const auto key = std::make_pair(C.Inner[t], C.Outer[t]);
+        auto it = patchIds.emplace(key, static_cast<std::int32_t>(Patches.size()));
+        if (it.second)
+          Patches.push_back(key);
+        Patch[v] = it.first->second;
+        Class[v] = Surface;
+        continue;
+      }
+      if (C.LabelCount[v] != 3)
+        continue;
+      // Junction neighbours: edges whose incident triangles carry 3 or more labels.
+      nbrs.clear();
+      for (std::int64_t q = b; q < e; ++q)
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int32_t u = C.Triangles[3 * VT.Triangles[q] + a];
+          if (u != static_cast<std::int32_t>(v) && C.LabelCount[u] >= 3)
+            nbrs.push_back(u);
+        }
+      std::sort(nbrs.begin(), nbrs.end());
+      nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+      std::int32_t found[3];
+      int nf = 0;
+      for (const std::int32_t u : nbrs)
+      {
+        labels.clear();
+        for (std::int64_t q = b; q < e; ++q)
+        {
+          const std::int32_t t = VT.Triangles[q];
+          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+          if (tri[0] == u || tri[1] == u || tri[2] == u)
+          {
+            labels.push_back(C.Inner[t]);
+            labels.push_back(C.Outer[t]);
+          }
+        }
+        std::sort(labels.begin(), labels.end());
+        if (std::unique(labels.begin(), labels.end()) - labels.begin() >= 3 && nf < 3)
+          found[nf++] = u;
+      }
+      if (nf == 2)
+      {
+        Class[v] = Curve;
+        CurveA[v] = found[0];
+        CurveB[v] = found[1];
+      }
+    }
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      R.SurfaceVertices += Class[v] == Surface;
+      R.CurveVertices += Class[v] == Curve;
+      R.FixedVertices += Class[v] == Fixed && VT.Offsets[v] != VT.Offsets[v + 1];
+    }
+  }
+
+  void Start()
+  {
+    X0 = C.Points;
+    const std::size_t nt = C.NumberOfTriangles();
+    N0.resize(3 * nt);
+    double sum = 0;
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      const std::int32_t* tri = &C.Triangles[3 * t];
+      double e1[3], e2[3], e3[3], n[3];
+      Sub(X(tri[1]), X(tri[0]), e1);
+      Sub(X(tri[2]), X(tri[0]), e2);
+      Sub(X(tri[2]), X(tri[1]), e3);
+      Cross(e1, e2, n);
+      const double len = Norm(n);
+      for (int a = 0; a < 3; ++a)
+        N0[3 * t + a] = len > 0 ? n[a] / len : 0;
+      sum += std::min(Norm(e1), std::min(Norm(e2), Norm(e3)));
+    }
+    H = P.VoxelSize > 0 ? P.VoxelSize : (nt ? sum / nt : 1.0);
+    if (!(H > 0))
+      H = 1;
+    R.VoxelSize = H;
+    V0 = MaterialVolumes(C);
+    FreeVolume.assign(V0.size(), false);
+    FreeVolume[0] = true; // exterior
+    for (const std::int32_t l : P.FreeVolumeLabels)
+      if (l + 1 >= 0 && static_cast<std::size_t>(l + 1) < FreeVolume.size())
+        FreeVolume[l + 1] = true;
+  }
+
+  // Step control: apply proposed positions Pn (for vertices flagged in `moved`), halving moves
+  // that flip or collapse a triangle, rejecting them after 3 halvings. Returns max move.
+  double Apply(std::vector<double>& Pn, std::vector<std::uint8_t>& moved)
+  {
+    const std::size_t nt = C.NumberOfTriangles(), np = C.NumberOfPoints();
+    const double minArea2 = 1e-6 * H * H;
+    // Displacement bound.
+    const double maxD = P.MaximumDisplacement * H;
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (!moved[v])
+        continue;
+      double d[3];
+      Sub(&Pn[3 * v], &X0[3 * v], d);
+      const double len = Norm(d);
+      if (len > maxD)
+        for (int a = 0; a < 3; ++a)
+          Pn[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
+    }
+    std::vector<std::uint8_t> bad(np, 0);
+    for (int round = 0; round <= 3; ++round)
+    {
+      bool any = false;
+      std::fill(bad.begin(), bad.end(), 0);
+      for (std::size_t t = 0; t < nt; ++t)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * t];
+        if (!moved[tri[0]] && !moved[tri[1]] && !moved[tri[2]])
+          continue;
+        double e1[3], e2[3], n[3];
+        Sub(&Pn[3 * static_cast<std::size_t>(tri[1])], &Pn[3 * static_cast<std::size_t>(tri[0])], e1);
+        Sub(&Pn[3 * static_cast<std::size_t>(tri[2])], &Pn[3 * static_cast<std::size_t>(tri[0])], e2);
+        Cross(e1, e2, n);
+        const double len = Norm(n);
+        if (len < minArea2 || Dot(n, &N0[3 * t]) < 0.05 * len)
+        {
+          for (int a = 0; a < 3; ++a)
+            if (moved[tri[a]])
+            {
+              bad[tri[a]] = 1;
+              any = true;
+            }
+        }
+      }
+      if (!any)
+        break;
+      for (std::size_t v = 0; v < np; ++v)
+      {
+        if (!bad[v])
+          continue;
+        if (round < 3)
+        {
+          for (int a = 0; a < 3; ++a)
+            Pn[3 * v + a] = C.Points[3 * v + a] + 0.5 * (Pn[3 * v + a] - C.Points[3 * v + a]);
+        }
+        else
+        {
+          for (int a = 0; a < 3; ++a)
+            Pn[3 * v + a] = C.Points[3 * v + a];
+          moved[v] = 0;
+          ++R.RejectedMoves;
+        }
+      }
+    }
+    double maxMove = 0;
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (!moved[v])
+        continue;
+      double d[3];
+      Sub(&Pn[3 * v], &C.Points[3 * v], d);
+      maxMove = std::max(maxMove, Norm(d));
+      for (int a = 0; a < 3; ++a)
+        C.Points[3 * v + a] = Pn[3 * v + a];
+    }
+    return maxMove;
+  }
+
+  double CurveStep()
+  {
+    const std::size_t np = C.NumberOfPoints();
+    std::vector<double> Pn(C.Points);
+    std::vector<std::uint8_t> moved(np, 0);
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (Class[v] != Curve)
+        continue;
+      const double* a = X(CurveA[v]);
+      const double* b = X(CurveB[v]);
+      const double* x = X(static_cast<std::int32_t>(v));
+      for (int k = 0; k < 3; ++k)
+      {
+        const double avg = 0.2 * a[k] + 0.6 * x[k] + 0.2 * b[k];
+        Pn[3 * v + k] = x[k] + P.CurveSmoothing * (avg - x[k]);
+      }
+      moved[v] = 1;
+    }
+    return Apply(Pn, moved);
+  }
+
+  double SurfaceStep()
+  {
+    const std::size_t np = C.NumberOfPoints();
+    std::vector<double> Hc(np, 0.0), area(np, 0.0), normal(3 * np, 0.0), tang(3 * np, 0.0);
+    // Pass 1: area, normal, mean curvature (cotangent Laplacian of the position), centroid.
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (Class[v] != Surface)
+        continue;
+      double K[3] = { 0, 0, 0 }, n[3] = { 0, 0, 0 }, cen[3] = { 0, 0, 0 }, A = 0;
+      const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
+      for (std::int64_t q = b; q < e; ++q)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
+        const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
+        const double* xi = X(tri[s]);
+        const double* xj = X(tri[(s + 1) % 3]);
+        const double* xk = X(tri[(s + 2) % 3]);
+        double eij[3], eik[3], ejk[3], c[3];
+        Sub(xj, xi, eij);
+        Sub(xk, xi, eik);
+        Sub(xk, xj, ejk);
+        Cross(eij, eik, c);
+        const double a2 = Norm(c);
+        for (int k = 0; k < 3; ++k)
+        {
+          n[k] += 0.5 * c[k];
+          cen[k] += 0.5 * (xj[k] + xk[k]);
+        }
+        A += 0.5 * a2;
+        if (a2 <= 0)
+          continue;
+        // cot at j: vectors xi-xj and xk-xj; cot at k: xi-xk and xj-xk.
+        const double cotJ = std::min(5.0, std::max(0.0, -Dot(eij, ejk) / a2));
+        const double cotK = std::min(5.0, std::max(0.0, Dot(eik, ejk) / a2));
+        for (int k = 0; k < 3; ++k)
+          K[k] += 0.5 * cotK * eij[k] + 0.5 * cotJ * eik[k];
+      }
+      const double nl = Norm(n);
+      if (nl <= 0 || A <= 0)
+        continue;
+      const double Ai = A / 3.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        n[k] /= nl;
+        normal[3 * v + k] = n[k];
+        cen[k] = cen[k] / static_cast<double>(e - b) - X(static_cast<std::int32_t>(v))[k];
+      }
+      area[v] = Ai;
+      Hc[v] = -0.5 * Dot(K, n) / Ai;
+      const double cn = Dot(cen, n);
+      for (int k = 0; k < 3; ++k)
+        tang[3 * v + k] = cen[k] - cn * n[k];
+    }
+    // Pass 2: Laplace-Beltrami of H (insulating patch boundary), forward Euler step.
+    const double dt = P.TimeStep * H * H * H * H;
+    const double maxNormal = 0.25 * H;
+    std::vector<double> Pn(C.Points);
+    std::vector<std::uint8_t> moved(np, 0);
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (Class[v] != Surface || area[v] <= 0)
+        continue;
+      double lap = 0;
+      const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
+      for (std::int64_t q = b; q < e; ++q)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
+        const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
+        const std::int32_t j = tri[(s + 1) % 3], k = tri[(s + 2) % 3];
+        const double* xi = X(tri[s]);
+        double eij[3], eik[3], ejk[3], c[3];
+        Sub(X(j), xi, eij);
+        Sub(X(k), xi, eik);
+        Sub(X(k), X(j), ejk);
+        Cross(eij, eik, c);
+        const double a2 = Norm(c);
+        if (a2 <= 0)
+          continue;
+        const double cotJ = std::min(5.0, std::max(0.0, -Dot(eij, ejk) / a2));
+        const double cotK = std::min(5.0, std::max(0.0, Dot(eik, ejk) / a2));
+        const double hj = Class[j] == Surface ? Hc[j] : Hc[v];
+        const double hk = Class[k] == Surface ? Hc[k] : Hc[v];
+        lap += 0.5 * cotK * (hj - Hc[v]) + 0.5 * cotJ * (hk - Hc[v]);
+      }
+      lap /= area[v];
+      const double step = std::max(-maxNormal, std::min(maxNormal, dt * lap));
+      for (int k = 0; k < 3; ++k)
+        Pn[3 * v + k] += step * normal[3 * v + k] + P.TangentialWeight * tang[3 * v + k];
+      moved[v] = 1;
+    }
+    return Apply(Pn, moved);
+  }
+
+  // Per-material volume correction by normal offsets of the patch interiors.
+  void CorrectVolumes()
+  {
+    const std::size_t np = C.NumberOfPoints(), nl = V0.size();
+    for (int pass = 0; pass < 3; ++pass)
+    {
+      const std::vector<double> V = MaterialVolumes(C);
+      std::vector<double> err(nl, 0.0);
+      double worst = 0;
+      for (std::size_t l = 0; l < nl; ++l)
+      {
+        if (FreeVolume[l] || V0[l] == 0)
+          continue;
+        err[l] = V0[l] - V[l];
+        worst = std::max(worst, std::fabs(err[l]) / std::fabs(V0[l]));
+      }
+      if (worst < 1e-10)
+        return;
+      // Volume gradients g_v (inner side) and patch weights G.
+      std::vector<double> g(3 * np, 0.0);
+      std::vector<double> G(Patches.size(), 0.0);
+      for (std::size_t t = 0; t < C.NumberOfTriangles(); ++t)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * t];
+        double e1[3], e2[3], c[3];
+        Sub(X(tri[1]), X(tri[0]), e1);
+        Sub(X(tri[2]), X(tri[0]), e2);
+        Cross(e1, e2, c);
+        for (int a = 0; a < 3; ++a)
+          if (Class[tri[a]] == Surface)
+            for (int k = 0; k < 3; ++k)
+              g[3 * static_cast<std::size_t>(tri[a]) + k] += c[k] / 6.0;
+      }
+      for (std::size_t v = 0; v < np; ++v)
+        if (Class[v] == Surface)
+          G[Patch[v]] += Norm(&g[3 * v]);
+      // Solve L p = err over the kept labels (free labels grounded at 0) with Jacobi-CG.
+      auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
+        std::fill(y.begin(), y.end(), 0.0);
+        for (std::size_t q = 0; q < Patches.size(); ++q)
+        {
+          const std::size_t a = Patches[q].first + 1, b = Patches[q].second + 1;
+          const double xa = FreeVolume[a] ? 0 : x[a], xb = FreeVolume[b] ? 0 : x[b];
+          const double f = G[q] * (xa - xb);
+          y[a] += f;
+          y[b] -= f;
+        }
+        for (std::size_t l = 0; l < nl; ++l)
+          if (FreeVolume[l])
+            y[l] = 0;
+      };
+      std::vector<double> diag(nl, 0.0);
+      for (std::size_t q = 0; q < Patches.size(); ++q)
+      {
+        diag[Patches[q].first + 1] += G[q];
+        diag[Patches[q].second + 1] += G[q];
+      }
+      std::vector<double> x(nl, 0.0), r(err), z(nl), pdir(nl), Ap(nl);
+      for (std::size_t l = 0; l < nl; ++l)
+        z[l] = diag[l] > 0 && !FreeVolume[l] ? r[l] / diag[l] : 0;
+      pdir = z;
+      double rz = 0;
+      for (std::size_t l = 0; l < nl; ++l)
+        rz += r[l] * z[l];
+      const double r0 = std::sqrt(std::max(rz, 0.0));
+      for (int it = 0; it < 1000 && rz > 0; ++it)
+      {
+        apply(pdir, Ap);
+        double pAp = 0;
+        for (std::size_t l = 0; l < nl; ++l)
+          pAp += pdir[l] * Ap[l];
+        if (!(pAp > 0))
+          break;
+        const double alpha = rz / pAp;
+        double rzNew = 0;
+        for (std::size_t l = 0; l < nl; ++l)
+        {
+          x[l] += alpha * pdir[l];
+          r[l] -= alpha * Ap[l];
+          z[l] = diag[l] > 0 && !FreeVolume[l] ? r[l] / diag[l] : 0;
+          rzNew += r[l] * z[l];
+        }
+        if (std::sqrt(std::max(rzNew, 0.0)) < 1e-13 * r0)
+          break;
+        for (std::size_t l = 0; l < nl; ++l)
+          pdir[l] = z[l] + (rzNew / rz) * pdir[l];
+        rz = rzNew;
+      }
+      std::vector<double> Pn(C.Points);
+      std::vector<std::uint8_t> moved(np, 0);
+      for (std::size_t v = 0; v < np; ++v)
+      {
+        if (Class[v] != Surface)
+          continue;
+        const std::size_t a = Patches[Patch[v]].first + 1, b = Patches[Patch[v]].second + 1;
+        const double s = (FreeVolume[a] ? 0 : x[a]) - (FreeVolume[b] ? 0 : x[b]);
+        const double gl = Norm(&g[3 * v]);
+        if (gl <= 0 || s == 0)
+          continue;
+        for (int k = 0; k < 3; ++k)
+          Pn[3 * v + k] += s * g[3 * v + k] / gl;
+        moved[v] = 1;
+      }
+      Apply(Pn, moved);
+    }
+  }
+
+  // Pull vertices of intersecting triangles back toward their start until none intersect.
+  void RepairIntersections()
+  {
+    const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
+    std::vector<std::uint8_t> only;
+    bool first = true;
+    for (int round = 0; round < 1000; ++round)
+    {
+      const auto pairs = FindIntersectingTriangles(C.Points, C.Triangles, H, first ? nullptr : &only);
+      first = false;
+      R.RemainingIntersections = static_cast<std::int64_t>(pairs.size());
+      if (pairs.empty())
+        return;
+      std::vector<std::uint8_t> mark(np, 0);
+      for (const auto& pr : pairs)
+        for (const std::int32_t t : { pr.first, pr.second })
+          for (int a = 0; a < 3; ++a)
+            mark[C.Triangles[3 * static_cast<std::size_t>(t) + a]] = 1;
+      for (std::size_t v = 0; v < np; ++v)
+      {
+        if (!mark[v])
+          continue;
+        ++R.IntersectionRepairs;
+        const double f = round < 4 ? 0.5 : 0.0;
+        for (int k = 0; k < 3; ++k)
+          C.Points[3 * v + k] = X0[3 * v + k] + f * (C.Points[3 * v + k] - X0[3 * v + k]);
+      }
+      only.assign(nt, 0);
+      for (std::size_t t = 0; t < nt; ++t)
+        for (int a = 0; a < 3; ++a)
+          only[t] = only[t] || mark[C.Triangles[3 * t + a]];
+    }
+  }
+};
+} // namespace
+
+FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const ProgressFunction& progress)
+{
+  FlowResult r;
+  if (c.NumberOfTriangles() == 0)
+    return r;
+  Flow f(c, p, r);
+  f.Classify();
+  f.Start();
+  const int n = std::max(0, p.NumberOfIterations);
+  for (int it = 0; it < n; ++it)
+  {
+    if (!ReportProgress(progress, 0.9 * it / std::max(1, n)))
+    {
+      r.Aborted = true;
+      return r;
+    }
+    const double m1 = f.CurveStep();
+    const double m2 = f.SurfaceStep();
+    if (p.PreserveVolume)
+      f.CorrectVolumes();
+    r.Iterations = it + 1;
+    if (std::max(m1, m2) < p.ConvergenceTolerance * f.H)
+      break;
+  }
+  if (p.PreventIntersections)
+  {
+    ReportProgress(progress, 0.92);
+    f.RepairIntersections();
+    if (p.PreserveVolume && r.IntersectionRepairs > 0)
+    {
+      f.CorrectVolumes();
+      f.RepairIntersections();
+    }
+  }
+  // Final figures.
+  const std::vector<double> V = MaterialVolumes(c);
+  for (std::size_t l = 0; l < V.size(); ++l)
+    if (!f.FreeVolume[l] && f.V0[l] != 0)
+      r.MaximumRelativeVolumeError =
+        std::max(r.MaximumRelativeVolumeError, std::fabs(V[l] - f.V0[l]) / std::fabs(f.V0[l]));
+  for (std::size_t v = 0; v < c.NumberOfPoints(); ++v)
+  {
+    double d[3];
+    Sub(&c.Points[3 * v], &f.X0[3 * v], d);
+    r.MaximumDisplacement = std::max(r.MaximumDisplacement, Norm(d) / f.H);
+  }
+  ReportProgress(progress, 1.0);
+  return r;
+}
+
+} // namespace mm

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "mmMeshChecks.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mm
+{
+namespace
+{
+inline double Orient(const double* a, const double* b, const double* c, const double* d)
+{
+  const double ax = a[0] - d[0], ay = a[1] - d[1], az = a[2] - d[2];
+  const double bx = b[0] - d[0], by = b[1] - d[1], bz = b[2] - d[2];
+  const double cx = c[0] - d[0], cy = c[1] - d[1], cz = c[2] - d[2];
+  return ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
+}
+
+// Does segment pq cross the interior of triangle abc (proper crossing)?
+bool SegmentCrossesTriangle(
+  const double* p, const double* q, const double* a, const double* b, const double* c)
+{
+  const double o1 = Orient(a, b, c, p), o2 = Orient(a, b, c, q);
+  if ((o1 > 0 && o2 > 0) || (o1 < 0 && o2 < 0) || (o1 == 0 && o2 == 0))
+    return false;
+  const double s1 = Orient(p, q, a, b), s2 = Orient(p, q, b, c), s3 = Orient(p, q, c, a);
+  return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
+}
+
+bool TrianglesIntersect(const std::vector<double>& P, const std::int32_t* t, const std::int32_t* u)
+{
+  int shared = 0, ti = -1, ui = -1;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (t[a] == u[b])
+      {
+        ++shared;
+        ti = a;
+        ui = b;
+      }
+  if (shared >= 2)
+    return false;
+  auto X = [&](std::int32_t v) { return &P[3 * static_cast<std::size_t>(v)]; };
+  if (shared == 1)
+  {
+    // Only the edges opposite the shared vertex can cross the other triangle.
+    return SegmentCrossesTriangle(X(t[(ti + 1) % 3]), X(t[(ti + 2) % 3]), X(u[0]), X(u[1]), X(u[2])) ||
+      SegmentCrossesTriangle(X(u[(ui + 1) % 3]), X(u[(ui + 2) % 3]), X(t[0]), X(t[1]), X(t[2]));
+  }
+  for (int e = 0; e < 3; ++e)
+  {
+    if (SegmentCrossesTriangle(X(t[e]), X(t[(e + 1) % 3]), X(u[0]), X(u[1]), X(u[2])) ||
+      SegmentCrossesTriangle(X(u[e]), X(u[(e + 1) % 3]), X(t[0]), X(t[1]), X(t[2])))
+      return true;
+  }
+  return false;
+}
+} // namespace
+
+std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
+  const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double cellSize,
+  const std::vector<std::uint8_t>* only)
+{
+  std::vector<std::pair<std::int32_t, std::int32_t>> result;
+  const std::size_t nt = triangles.size() / 3;
+  if (nt < 2 || !(cellSize > 0))
+    return result;
+  double lo[3] = { 1e300, 1e300, 1e300 };
+  for (std::size_t v = 0; v < points.size() / 3; ++v)
+    for (int a = 0; a < 3; ++a)
+      lo[a] = std::min(lo[a], points[3 * v + a]);
+  const double inv = 1.0 / cellSize;
+  std::vector<float> box(6 * nt);
+  std::vector<std::uint64_t> entries;
+  entries.reserve(nt * 4);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    double bl[3] = { 1e300, 1e300, 1e300 }, bh[3] = { -1e300, -1e300, -1e300 };
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a)
+      {
+        const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
+        bl[a] = std::min(bl[a], x);
+        bh[a] = std::max(bh[a], x);
+      }
+    int cl[3], ch[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      box[6 * t + a] = static_cast<float>(bl[a]);
+      box[6 * t + 3 + a] = static_cast<float>(bh[a]);
+      cl[a] = static_cast<int>((bl[a] - lo[a]) * inv);
+      ch[a] = static_cast<int>((bh[a] - lo[a]) * inv);
+    }
+    for (int z = cl[2]; z <= ch[2]; ++z)
+      for (int y = cl[1]; y <= ch[1]; ++y)
+        for (int x = cl[0]; x <= ch[0]; ++x)
+        {
+          const std::uint64_t cell = (static_cast<std::uint64_t>(z) * 2097143u + y) * 2097143u + x;
+          entries.push_back(cell);
+          entries.push_back(t);
+        }
+  }
+  // Pairs (cell, triangle) sorted by cell.
+  const std::size_t ne = entries.size() / 2;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> pairs(ne);
+  for (std::size_t e = 0; e < ne; ++e)
+    pairs[e] = { entries[2 * e], static_cast<std::int32_t>(entries[2 * e + 1]) };
+  entries.clear();
+  entries.shrink_to_fit();
+  std::sort(pairs.begin(), pairs.end());
+  for (std::size_t s = 0; s < ne;)
+  {
+    std::size_t e = s + 1;
+    while (e < ne && pairs[e].first == pairs[s].first)
+      ++e;
+    for (std::size_t i = s; i < e; ++i)
+    {
+      const std::int32_t t = pairs[i].second;
+      const float* bt = &box[6 * static_cast<std::size_t>(t)];
+      for (std::size_t j = i + 1; j < e; ++j)
+      {
+        const std::int32_t u = pairs[j].second;
+        if (only && !(*only)[t] && !(*only)[u])
+          continue;
+        const float* bu = &box[6 * static_cast<std::size_t>(u)];
+        bool overlap = true;
+        float ilo[3];
+        for (int a = 0; a < 3 && overlap; ++a)
+        {
+          overlap = bt[a] <= bu[3 + a] && bu[a] <= bt[3 + a];
+          ilo[a] = std::max(bt[a], bu[a]);
+        }
+        if (!overlap)
+          continue;
+        // Test each pair once: in the cell holding the low corner of the boxes' intersection.
+        const std::uint64_t cell =
+          (static_cast<std::uint64_t>(static_cast<int>((ilo[2] - lo[2]) * inv)) * 2097143u +
+            static_cast<std::uint64_t>(static_cast<int>((ilo[1] - lo[1]) * inv))) *
+            2097143u +
+          static_cast<std::uint64_t>(static_cast<int>((ilo[0] - lo[0]) * inv));
+        if (cell != pairs[s].first)
+          continue;
+        if (TrianglesIntersect(points, &triangles[3 * static_cast<std::size_t>(t)],
+              &triangles[3 * static_cast<std::size_t>(u)]))
+          result.emplace_back(std::min(t, u), std::max(t, u));
+      }
+    }
+    s = e;
+  }
+  std::sort(result.begin(), result.end());
+  result.erase(std::unique(result.begin(), result.end()), result.end());
+  return result;
+}
+
+double MinimumAngle(const double a[3], const double b[3], const double c[3])
+{
+  const double* v[3] = { a, b, c };
+  double best = 180.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double* p = v[k];
+    const double* q = v[(k + 1) % 3];
+    const double* r = v[(k + 2) % 3];
+    double u[3], w[3];
+    for (int x = 0; x < 3; ++x)
+    {
+      u[x] = q[x] - p[x];
+      w[x] = r[x] - p[x];
+    }
+    const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+      u[0] * w[1] - u[1] * w[0] };
+    const double s = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    const double d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+    best = std::min(best, std::atan2(s, d) * 180.0 / M_PI);
+  }
+  return best;
+}
+
+double RadiusRatio(const double a[3], const double b[3], const double c[3])
+{
+  auto dist = [](const double* p, const double* q) {
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+      (p[2] - q[2]) * (p[2] - q[2]));
+  };
+  const double la = dist(b, c), lb = dist(c, a), lc = dist(a, b);
+  const double s = 0.5 * (la + lb + lc);
+  const double area2 = s * (s - la) * (s - lb) * (s - lc);
+  if (area2 <= 0 || la * lb * lc <= 0)
+    return 0.0;
+  const double area = std::sqrt(area2);
+  const double r = area / s, R = la * lb * lc / (4 * area);
+  return 2 * r / R;
+}
+
+QualitySummary SummarizeQuality(const std::vector<double>& points,
+  const std::vector<std::int32_t>& triangles, const std::vector<std::uint8_t>* select)
+{
+  QualitySummary q;
+  q.AngleHistogram.assign(12, 0);
+  std::vector<double> angles;
+  double rrSum = 0;
+  q.MinimumRadiusRatio = 1;
+  q.MinimumAngle = 180;
+  const std::size_t nt = triangles.size() / 3;
+  angles.reserve(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    if (select && !(*select)[t])
+      continue;
+    const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
+    const double* b = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
+    const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
+    const double ang = MinimumAngle(a, b, c);
+    const double rr = RadiusRatio(a, b, c);
+    angles.push_back(ang);
+    rrSum += rr;
+    q.MinimumRadiusRatio = std::min(q.MinimumRadiusRatio, rr);
+    q.MinimumAngle = std::min(q.MinimumAngle, ang);
+    q.ShareBelow25 += ang < 25 ? 1 : 0;
+    ++q.AngleHistogram[std::min(11, std::max(0, static_cast<int>(ang / 5.0)))];
+  }
+  q.Triangles = static_cast<std::int64_t>(angles.size());
+  if (angles.empty())
+  {
+    q.MinimumAngle = 0;
+    q.MinimumRadiusRatio = 0;
+    return q;
+  }
+  std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+  q.MedianMinimumAngle = angles[angles.size() / 2];
+  q.ShareBelow25 /= static_cast<double>(q.Triangles);
+  q.MeanRadiusRatio = rrSum / static_cast<double>(q.Triangles);
+  return q;
+}
+
+} // namespace mm

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file mmMeshChecks.h
+ * @brief Geometric checks on triangle soups: self-intersections and triangle quality.
+ *
+ * Used by the flow's step control (no self-intersection) and by the quality report. Two
+ * triangles intersect when an edge of one crosses the other away from shared vertices; pairs
+ * sharing an edge are left to the fold-over test of the flow (normals never flip).
+ */
+#ifndef mmMeshChecks_h
+#define mmMeshChecks_h
+
+#include <cstdint> // For int32_t
+#include <utility> // For std::pair
+#include <vector>  // For std::vector
+
+namespace mm
+{
+
+/**
+ * All pairs (s < t) of intersecting triangles. `cellSize` is the hashing grid's cell (about the
+ * edge length). Triangles are indices into `points` (3 doubles each).
+ */
+std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
+  const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double cellSize,
+  const std::vector<std::uint8_t>* onlyTriangles = nullptr);
+
+/// Smallest angle of a triangle, in degrees.
+double MinimumAngle(const double a[3], const double b[3], const double c[3]);
+/// Radius ratio 2 r / R of a triangle (1 for equilateral, 0 when degenerate).
+double RadiusRatio(const double a[3], const double b[3], const double c[3]);
+
+/// Distribution of triangle quality over a triangle set.
+struct QualitySummary
+{
+  std::int64_t Triangles = 0;
+  double MinimumAngle = 0;       ///< Smallest angle of all triangles, degrees.
+  double MedianMinimumAngle = 0; ///< Median of the per-triangle smallest angle.
+  double ShareBelow25 = 0;       ///< Fraction of triangles with an angle below 25 degrees.
+  double MinimumRadiusRatio = 0;
+  double MeanRadiusRatio = 0;
+  std::vector<std::int64_t> AngleHistogram; ///< 12 bins of 5 degrees over [0, 60].
+};
+/// Quality of all triangles (or those with select[t] != 0 when select is given).
+QualitySummary SummarizeQuality(const std::vector<double>& points,
+  const std::vector<std::int32_t>& triangles, const std::vector<std::uint8_t>* select = nullptr);
+
+} // namespace mm
+
+#endif

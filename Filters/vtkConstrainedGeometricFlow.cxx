@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkConstrainedGeometricFlow.h"
+
+#include "Kernels/mmGeometricFlow.h"
+#include "Kernels/mmMeshChecks.h"
+#include "mmVTKComplex.h"
+
+#include "vtkDataObjectTreeIterator.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+
+#include <algorithm>
+
+vtkStandardNewMacro(vtkConstrainedGeometricFlow);
+
+namespace
+{
+void AddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffix)
+{
+  auto scalar = [&](const char* name, double value) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName((std::string(name) + suffix).c_str());
+    a->InsertNextValue(value);
+    fd->RemoveArray(a->GetName());
+    fd->AddArray(a);
+  };
+  scalar("MinimumAngle", q.MinimumAngle);
+  scalar("MedianMinimumAngle", q.MedianMinimumAngle);
+  scalar("ShareBelow25Degrees", q.ShareBelow25);
+  scalar("MinimumRadiusRatio", q.MinimumRadiusRatio);
+  scalar("MeanRadiusRatio", q.MeanRadiusRatio);
+  vtkNew<vtkIdTypeArray> h;
+  h->SetName((std::string("MinimumAngleHistogram") + suffix).c_str());
+  for (const auto c : q.AngleHistogram)
+    h->InsertNextValue(c);
+  fd->RemoveArray(h->GetName());
+  fd->AddArray(h);
+}
+
+// Triangles of the complex adjacent to a given complex label (for per-block quality).
+std::vector<std::uint8_t> Select(const mm::InterfaceComplex& c, std::int32_t label)
+{
+  std::vector<std::uint8_t> s(c.NumberOfTriangles(), 0);
+  for (std::size_t t = 0; t < s.size(); ++t)
+    s[t] = c.Inner[t] == label || c.Outer[t] == label;
+  return s;
+}
+} // namespace
+
+vtkConstrainedGeometricFlow::vtkConstrainedGeometricFlow() = default;
+vtkConstrainedGeometricFlow::~vtkConstrainedGeometricFlow() = default;
+
+int vtkConstrainedGeometricFlow::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkMultiBlockDataSet* input = vtkMultiBlockDataSet::GetData(inputVector[0]);
+  vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector);
+  this->NumberOfIterationsDone = 0;
+  this->NumberOfRejectedMoves = this->NumberOfIntersectionRepairs = 0;
+  this->NumberOfRemainingIntersections = 0;
+  this->MaximumRelativeVolumeError = this->MaximumDisplacementDone = 0;
+  if (!input || !output)
+  {
+    vtkErrorMacro("Input and output must be vtkMultiBlockDataSet.");
+    return 0;
+  }
+  mm::InterfaceComplex complex;
+  mmComplexMapping mapping;
+  std::string error;
+  if (!mmMaterialsToComplex(input, complex, mapping, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  // Output: same structure; every leaf a shallow copy that will get new points.
+  output->CopyStructure(input);
+  std::vector<vtkSmartPointer<vtkPolyData>> outBlocks;
+  {
+    vtkSmartPointer<vtkDataObjectTreeIterator> it;
+    it.TakeReference(input->NewTreeIterator());
+    it->VisitOnlyLeavesOn();
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      auto copy = vtkSmartPointer<vtkPolyData>::New();
+      copy->ShallowCopy(it->GetCurrentDataObject());
+      output->SetDataSet(it, copy);
+      outBlocks.push_back(copy);
+    }
+  }
+  output->GetFieldData()->ShallowCopy(input->GetFieldData());
+  if (complex.NumberOfTriangles() == 0)
+  {
+    return 1;
+  }
+  // Free-volume labels: the background block, if present.
+  mm::FlowParameters p;
+  p.NumberOfIterations = this->NumberOfIterations;
+  p.TimeStep = this->TimeStep;
+  p.TangentialWeight = this->TangentialWeight;
+  p.CurveSmoothing = this->CurveSmoothing;
+  p.PreserveVolume = this->PreserveVolume;
+  p.MaximumDisplacement = this->MaximumDisplacement;
+  p.ConvergenceTolerance = this->ConvergenceTolerance;
+  p.PreventIntersections = this->PreventIntersections;
+  p.VoxelSize = mapping.VoxelSize;
+  std::vector<double> labelOfBlock;
+  for (vtkPolyData* pd : mapping.Blocks)
+  {
+    vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
+    labelOfBlock.push_back(lab ? lab->GetComponent(0, 0) : -1e300);
+  }
+  std::vector<double> sorted = labelOfBlock;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t b = 0; b < labelOfBlock.size(); ++b)
+  {
+    if (labelOfBlock[b] == static_cast<double>(this->BackgroundLabel))
+      p.FreeVolumeLabels.push_back(static_cast<std::int32_t>(
+        std::lower_bound(sorted.begin(), sorted.end(), labelOfBlock[b]) - sorted.begin()));
+  }
+  // Block index -> complex label (same rule as mmMaterialsToComplex).
+  std::vector<std::int32_t> blockLabel(labelOfBlock.size());
+
+  this->SetProgressText("Constrained geometric flow");
+  const mm::QualitySummary before = mm::SummarizeQuality(complex.Points, complex.Triangles);
+  std::vector<mm::QualitySummary> blockBefore;
+  for (std::size_t b = 0; b < outBlocks.size(); ++b)
+  {
+    // mmMaterialsToComplex labels blocks by the rank of their Label (or leaf index).
+    vtkDataArray* lab = mapping.Blocks[b]->GetFieldData()->GetArray("Label");
+    const double value = lab && lab->GetNumberOfTuples() ? lab->GetComponent(0, 0) : static_cast<double>(b);
+    std::vector<double> values;
+    for (std::size_t q = 0; q < outBlocks.size(); ++q)
+    {
+      vtkDataArray* l2 = mapping.Blocks[q]->GetFieldData()->GetArray("Label");
+      values.push_back(l2 && l2->GetNumberOfTuples() ? l2->GetComponent(0, 0) : static_cast<double>(q));
+    }
+    std::sort(values.begin(), values.end());
+    blockLabel[b] = static_cast<std::int32_t>(std::lower_bound(values.begin(), values.end(), value) - values.begin());
+    const auto sel = Select(complex, blockLabel[b]);
+    blockBefore.push_back(mm::SummarizeQuality(complex.Points, complex.Triangles, &sel));
+  }
+  const mm::FlowResult r = mm::RunGeometricFlow(complex, p, [this](double f) {
+    this->UpdateProgress(f);
+    return !this->GetAbortExecute();
+  });
+  if (r.Aborted)
+  {
+    output->Initialize();
+    return 1;
+  }
+  this->NumberOfIterationsDone = r.Iterations;
+  this->NumberOfRejectedMoves = r.RejectedMoves;
+  this->NumberOfIntersectionRepairs = r.IntersectionRepairs;
+  this->NumberOfRemainingIntersections = r.RemainingIntersections;
+  this->MaximumRelativeVolumeError = r.MaximumRelativeVolumeError;
+  this->MaximumDisplacementDone = r.MaximumDisplacement;
+  if (r.RemainingIntersections > 0)
+  {
+    vtkWarningMacro(<< r.RemainingIntersections << " triangle pairs still intersect");
+  }
+  // New points: each block's points from the one complex position of their vertex.
+  for (std::size_t b = 0; b < outBlocks.size(); ++b)
+  {
+    const auto& map = mapping.PointToVertex[b];
+    vtkNew<vtkPoints> pts;
+    pts->SetDataTypeToDouble();
+    pts->SetNumberOfPoints(static_cast<vtkIdType>(map.size()));
+    double* d = static_cast<double*>(pts->GetVoidPointer(0));
+    for (std::size_t q = 0; q < map.size(); ++q)
+      std::copy_n(&complex.Points[3 * static_cast<std::size_t>(map[q])], 3, d + 3 * q);
+    outBlocks[b]->SetPoints(pts);
+    vtkNew<vtkFieldData> fd;
+    fd->ShallowCopy(outBlocks[b]->GetFieldData());
+    outBlocks[b]->SetFieldData(fd);
+    AddQuality(fd, blockBefore[b], "Before");
+    const auto sel = Select(complex, blockLabel[b]);
+    AddQuality(fd, mm::SummarizeQuality(complex.Points, complex.Triangles, &sel), "After");
+  }
+  vtkFieldData* fd = output->GetFieldData();
+  AddQuality(fd, before, "Before");
+  AddQuality(fd, mm::SummarizeQuality(complex.Points, complex.Triangles), "After");
+  auto scalar = [&](const char* name, double value) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(value);
+    fd->RemoveArray(name);
+    fd->AddArray(a);
+  };
+  scalar("FlowIterations", r.Iterations);
+  scalar("RejectedMoves", static_cast<double>(r.RejectedMoves));
+  scalar("IntersectionRepairs", static_cast<double>(r.IntersectionRepairs));
+  scalar("RemainingIntersections", static_cast<double>(r.RemainingIntersections));
+  scalar("MaximumRelativeVolumeError", r.MaximumRelativeVolumeError);
+  scalar("MaximumDisplacementVoxels", r.MaximumDisplacement);
+  return 1;
+}
+
+void vtkConstrainedGeometricFlow::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfIterations: " << this->NumberOfIterations << "\n";
+  os << indent << "TimeStep: " << this->TimeStep << "\n";
+  os << indent << "TangentialWeight: " << this->TangentialWeight << "\n";
+  os << indent << "CurveSmoothing: " << this->CurveSmoothing << "\n";
+  os << indent << "PreserveVolume: " << this->PreserveVolume << "\n";
+  os << indent << "MaximumDisplacement: " << this->MaximumDisplacement << "\n";
+  os << indent << "ConvergenceTolerance: " << this->ConvergenceTolerance << "\n";
+  os << indent << "PreventIntersections: " << this->PreventIntersections << "\n";
+  os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
+}
