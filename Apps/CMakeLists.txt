@@ -1,1 +1,6 @@
-# mmmesh
+# mmmesh: the command-line front end of the pipeline.
+add_executable(mmmesh mmmesh.cxx)
+target_link_libraries(mmmesh PRIVATE MultiMaterial::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::IOXML VTK::IOGeometry VTK::IOPLY)
+target_compile_options(mmmesh PRIVATE ${MM_WARNINGS})
+install(TARGETS mmmesh RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -6,7 +6,8 @@ set(classes
   vtkTinyRegionCure
   vtkNonManifoldCure
   vtkMultiMaterialPartition
-  vtkConstrainedGeometricFlow)
+  vtkConstrainedGeometricFlow
+  vtkMultiMaterialMeshQuality)
 set(mm_classes)
 foreach(c IN LISTS classes)
   list(APPEND mm_classes "${_mm_dir}/${c}")

@@ -177,6 +177,13 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
       continue;
     auto mesh = MakeMesh(c, groups.Triangles.data() + b, e - b, local, stamp, l, labels, l, true);
     mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
+    if (static_cast<std::size_t>(l) < labels.Counts.size())
+    {
+      vtkNew<vtkDoubleArray> vv;
+      vv->SetName("VoxelVolume");
+      vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
+      mesh->GetFieldData()->AddArray(vv);
+    }
     out->SetBlock(block, mesh);
     out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), Name(labels, l).c_str());
     ++block;

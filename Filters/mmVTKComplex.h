@@ -28,6 +28,8 @@ struct mmComplexLabels
   std::vector<std::string> Names;     ///< Names[id]
   std::int32_t Background = -1;       ///< Compact id of the background (-1: none)
   double VoxelSize = 0;               ///< Stored as field data "VoxelSize" when > 0
+  std::vector<std::int64_t> Counts;   ///< Voxels per id: field data "VoxelVolume" of each block
+  double VoxelVolume = 0;             ///< Volume of one voxel
 };
 
 /// One block per material present (the background only when includeBackground).

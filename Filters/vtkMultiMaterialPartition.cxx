@@ -84,6 +84,8 @@ int vtkMultiMaterialPartition::RequestData(
   labels.Values = field.Values;
   labels.Background = field.Background;
   labels.VoxelSize = field.VoxelSize;
+  labels.Counts = field.Counts;
+  labels.VoxelVolume = field.VoxelVolume;
   for (int l = 0; l < field.NumberOfLabels; ++l)
     labels.Names.push_back(mmLabelText(field, l));
   mmComplexToMaterials(complex, labels, this->IncludeBackground, materials);

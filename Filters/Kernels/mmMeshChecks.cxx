@@ -233,4 +233,129 @@ QualitySummary SummarizeQuality(const std::vector<double>& points,
   return q;
 }
 
+MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tris)
+{
+  MeshTopology m;
+  const std::size_t nt = tris.size() / 3;
+  // Directed edges (a, b, triangle), sorted by undirected key.
+  struct E
+  {
+    std::int64_t Lo, Hi;
+    std::int32_t T;
+    bool Forward;
+  };
+  std::vector<E> edges;
+  edges.reserve(3 * nt);
+  std::vector<std::uint8_t> used(np, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int a = 0; a < 3; ++a)
+    {
+      const std::int64_t u = tris[3 * t + a], v = tris[3 * t + (a + 1) % 3];
+      used[u] = 1;
+      edges.push_back(E{ std::min(u, v), std::max(u, v), static_cast<std::int32_t>(t), u < v });
+    }
+  for (const auto u : used)
+    m.Vertices += u;
+  std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) {
+    return x.Lo != y.Lo ? x.Lo < y.Lo : x.Hi < y.Hi;
+  });
+  // Components: union-find over triangles sharing an edge.
+  std::vector<std::int32_t> parent(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    parent[t] = static_cast<std::int32_t>(t);
+  auto find = [&](std::int32_t x) {
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t s = 0; s < edges.size();)
+  {
+    std::size_t e = s + 1;
+    while (e < edges.size() && edges[e].Lo == edges[s].Lo && edges[e].Hi == edges[s].Hi)
+      ++e;
+    ++m.Edges;
+    const std::size_t n = e - s;
+    if (n == 1)
+      ++m.BoundaryEdges;
+    else if (n > 2)
+      ++m.NonManifoldEdges;
+    else if (edges[s].Forward == edges[s + 1].Forward)
+      ++m.MisorientedEdges;
+    for (std::size_t q = s + 1; q < e; ++q)
+    {
+      const std::int32_t a = find(edges[s].T), b = find(edges[q].T);
+      if (a != b)
+        parent[std::max(a, b)] = std::min(a, b);
+    }
+    s = e;
+  }
+  // Non-manifold vertices: the link edges (opposite edges of incident triangles) must form a
+  // single cycle (or a single path on a boundary).
+  std::vector<std::int64_t> off(np + 1, 0);
+  for (std::size_t t = 0; t < 3 * nt; ++t)
+    ++off[tris[t] + 1];
+  for (std::size_t v = 0; v < np; ++v)
+    off[v + 1] += off[v];
+  std::vector<std::int32_t> inc(3 * nt);
+  {
+    std::vector<std::int64_t> fill(off.begin(), off.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int a = 0; a < 3; ++a)
+        inc[fill[tris[3 * t + a]]++] = static_cast<std::int32_t>(t);
+  }
+  std::vector<std::pair<std::int64_t, std::int64_t>> link;
+  std::vector<std::int64_t> lv;
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    if (off[v] == off[v + 1])
+      continue;
+    link.clear();
+    lv.clear();
+    for (std::int64_t q = off[v]; q < off[v + 1]; ++q)
+    {
+      const std::int64_t* t = &tris[3 * static_cast<std::size_t>(inc[q])];
+      const int s = t[0] == static_cast<std::int64_t>(v) ? 0 : (t[1] == static_cast<std::int64_t>(v) ? 1 : 2);
+      link.emplace_back(t[(s + 1) % 3], t[(s + 2) % 3]);
+      lv.push_back(t[(s + 1) % 3]);
+      lv.push_back(t[(s + 2) % 3]);
+    }
+    std::sort(lv.begin(), lv.end());
+    const std::size_t nlv = static_cast<std::size_t>(std::unique(lv.begin(), lv.end()) - lv.begin());
+    lv.resize(nlv);
+    // Union-find over link vertices; one component and degrees <= 2.
+    std::vector<std::int32_t> lp(nlv), deg(nlv, 0);
+    for (std::size_t q = 0; q < nlv; ++q)
+      lp[q] = static_cast<std::int32_t>(q);
+    auto lf = [&](std::int32_t x) {
+      while (lp[x] != x)
+        x = lp[x] = lp[lp[x]];
+      return x;
+    };
+    for (const auto& e : link)
+    {
+      const auto a = static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.first) - lv.begin());
+      const auto b = static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.second) - lv.begin());
+      ++deg[a];
+      ++deg[b];
+      const auto ra = lf(a), rb = lf(b);
+      if (ra != rb)
+        lp[std::max(ra, rb)] = std::min(ra, rb);
+    }
+    bool ok = true;
+    int roots = 0;
+    for (std::size_t q = 0; q < nlv; ++q)
+    {
+      ok = ok && deg[q] <= 2;
+      roots += lf(static_cast<std::int32_t>(q)) == static_cast<std::int32_t>(q);
+    }
+    if (!ok || roots != 1)
+      ++m.NonManifoldVertices;
+  }
+  for (std::size_t t = 0; t < nt; ++t)
+    m.Components += find(static_cast<std::int32_t>(t)) == static_cast<std::int32_t>(t);
+  m.EulerCharacteristic = m.Vertices - m.Edges + static_cast<std::int64_t>(nt);
+  m.Genus = (2 * m.Components - m.EulerCharacteristic) / 2;
+  return m;
+}
+
 } // namespace mm
