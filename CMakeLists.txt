@@ -93,7 +93,17 @@ if(MM_BUILD_PYTHON)
 endif()
 
 if(MM_BUILD_PLUGIN)
-  add_subdirectory(Plugin)
+  # Plugin/paraview.plugin + Plugin/CMakeLists.txt (paraview_add_plugin naming the module).
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS mm_plugins
+    ENABLE_BY_DEFAULT ON)
+  paraview_plugin_build(
+    PLUGINS ${mm_plugins}
+    LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
+    TARGET MultiMaterialMeshingPlugins
+    INSTALL_EXPORT MultiMaterialMeshingPluginTargets
+    CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/MultiMaterialMeshing")
 endif()
 
 add_subdirectory(Apps)

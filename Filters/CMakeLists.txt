@@ -7,7 +7,8 @@ set(classes
   vtkNonManifoldCure
   vtkMultiMaterialPartition
   vtkConstrainedGeometricFlow
-  vtkMultiMaterialMeshQuality)
+  vtkMultiMaterialMeshQuality
+  vtkMultiMaterialMesh)
 set(mm_classes)
 foreach(c IN LISTS classes)
   list(APPEND mm_classes "${_mm_dir}/${c}")

@@ -1,0 +1,187 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="TinyRegionCure" class="vtkTinyRegionCure" label="Tiny Region Cure">
+      <Documentation short_help="Remove every 6-connected label region smaller than a size by voxel cluster growing (paper 4.1).">Remove every 6-connected label region smaller than a size by voxel cluster growing (paper 4.1).</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkImageData" /></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="1" />
+        <Documentation>Labelled image.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="MinimumRegionSize" label="Minimum Region Size" command="SetMinimumRegionSize" number_of_elements="1" default_values="64">
+        <IntRangeDomain name="range" min="1" max="1000000" />
+        <Documentation>Regions with fewer voxels are absorbed into their neighbours (thresholds 2, 4, 8, ... up to this). Default 64; 1 disables.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="KeepLargestRegion" label="Keep Largest Region" command="SetKeepLargestRegion" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Keep the largest region of every label even when small, so no material disappears. Default on.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BackgroundLabel" label="Background Label" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>The background label; the image's outside counts as background. Default 0.</Documentation>
+      </IdTypeVectorProperty>
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
+    <SourceProxy name="NonManifoldCure" class="vtkNonManifoldCure" label="Non-Manifold Cure">
+      <Documentation short_help="Relabel voxels until every label's voxel surface is a 2-manifold (paper 4.2), alternating with the tiny-region cure when Minimum Region Size > 1.">Relabel voxels until every label's voxel surface is a 2-manifold (paper 4.2), alternating with the tiny-region cure when Minimum Region Size > 1.</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkImageData" /></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="1" />
+        <Documentation>Labelled image.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="MinimumRegionSize" label="Minimum Region Size" command="SetMinimumRegionSize" number_of_elements="1" default_values="64">
+        <IntRangeDomain name="range" min="1" max="1000000" />
+        <Documentation>Alternate with the tiny-region cure for this size until both hold. Default 64 here (the class default is 1: no alternation).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="KeepLargestRegion" label="Keep Largest Region" command="SetKeepLargestRegion" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>When alternating: keep the largest region of every label. Default on.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Seed" label="Seed" command="SetSeed" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1000000" />
+        <Documentation>Seed of the deterministic choice among equally good relabellings. Default 0.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="JoinLoops" label="Join Loops" command="SetJoinLoops" number_of_elements="1" default_values="16" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1000" />
+        <Documentation>Loops of the paper's joining rule before the monotone rule that guarantees termination. Default 16.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="MaximumLoops" label="Maximum Loops" command="SetMaximumLoops" number_of_elements="1" default_values="100000" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="100000000" />
+        <Documentation>Cap on cure loops; reaching it is an error. Default 100000.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BackgroundLabel" label="Background Label" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>The background label; the image's outside counts as background. Default 0.</Documentation>
+      </IdTypeVectorProperty>
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
+    <SourceProxy name="MultiMaterialPartition" class="vtkMultiMaterialPartition" label="Multi-Material Partition">
+      <Documentation short_help="Shared interface complex of a label image: one closed triangle mesh per material, interfaces shared exactly (paper 4.3).">Shared interface complex of a label image: one closed triangle mesh per material, interfaces shared exactly (paper 4.3).</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkImageData" /></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="1" />
+        <Documentation>Labelled image, ideally cured.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Output a block for the background too. Default off.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GenerateInterfacePatches" label="Generate Interface Patches" command="SetGenerateInterfacePatches" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Second output: each interface patch (A, B) once. Default on.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BackgroundLabel" label="Background Label" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>The background label; the image's outside counts as background. Default 0.</Documentation>
+      </IdTypeVectorProperty>
+      <OutputPort name="Materials" index="0" id="port0" />
+      <OutputPort name="Interfaces" index="1" id="port1" />
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
+    <SourceProxy name="ConstrainedGeometricFlow" class="vtkConstrainedGeometricFlow" label="Constrained Geometric Flow">
+      <Documentation short_help="Volume-preserving, self-intersection-free smoothing of shared per-material meshes (paper 4.4).">Volume-preserving, self-intersection-free smoothing of shared per-material meshes (paper 4.4).</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
+        <Documentation>Per-material triangle meshes, e.g. the Multi-Material Partition's Materials output.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="0" max="200" />
+        <Documentation>Forward Euler iterations. Default 16.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TimeStep" label="Time Step" command="SetTimeStep" number_of_elements="1" default_values="0.02" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="0.05" />
+        <Documentation>Surface diffusion time step in units of h^4 (h: voxel size). Default 0.02.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TangentialWeight" label="Tangential Weight" command="SetTangentialWeight" number_of_elements="1" default_values="0.2" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="1.0" />
+        <Documentation>Tangential regularisation per iteration. Default 0.2.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CurveSmoothing" label="Curve Smoothing" command="SetCurveSmoothing" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="1.0" />
+        <Documentation>Fraction of the 0.2/0.6/0.2 junction curve average applied per iteration; 0 fixes the curves. Default 1.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="PreserveVolume" label="Preserve Volume" command="SetPreserveVolume" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Keep every material's enclosed volume. Default on.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MaximumDisplacement" label="Maximum Displacement" command="SetMaximumDisplacement" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.01" max="10.0" />
+        <Documentation>No vertex ends farther than this from its start, in voxels. Default 0.5.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ConvergenceTolerance" label="Convergence Tolerance" command="SetConvergenceTolerance" number_of_elements="1" default_values="0.0001" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="1.0" />
+        <Documentation>Stop when no vertex moved more than this in an iteration, in voxels. Default 1e-4.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="PreventIntersections" label="Prevent Intersections" command="SetPreventIntersections" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Repair self-intersections at the end. Default on.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BackgroundLabel" label="Background Label" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>The background label; the image's outside counts as background. Default 0.</Documentation>
+      </IdTypeVectorProperty>
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
+    <SourceProxy name="MultiMaterialMesh" class="vtkMultiMaterialMesh" label="Multi-Material Mesh">
+      <Documentation short_help="One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.">One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkImageData" /></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="1" />
+        <Documentation>Labelled image.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="MinimumRegionSize" label="Minimum Region Size" command="SetMinimumRegionSize" number_of_elements="1" default_values="64">
+        <IntRangeDomain name="range" min="1" max="1000000" />
+        <Documentation>Tiny-region threshold in voxels. Default 64; 1 disables.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Cure" label="Cure" command="SetCure" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Run the tiny-region and non-manifold cures. Default on.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="0" max="200" />
+        <Documentation>Flow iterations; 0 outputs the voxel-face meshes. Default 16.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Output a block for the background too. Default off.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BackgroundLabel" label="Background Label" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>The background label; the image's outside counts as background. Default 0.</Documentation>
+      </IdTypeVectorProperty>
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
+    <SourceProxy name="MultiMaterialMeshQuality" class="vtkMultiMaterialMeshQuality" label="Multi-Material Mesh Quality">
+      <Documentation short_help="Quality report: one table row per material (closedness, manifoldness, genus, volume error, angles, neighbours).">Quality report: one table row per material (closedness, manifoldness, genus, volume error, angles, neighbours).</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
+        <Documentation>Per-material triangle meshes.</Documentation>
+      </InputProperty>
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

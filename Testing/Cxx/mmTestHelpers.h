@@ -1,0 +1,339 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file mmTestHelpers.h
+ * @brief Test-side helpers: error observer, 6-connected regions, label images of every integral
+ * type, label arrays back to int32 volumes, triangles of a vtkPolyData. No project code here.
+ */
+#ifndef mmTestHelpers_h
+#define mmTestHelpers_h
+
+#include "mmPhantoms.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mmtest
+{
+
+//------------------------------------------------------------------------------ errors
+/// Records ErrorEvent / WarningEvent (like vtkTest::ErrorObserver).
+class ErrorObserver : public vtkCommand
+{
+public:
+  static ErrorObserver* New() { return new ErrorObserver; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    const char* text = data ? static_cast<const char*>(data) : "";
+    if (event == vtkCommand::ErrorEvent)
+    {
+      ++this->Errors;
+      this->ErrorText += text;
+    }
+    else if (event == vtkCommand::WarningEvent)
+    {
+      ++this->Warnings;
+      this->WarningText += text;
+    }
+  }
+  void Clear()
+  {
+    this->Errors = this->Warnings = 0;
+    this->ErrorText.clear();
+    this->WarningText.clear();
+  }
+  int Errors = 0;
+  int Warnings = 0;
+  std::string ErrorText;
+  std::string WarningText;
+};
+
+/// Integer from the environment, or `fallback`.
+inline int EnvInt(const char* name, int fallback)
+{
+  const char* s = std::getenv(name);
+  if (!s || !*s)
+    return fallback;
+  char* end = nullptr;
+  const long v = std::strtol(s, &end, 10);
+  return (end && *end == '\0' && v >= 0 && v <= std::numeric_limits<int>::max())
+    ? static_cast<int>(v)
+    : fallback;
+}
+
+//------------------------------------------------------------------------------ regions
+struct Region
+{
+  std::int32_t Label;
+  std::int64_t Size;
+};
+
+/// 6-connected regions of equal labels, by breadth-first search, in order of first voxel.
+inline std::vector<Region> Regions6(const std::int32_t* labels, const int dims[3])
+{
+  const int nx = dims[0], ny = dims[1], nz = dims[2];
+  const std::int64_t n = static_cast<std::int64_t>(nx) * ny * nz;
+  std::vector<char> seen(static_cast<std::size_t>(std::max<std::int64_t>(n, 0)), 0);
+  std::vector<Region> regions;
+  std::vector<std::int64_t> queue;
+  for (std::int64_t v0 = 0; v0 < n; ++v0)
+  {
+    if (seen[v0])
+      continue;
+    const std::int32_t l = labels[v0];
+    queue.clear();
+    queue.push_back(v0);
+    seen[v0] = 1;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+    {
+      const std::int64_t v = queue[q];
+      const int i = static_cast<int>(v % nx), j = static_cast<int>((v / nx) % ny),
+                k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
+      const int di[6] = { -1, 1, 0, 0, 0, 0 }, dj[6] = { 0, 0, -1, 1, 0, 0 },
+                dk[6] = { 0, 0, 0, 0, -1, 1 };
+      for (int a = 0; a < 6; ++a)
+      {
+        const int x = i + di[a], y = j + dj[a], z = k + dk[a];
+        if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz)
+          continue;
+        const std::int64_t u = (static_cast<std::int64_t>(z) * ny + y) * nx + x;
+        if (!seen[u] && labels[u] == l)
+        {
+          seen[u] = 1;
+          queue.push_back(u);
+        }
+      }
+    }
+    regions.push_back(Region{ l, static_cast<std::int64_t>(queue.size()) });
+  }
+  return regions;
+}
+
+/**
+ * The tiny-region guarantee: every region has at least `minimumSize` voxels, except that a
+ * label may keep one smaller region when it is the label's only region (its largest). Returns
+ * an empty string when it holds, else a description of the first violation.
+ */
+inline std::string CheckMinimumRegionSize(
+  const std::int32_t* labels, const int dims[3], std::int64_t minimumSize, bool keepLargest)
+{
+  const std::vector<Region> regions = Regions6(labels, dims);
+  std::map<std::int32_t, int> perLabel;
+  for (const Region& r : regions)
+    ++perLabel[r.Label];
+  for (const Region& r : regions)
+  {
+    if (r.Size >= minimumSize)
+      continue;
+    if (regions.size() == 1)
+      continue; // the whole image is one region: nothing to absorb it into
+    if (keepLargest && perLabel[r.Label] == 1)
+      continue;
+    return "label " + std::to_string(r.Label) + " has a region of " + std::to_string(r.Size) +
+      " voxels (< " + std::to_string(minimumSize) + ") and " +
+      std::to_string(perLabel[r.Label]) + " regions";
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------ label images
+/// Geometry of a test image.
+struct ImageGeometry
+{
+  double Spacing[3] = { 1, 1, 1 };
+  double Origin[3] = { 0, 0, 0 };
+  double Direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  int ExtentStart[3] = { 0, 0, 0 };
+  bool CellData = false;
+};
+
+/// Rotation by `angle` about the axis (x, y, z) (normalised here), row-major.
+inline void RotationMatrix(double x, double y, double z, double angle, double m[9])
+{
+  const double n = std::sqrt(x * x + y * y + z * z);
+  x /= n;
+  y /= n;
+  z /= n;
+  const double c = std::cos(angle), s = std::sin(angle), t = 1 - c;
+  const double r[9] = { t * x * x + c, t * x * y - s * z, t * x * z + s * y, t * x * y + s * z,
+    t * y * y + c, t * y * z - s * x, t * x * z - s * y, t * y * z + s * x, t * z * z + c };
+  std::copy(r, r + 9, m);
+}
+
+/// Label values of compact id l for the integral type `T`: value[l], ascending, with 0 at
+/// index `zeroIndex` (the background), spread over the type's range (extremes included).
+template <typename T>
+std::vector<T> SpreadValues(int count, int& zeroIndex)
+{
+  std::vector<T> out;
+  if (std::numeric_limits<T>::is_signed)
+  {
+    // min, then 0, then 1 .. up to max
+    out.push_back(std::numeric_limits<T>::min());
+    out.push_back(0);
+    for (int l = 2; l < count; ++l)
+      out.push_back(l + 1 == count ? std::numeric_limits<T>::max() : static_cast<T>(l - 1));
+    zeroIndex = 1;
+  }
+  else
+  {
+    out.push_back(0);
+    for (int l = 1; l < count; ++l)
+      out.push_back(l + 1 == count ? std::numeric_limits<T>::max() : static_cast<T>(l));
+    zeroIndex = 0;
+  }
+  out.resize(static_cast<std::size_t>(count));
+  return out;
+}
+
+/// An image holding `array` as point or cell data (active scalars unless `asScalars` is off).
+inline vtkSmartPointer<vtkImageData> MakeImage(const int dims[3], const ImageGeometry& g,
+  vtkDataArray* array, bool asScalars = true)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  const int extra = g.CellData ? 1 : 0;
+  image->SetExtent(g.ExtentStart[0], g.ExtentStart[0] + dims[0] - 1 + extra, g.ExtentStart[1],
+    g.ExtentStart[1] + dims[1] - 1 + extra, g.ExtentStart[2], g.ExtentStart[2] + dims[2] - 1 + extra);
+  image->SetSpacing(g.Spacing[0], g.Spacing[1], g.Spacing[2]);
+  image->SetOrigin(g.Origin[0], g.Origin[1], g.Origin[2]);
+  image->SetDirectionMatrix(g.Direction);
+  vtkDataSetAttributes* attributes = g.CellData
+    ? static_cast<vtkDataSetAttributes*>(image->GetCellData())
+    : static_cast<vtkDataSetAttributes*>(image->GetPointData());
+  if (array)
+  {
+    if (asScalars)
+      attributes->SetScalars(array);
+    else
+      attributes->AddArray(array);
+  }
+  return image;
+}
+
+/// A label array of VTK type `vtkType` holding values[volume label] for every voxel.
+template <typename T>
+vtkSmartPointer<vtkDataArray> MakeTypedLabels(
+  int vtkType, const mmdata::LabelVolume& volume, const std::vector<T>& values, const char* name)
+{
+  auto a = vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(vtkType));
+  a->SetName(name);
+  a->SetNumberOfComponents(1);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(volume.Size()));
+  T* p = static_cast<T*>(a->GetVoidPointer(0));
+  for (std::size_t v = 0; v < volume.Size(); ++v)
+    p[v] = values[static_cast<std::size_t>(volume.Labels[v])];
+  return a;
+}
+
+/// Labels 0..n-1 of a volume as an int array named `name`.
+inline vtkSmartPointer<vtkDataArray> MakeIntLabels(
+  const mmdata::LabelVolume& volume, const char* name = "labels")
+{
+  std::vector<int> values;
+  for (std::int32_t l = 0; l <= *std::max_element(volume.Labels.begin(), volume.Labels.end()); ++l)
+    values.push_back(l);
+  return MakeTypedLabels<int>(VTK_INT, volume, values, name);
+}
+
+/// Any integral label array as compact int32 ids (test-side: ordered like the values), with the
+/// id of value 0 in `background` (0 is always given an id).
+struct CompactVolume
+{
+  int Dims[3] = { 0, 0, 0 };
+  std::vector<std::int32_t> Ids;
+  std::int32_t Background = 0;
+  std::vector<std::string> Names; ///< Decimal text of the value of each id.
+};
+
+template <typename T>
+void CompactTyped(const T* p, std::size_t n, CompactVolume& out)
+{
+  std::vector<T> distinct(p, p + n);
+  distinct.push_back(T(0));
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  out.Ids.resize(n);
+  for (std::size_t v = 0; v < n; ++v)
+    out.Ids[v] = static_cast<std::int32_t>(
+      std::lower_bound(distinct.begin(), distinct.end(), p[v]) - distinct.begin());
+  out.Background = static_cast<std::int32_t>(
+    std::lower_bound(distinct.begin(), distinct.end(), T(0)) - distinct.begin());
+  out.Names.clear();
+  for (const T& d : distinct)
+    out.Names.push_back(std::to_string(+d));
+}
+
+inline bool ToCompactVolume(vtkDataArray* a, const int dims[3], CompactVolume& out)
+{
+  std::copy(dims, dims + 3, out.Dims);
+  const std::size_t n = static_cast<std::size_t>(a->GetNumberOfTuples());
+  if (n != static_cast<std::size_t>(dims[0]) * dims[1] * dims[2] || a->GetNumberOfComponents() != 1)
+    return false;
+  switch (a->GetDataType())
+  {
+    vtkTemplateMacro(CompactTyped(static_cast<const VTK_TT*>(a->GetVoidPointer(0)), n, out));
+  }
+  return true;
+}
+
+/// Voxel dimensions of an image's labels (points, or cells).
+inline void VoxelDims(vtkImageData* image, bool cellData, int dims[3])
+{
+  image->GetDimensions(dims);
+  if (cellData)
+    for (int a = 0; a < 3; ++a)
+      dims[a] = std::max(dims[a] - 1, 1);
+}
+
+//------------------------------------------------------------------------------ meshes
+struct Mesh
+{
+  std::vector<double> Points;
+  std::vector<std::int64_t> Triangles;
+  std::size_t NumberOfPoints() const { return Points.size() / 3; }
+  std::size_t NumberOfTriangles() const { return Triangles.size() / 3; }
+};
+
+/// The triangles of a vtkPolyData; false when it holds anything but triangles.
+inline bool ExtractTriangles(vtkPolyData* pd, Mesh& m)
+{
+  m.Points.clear();
+  m.Triangles.clear();
+  if (!pd || pd->GetNumberOfVerts() || pd->GetNumberOfLines() || pd->GetNumberOfStrips())
+    return false;
+  const vtkIdType np = pd->GetNumberOfPoints();
+  m.Points.resize(3 * static_cast<std::size_t>(np));
+  for (vtkIdType p = 0; p < np; ++p)
+    pd->GetPoint(p, &m.Points[3 * p]);
+  vtkCellArray* polys = pd->GetPolys();
+  vtkIdType npts;
+  const vtkIdType* pts;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+  {
+    if (npts != 3)
+      return false;
+    m.Triangles.insert(m.Triangles.end(), { pts[0], pts[1], pts[2] });
+  }
+  return true;
+}
+
+} // namespace mmtest
+
+#endif
