@@ -18,6 +18,7 @@ set(mm_kernel_sources
   "${_mm_dir}/Kernels/mmInterfaceComplex.cxx"
   "${_mm_dir}/Kernels/mmGeometricFlow.cxx"
   "${_mm_dir}/Kernels/mmMeshChecks.cxx"
+  "${_mm_dir}/Kernels/mmParallel.cxx"
   "${_mm_dir}/mmVTKLabels.cxx"
   "${_mm_dir}/mmVTKComplex.cxx"
   "${_mm_dir}/mmVTKStatistics.cxx")
@@ -27,7 +28,8 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmVoxelCures.h"
   "${_mm_dir}/Kernels/mmInterfaceComplex.h"
   "${_mm_dir}/Kernels/mmGeometricFlow.h"
-  "${_mm_dir}/Kernels/mmMeshChecks.h")
+  "${_mm_dir}/Kernels/mmMeshChecks.h"
+  "${_mm_dir}/Kernels/mmParallel.h")
 vtk_module_add_module(MultiMaterial::Filters
   CLASSES ${mm_classes}
   SOURCES ${mm_kernel_sources}

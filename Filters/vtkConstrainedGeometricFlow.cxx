@@ -111,6 +111,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   p.MaximumDisplacement = this->MaximumDisplacement;
   p.ConvergenceTolerance = this->ConvergenceTolerance;
   p.PreventIntersections = this->PreventIntersections;
+  p.MinimumAngle = this->MinimumAngle;
   p.VoxelSize = mapping.VoxelSize;
   std::vector<double> labelOfBlock;
   for (vtkPolyData* pd : mapping.Blocks)
@@ -215,5 +216,6 @@ void vtkConstrainedGeometricFlow::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaximumDisplacement: " << this->MaximumDisplacement << "\n";
   os << indent << "ConvergenceTolerance: " << this->ConvergenceTolerance << "\n";
   os << indent << "PreventIntersections: " << this->PreventIntersections << "\n";
+  os << indent << "MinimumAngle: " << this->MinimumAngle << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
 }

@@ -59,7 +59,7 @@ public:
 
   ///@{
   /// Tangential regularisation: fraction of the tangential offset to the ring centroid applied
-  /// per iteration. Default 0.2; range [0, 1].
+  /// per iteration. Default 0.5; range [0, 1].
   vtkSetClampMacro(TangentialWeight, double, 0.0, 1.0);
   vtkGetMacro(TangentialWeight, double);
   ///@}
@@ -99,6 +99,14 @@ public:
   ///@}
 
   ///@{
+  /// Quality guard in degrees: a move that would take a triangle's smallest angle below this
+  /// (and below its current value) is halved, then rejected. Default 25; range [0, 40];
+  /// 0 disables.
+  vtkSetClampMacro(MinimumAngle, double, 0.0, 40.0);
+  vtkGetMacro(MinimumAngle, double);
+  ///@}
+
+  ///@{
   /// The background label: its block (if any) has no volume constraint. Default 0.
   vtkSetMacro(BackgroundLabel, vtkTypeInt64);
   vtkGetMacro(BackgroundLabel, vtkTypeInt64);
@@ -120,12 +128,13 @@ protected:
 
   int NumberOfIterations = 16;
   double TimeStep = 0.02;
-  double TangentialWeight = 0.2;
+  double TangentialWeight = 0.5;
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;
   double MaximumDisplacement = 0.5;
   double ConvergenceTolerance = 1e-4;
   bool PreventIntersections = true;
+  double MinimumAngle = 25.0;
   vtkTypeInt64 BackgroundLabel = 0;
 
   int NumberOfIterationsDone = 0;

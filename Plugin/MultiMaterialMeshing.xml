@@ -110,9 +110,9 @@
         <DoubleRangeDomain name="range" min="0.0" max="0.05" />
         <Documentation>Surface diffusion time step in units of h^4 (h: voxel size). Default 0.02.</Documentation>
       </DoubleVectorProperty>
-      <DoubleVectorProperty name="TangentialWeight" label="Tangential Weight" command="SetTangentialWeight" number_of_elements="1" default_values="0.2" panel_visibility="advanced">
+      <DoubleVectorProperty name="TangentialWeight" label="Tangential Weight" command="SetTangentialWeight" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
-        <Documentation>Tangential regularisation per iteration. Default 0.2.</Documentation>
+        <Documentation>Tangential regularisation per iteration. Default 0.5.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CurveSmoothing" label="Curve Smoothing" command="SetCurveSmoothing" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
@@ -129,6 +129,10 @@
       <DoubleVectorProperty name="ConvergenceTolerance" label="Convergence Tolerance" command="SetConvergenceTolerance" number_of_elements="1" default_values="0.0001" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
         <Documentation>Stop when no vertex moved more than this in an iteration, in voxels. Default 1e-4.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinimumAngle" label="Minimum Angle" command="SetMinimumAngle" number_of_elements="1" default_values="25" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="40" />
+        <Documentation>Quality guard in degrees: moves that would take a triangle's smallest angle below this (and below its current value) are halved, then rejected. Default 25; 0 disables.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="PreventIntersections" label="Prevent Intersections" command="SetPreventIntersections" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool" />

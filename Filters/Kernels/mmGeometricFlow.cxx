@@ -2,9 +2,13 @@
 #include "mmGeometricFlow.h"
 
 #include "mmMeshChecks.h"
+#include "mmParallel.h"
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 
 namespace mm
@@ -47,6 +51,7 @@ struct Flow
   VertexTriangles VT;
   std::vector<std::uint8_t> Class;
   std::vector<std::int32_t> CurveA, CurveB;
+  std::vector<std::int32_t> CurveVertices;
   std::vector<std::int32_t> Patch;                         // per vertex, -1 unless surface
   std::vector<std::pair<std::int32_t, std::int32_t>> Patches; // (inner, outer)
   std::vector<double> X0;
@@ -54,6 +59,12 @@ struct Flow
   std::vector<double> V0; // start volume per label (+1)
   std::vector<bool> FreeVolume;
   double H = 1;
+  // Reused work arrays of the step control (no per-call allocation of mesh-sized arrays).
+  std::vector<double> Pn;
+  std::vector<std::uint8_t> Moved;
+  std::vector<std::int32_t> MovedList;
+  std::vector<std::uint32_t> TriStamp, VertStamp;
+  std::uint32_t Stamp = 0;
 
   Flow(InterfaceComplex& c, const FlowParameters& p, FlowResult& r)
     : C(c)
@@ -130,6 +141,9 @@ struct Flow
       }
     }
     for (std::size_t v = 0; v < np; ++v)
+      if (Class[v] == Curve)
+        CurveVertices.push_back(static_cast<std::int32_t>(v));
+    for (std::size_t v = 0; v < np; ++v)
     {
       R.SurfaceVertices += Class[v] == Surface;
       R.CurveVertices += Class[v] == Curve;
@@ -160,6 +174,10 @@ struct Flow
     if (!(H > 0))
       H = 1;
     R.VoxelSize = H;
+    Pn = C.Points;
+    Moved.assign(C.NumberOfPoints(), 0);
+    TriStamp.assign(nt, 0);
+    VertStamp.assign(C.NumberOfPoints(), 0);
     V0 = MaterialVolumes(C);
     FreeVolume.assign(V0.size(), false);
     FreeVolume[0] = true; // exterior
@@ -168,104 +186,172 @@ struct Flow
         FreeVolume[l + 1] = true;
   }
 
-  // Step control: apply proposed positions Pn (for vertices flagged in `moved`), halving moves
-  // that flip or collapse a triangle, rejecting them after 3 halvings. Returns max move.
-  double Apply(std::vector<double>& Pn, std::vector<std::uint8_t>& moved)
+  // Step control: apply proposed positions Pn (for vertices flagged in `moved`): a move that
+  // flips or collapses a triangle, or takes its smallest angle below the guard (and below its
+  // current value), is halved up to 3 times, then rejected. Only triangles around vertices
+  // changed in the previous round are re-checked. Returns the largest accepted move.
+  // Start a batch of proposals: Pn holds current positions for the vertices to be proposed.
+  void Propose(std::int32_t v, const double* p)
   {
-    const std::size_t nt = C.NumberOfTriangles(), np = C.NumberOfPoints();
-    const double minArea2 = 1e-6 * H * H;
-    // Displacement bound.
-    const double maxD = P.MaximumDisplacement * H;
-    for (std::size_t v = 0; v < np; ++v)
+    if (!Moved[v])
     {
-      if (!moved[v])
-        continue;
+      Moved[v] = 1;
+      MovedList.push_back(v);
+    }
+    std::copy_n(p, 3, &Pn[3 * static_cast<std::size_t>(v)]);
+  }
+
+  double Apply()
+  {
+    std::vector<std::uint8_t>& moved = Moved;
+    const std::size_t np = C.NumberOfPoints();
+    const double minArea2 = 1e-6 * H * H;
+    const double maxD = P.MaximumDisplacement * H;
+    const double guard = std::cos(P.MinimumAngle * M_PI / 180.0);
+    std::vector<std::int32_t> changed;
+    for (const std::int32_t vv : MovedList)
+    {
+      const std::size_t v = static_cast<std::size_t>(vv);
       double d[3];
       Sub(&Pn[3 * v], &X0[3 * v], d);
       const double len = Norm(d);
       if (len > maxD)
         for (int a = 0; a < 3; ++a)
           Pn[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
+      changed.push_back(static_cast<std::int32_t>(v));
     }
-    std::vector<std::uint8_t> bad(np, 0);
-    for (int round = 0; round <= 3; ++round)
-    {
-      bool any = false;
-      std::fill(bad.begin(), bad.end(), 0);
-      for (std::size_t t = 0; t < nt; ++t)
+    auto maxCos = [](const double* a, const double* b, const double* c) {
+      const double* v[3] = { a, b, c };
+      double m = -1;
+      for (int k = 0; k < 3; ++k)
       {
-        const std::int32_t* tri = &C.Triangles[3 * t];
-        if (!moved[tri[0]] && !moved[tri[1]] && !moved[tri[2]])
-          continue;
-        double e1[3], e2[3], n[3];
-        Sub(&Pn[3 * static_cast<std::size_t>(tri[1])], &Pn[3 * static_cast<std::size_t>(tri[0])], e1);
-        Sub(&Pn[3 * static_cast<std::size_t>(tri[2])], &Pn[3 * static_cast<std::size_t>(tri[0])], e2);
-        Cross(e1, e2, n);
-        const double len = Norm(n);
-        if (len < minArea2 || Dot(n, &N0[3 * t]) < 0.05 * len)
-        {
-          for (int a = 0; a < 3; ++a)
-            if (moved[tri[a]])
-            {
-              bad[tri[a]] = 1;
-              any = true;
-            }
-        }
+        double u[3], w[3];
+        Sub(v[(k + 1) % 3], v[k], u);
+        Sub(v[(k + 2) % 3], v[k], w);
+        const double l = Norm(u) * Norm(w);
+        m = std::max(m, l > 0 ? Dot(u, w) / l : 1.0);
       }
-      if (!any)
-        break;
-      for (std::size_t v = 0; v < np; ++v)
+      return m;
+    };
+    auto pn = [&](std::int32_t v) { return &Pn[3 * static_cast<std::size_t>(v)]; };
+    auto badTriangle = [&](std::int32_t t) {
+      const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+      double e1[3], e2[3], n[3];
+      Sub(pn(tri[1]), pn(tri[0]), e1);
+      Sub(pn(tri[2]), pn(tri[0]), e2);
+      Cross(e1, e2, n);
+      const double len = Norm(n);
+      if (len < minArea2 || Dot(n, &N0[3 * static_cast<std::size_t>(t)]) < 0.05 * len)
+        return true;
+      if (P.MinimumAngle > 0)
       {
-        if (!bad[v])
-          continue;
-        if (round < 3)
+        const double after = maxCos(pn(tri[0]), pn(tri[1]), pn(tri[2]));
+        return after > guard && after > maxCos(X(tri[0]), X(tri[1]), X(tri[2])) + 1e-12;
+      }
+      return false;
+    };
+    std::vector<std::uint32_t>& triStamp = TriStamp;
+    std::vector<std::uint32_t>& vertStamp = VertStamp;
+    std::vector<std::int32_t> check, bad;
+    for (std::uint32_t round = 1;; ++round)
+    {
+      const std::uint32_t stamp = ++Stamp;
+      // Triangles around the vertices changed last round (all triangles when most moved).
+      check.clear();
+      if (round == 1 && changed.size() * 4 > np)
+      {
+        const std::size_t nt = C.NumberOfTriangles();
+        for (std::size_t t = 0; t < nt; ++t)
+        {
+          const std::int32_t* tri = &C.Triangles[3 * t];
+          if (moved[tri[0]] | moved[tri[1]] | moved[tri[2]])
+            check.push_back(static_cast<std::int32_t>(t));
+        }
+        changed.clear();
+      }
+      for (const std::int32_t v : changed)
+        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        {
+          const std::int32_t t = VT.Triangles[q];
+          if (triStamp[t] != stamp)
+          {
+            triStamp[t] = stamp;
+            check.push_back(t);
+          }
+        }
+      const int chunks = ParallelChunks(static_cast<std::int64_t>(check.size()), 20000);
+      std::vector<std::vector<std::int32_t>> found(chunks);
+      ParallelFor(static_cast<std::int64_t>(check.size()), 20000,
+        [&](int chunk, std::int64_t b, std::int64_t e) {
+          for (std::int64_t q = b; q < e; ++q)
+            if (badTriangle(check[q]))
+              found[chunk].push_back(check[q]);
+        });
+      bad.clear();
+      for (const auto& f : found)
+        for (const std::int32_t t : f)
+          for (int a = 0; a < 3; ++a)
+          {
+            const std::int32_t v = C.Triangles[3 * static_cast<std::size_t>(t) + a];
+            if (moved[v] && vertStamp[v] != stamp)
+            {
+              vertStamp[v] = stamp;
+              bad.push_back(v);
+            }
+          }
+      if (bad.empty())
+        break;
+      for (const std::int32_t v : bad)
+      {
+        double* p = &Pn[3 * static_cast<std::size_t>(v)];
+        const double* x = X(v);
+        if (round <= 3) // halve the move, then (round 4 on) reject it: rejections only shrink
         {
           for (int a = 0; a < 3; ++a)
-            Pn[3 * v + a] = C.Points[3 * v + a] + 0.5 * (Pn[3 * v + a] - C.Points[3 * v + a]);
+            p[a] = x[a] + 0.5 * (p[a] - x[a]);
         }
         else
         {
           for (int a = 0; a < 3; ++a)
-            Pn[3 * v + a] = C.Points[3 * v + a];
+            p[a] = x[a];
           moved[v] = 0;
           ++R.RejectedMoves;
         }
       }
+      changed.swap(bad);
     }
     double maxMove = 0;
-    for (std::size_t v = 0; v < np; ++v)
+    for (const std::int32_t vv : MovedList)
     {
-      if (!moved[v])
-        continue;
-      double d[3];
-      Sub(&Pn[3 * v], &C.Points[3 * v], d);
-      maxMove = std::max(maxMove, Norm(d));
-      for (int a = 0; a < 3; ++a)
-        C.Points[3 * v + a] = Pn[3 * v + a];
+      const std::size_t v = static_cast<std::size_t>(vv);
+      if (moved[v])
+      {
+        double d[3];
+        Sub(&Pn[3 * v], &C.Points[3 * v], d);
+        maxMove = std::max(maxMove, Norm(d));
+        for (int a = 0; a < 3; ++a)
+          C.Points[3 * v + a] = Pn[3 * v + a];
+      }
+      moved[v] = 0;
+      std::copy_n(&C.Points[3 * v], 3, &Pn[3 * v]);
     }
+    MovedList.clear();
     return maxMove;
   }
 
   double CurveStep()
   {
-    const std::size_t np = C.NumberOfPoints();
-    std::vector<double> Pn(C.Points);
-    std::vector<std::uint8_t> moved(np, 0);
-    for (std::size_t v = 0; v < np; ++v)
+    for (const std::int32_t v : CurveVertices)
     {
-      if (Class[v] != Curve)
-        continue;
       const double* a = X(CurveA[v]);
       const double* b = X(CurveB[v]);
-      const double* x = X(static_cast<std::int32_t>(v));
+      const double* x = X(v);
+      double q[3];
       for (int k = 0; k < 3; ++k)
-      {
-        const double avg = 0.2 * a[k] + 0.6 * x[k] + 0.2 * b[k];
-        Pn[3 * v + k] = x[k] + P.CurveSmoothing * (avg - x[k]);
-      }
-      moved[v] = 1;
+        q[k] = x[k] + P.CurveSmoothing * (0.2 * a[k] + 0.2 * b[k] - 0.4 * x[k]);
+      Propose(v, q);
     }
-    return Apply(Pn, moved);
+    return Apply();
   }
 
   double SurfaceStep()
@@ -273,7 +359,8 @@ struct Flow
     const std::size_t np = C.NumberOfPoints();
     std::vector<double> Hc(np, 0.0), area(np, 0.0), normal(3 * np, 0.0), tang(3 * np, 0.0);
     // Pass 1: area, normal, mean curvature (cotangent Laplacian of the position), centroid.
-    for (std::size_t v = 0; v < np; ++v)
+    ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
+    for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
     {
       if (Class[v] != Surface)
         continue;
@@ -322,12 +409,14 @@ struct Flow
       for (int k = 0; k < 3; ++k)
         tang[3 * v + k] = cen[k] - cn * n[k];
     }
+    });
     // Pass 2: Laplace-Beltrami of H (insulating patch boundary), forward Euler step.
     const double dt = P.TimeStep * H * H * H * H;
     const double maxNormal = 0.25 * H;
-    std::vector<double> Pn(C.Points);
-    std::vector<std::uint8_t> moved(np, 0);
-    for (std::size_t v = 0; v < np; ++v)
+    std::vector<double>& delta = normal; // reused: per-vertex displacement after pass 2
+    std::vector<std::uint8_t> active(np, 0);
+    ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
+    for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
     {
       if (Class[v] != Surface || area[v] <= 0)
         continue;
@@ -356,17 +445,27 @@ struct Flow
       lap /= area[v];
       const double step = std::max(-maxNormal, std::min(maxNormal, dt * lap));
       for (int k = 0; k < 3; ++k)
-        Pn[3 * v + k] += step * normal[3 * v + k] + P.TangentialWeight * tang[3 * v + k];
-      moved[v] = 1;
+        delta[3 * v + k] = step * normal[3 * v + k] + P.TangentialWeight * tang[3 * v + k];
+      active[v] = 1;
     }
-    return Apply(Pn, moved);
+    });
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (!active[v])
+        continue;
+      double q[3];
+      for (int k = 0; k < 3; ++k)
+        q[k] = C.Points[3 * v + k] + delta[3 * v + k];
+      Propose(static_cast<std::int32_t>(v), q);
+    }
+    return Apply();
   }
 
   // Per-material volume correction by normal offsets of the patch interiors.
-  void CorrectVolumes()
+  void CorrectVolumes(int passes)
   {
     const std::size_t np = C.NumberOfPoints(), nl = V0.size();
-    for (int pass = 0; pass < 3; ++pass)
+    for (int pass = 0; pass < passes; ++pass)
     {
       const std::vector<double> V = MaterialVolumes(C);
       std::vector<double> err(nl, 0.0);
@@ -450,8 +549,6 @@ struct Flow
           pdir[l] = z[l] + (rzNew / rz) * pdir[l];
         rz = rzNew;
       }
-      std::vector<double> Pn(C.Points);
-      std::vector<std::uint8_t> moved(np, 0);
       for (std::size_t v = 0; v < np; ++v)
       {
         if (Class[v] != Surface)
@@ -461,11 +558,12 @@ struct Flow
         const double gl = Norm(&g[3 * v]);
         if (gl <= 0 || s == 0)
           continue;
+        double q[3];
         for (int k = 0; k < 3; ++k)
-          Pn[3 * v + k] += s * g[3 * v + k] / gl;
-        moved[v] = 1;
+          q[k] = C.Points[3 * v + k] + s * g[3 * v + k] / gl;
+        Propose(static_cast<std::int32_t>(v), q);
       }
-      Apply(Pn, moved);
+      Apply();
     }
   }
 
@@ -510,9 +608,20 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   FlowResult r;
   if (c.NumberOfTriangles() == 0)
     return r;
+  // MM_FLOW_TIMING=1 prints the time of each phase to stderr (for benchmarks).
+  const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
+  auto clock0 = std::chrono::steady_clock::now();
+  double tCurve = 0, tSurface = 0, tVolume = 0;
+  auto lap = [&]() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - clock0).count();
+    clock0 = now;
+    return s;
+  };
   Flow f(c, p, r);
   f.Classify();
   f.Start();
+  const double tSetup = lap();
   const int n = std::max(0, p.NumberOfIterations);
   for (int it = 0; it < n; ++it)
   {
@@ -522,9 +631,12 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
       return r;
     }
     const double m1 = f.CurveStep();
+    tCurve += lap();
     const double m2 = f.SurfaceStep();
+    tSurface += lap();
     if (p.PreserveVolume)
-      f.CorrectVolumes();
+      f.CorrectVolumes(1);
+    tVolume += lap();
     r.Iterations = it + 1;
     if (std::max(m1, m2) < p.ConvergenceTolerance * f.H)
       break;
@@ -533,12 +645,17 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   {
     ReportProgress(progress, 0.92);
     f.RepairIntersections();
-    if (p.PreserveVolume && r.IntersectionRepairs > 0)
-    {
-      f.CorrectVolumes();
-      f.RepairIntersections();
-    }
   }
+  if (p.PreserveVolume)
+  {
+    f.CorrectVolumes(3);
+    if (p.PreventIntersections && r.IntersectionRepairs > 0)
+      f.RepairIntersections();
+  }
+  const double tEnd = lap();
+  if (timing)
+    std::fprintf(stderr, "flow: setup %.3f curve %.3f surface %.3f volume %.3f end %.3f s\n",
+      tSetup, tCurve, tSurface, tVolume, tEnd);
   // Final figures.
   const std::vector<double> V = MaterialVolumes(c);
   for (std::size_t l = 0; l < V.size(); ++l)

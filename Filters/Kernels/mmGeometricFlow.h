@@ -35,12 +35,15 @@ struct FlowParameters
 {
   int NumberOfIterations = 16;       ///< Forward Euler steps. Range [0, 10000].
   double TimeStep = 0.02;            ///< In units of h^4 (h: voxel size). Range (0, 0.05].
-  double TangentialWeight = 0.2;     ///< Tangential regularisation per step. Range [0, 1].
+  double TangentialWeight = 0.5;     ///< Tangential regularisation per step. Range [0, 1].
   double CurveSmoothing = 1.0;       ///< Fraction of the 0.2/0.6/0.2 step per iteration. [0, 1].
   bool PreserveVolume = true;        ///< Per-material volume correction.
   double MaximumDisplacement = 0.5;  ///< Bound on |x - x0|, in voxels. Range (0, 10].
   double ConvergenceTolerance = 1e-4; ///< Stop when no vertex moved more (in voxels). [0, 1].
   bool PreventIntersections = true;  ///< Final self-intersection repair.
+  /// Quality guard, degrees: a move that would take a triangle's smallest angle below this
+  /// (and below its current value) is halved, then rejected. Range [0, 40]; 0 disables.
+  double MinimumAngle = 25.0;
   double VoxelSize = 0;              ///< h; 0: estimated from the mesh (shortest edges).
   std::vector<std::int32_t> FreeVolumeLabels; ///< Labels whose volume is not kept (background).
 };

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmMeshChecks.h"
 
+#include "mmParallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -70,83 +72,126 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
     for (int a = 0; a < 3; ++a)
       lo[a] = std::min(lo[a], points[3 * v + a]);
   const double inv = 1.0 / cellSize;
+  auto cellOf = [&](const float* p) {
+    return (static_cast<std::uint64_t>(static_cast<int>((p[2] - lo[2]) * inv)) * 2097143u +
+             static_cast<std::uint64_t>(static_cast<int>((p[1] - lo[1]) * inv))) *
+      2097143u +
+      static_cast<std::uint64_t>(static_cast<int>((p[0] - lo[0]) * inv));
+  };
+  // Boxes and covered cell ranges.
   std::vector<float> box(6 * nt);
-  std::vector<std::uint64_t> entries;
-  entries.reserve(nt * 4);
+  std::vector<std::int32_t> range(6 * nt);
   for (std::size_t t = 0; t < nt; ++t)
   {
-    double bl[3] = { 1e300, 1e300, 1e300 }, bh[3] = { -1e300, -1e300, -1e300 };
-    for (int k = 0; k < 3; ++k)
-      for (int a = 0; a < 3; ++a)
-      {
-        const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
-        bl[a] = std::min(bl[a], x);
-        bh[a] = std::max(bh[a], x);
-      }
-    int cl[3], ch[3];
     for (int a = 0; a < 3; ++a)
     {
-      box[6 * t + a] = static_cast<float>(bl[a]);
-      box[6 * t + 3 + a] = static_cast<float>(bh[a]);
-      cl[a] = static_cast<int>((bl[a] - lo[a]) * inv);
-      ch[a] = static_cast<int>((bh[a] - lo[a]) * inv);
-    }
-    for (int z = cl[2]; z <= ch[2]; ++z)
-      for (int y = cl[1]; y <= ch[1]; ++y)
-        for (int x = cl[0]; x <= ch[0]; ++x)
-        {
-          const std::uint64_t cell = (static_cast<std::uint64_t>(z) * 2097143u + y) * 2097143u + x;
-          entries.push_back(cell);
-          entries.push_back(t);
-        }
-  }
-  // Pairs (cell, triangle) sorted by cell.
-  const std::size_t ne = entries.size() / 2;
-  std::vector<std::pair<std::uint64_t, std::int32_t>> pairs(ne);
-  for (std::size_t e = 0; e < ne; ++e)
-    pairs[e] = { entries[2 * e], static_cast<std::int32_t>(entries[2 * e + 1]) };
-  entries.clear();
-  entries.shrink_to_fit();
-  std::sort(pairs.begin(), pairs.end());
-  for (std::size_t s = 0; s < ne;)
-  {
-    std::size_t e = s + 1;
-    while (e < ne && pairs[e].first == pairs[s].first)
-      ++e;
-    for (std::size_t i = s; i < e; ++i)
-    {
-      const std::int32_t t = pairs[i].second;
-      const float* bt = &box[6 * static_cast<std::size_t>(t)];
-      for (std::size_t j = i + 1; j < e; ++j)
+      double bl = 1e300, bh = -1e300;
+      for (int k = 0; k < 3; ++k)
       {
-        const std::int32_t u = pairs[j].second;
-        if (only && !(*only)[t] && !(*only)[u])
-          continue;
-        const float* bu = &box[6 * static_cast<std::size_t>(u)];
-        bool overlap = true;
-        float ilo[3];
-        for (int a = 0; a < 3 && overlap; ++a)
+        const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
+        bl = std::min(bl, x);
+        bh = std::max(bh, x);
+      }
+      box[6 * t + a] = static_cast<float>(bl);
+      box[6 * t + 3 + a] = static_cast<float>(bh);
+      range[6 * t + a] = static_cast<int>((static_cast<float>(bl) - lo[a]) * inv);
+      range[6 * t + 3 + a] = static_cast<int>((static_cast<float>(bh) - lo[a]) * inv);
+    }
+  }
+  auto forCells = [&](std::size_t t, auto&& f) {
+    const std::int32_t* r = &range[6 * t];
+    for (int z = r[2]; z <= r[5]; ++z)
+      for (int y = r[1]; y <= r[4]; ++y)
+        for (int x = r[0]; x <= r[3]; ++x)
+          f((static_cast<std::uint64_t>(z) * 2097143u + static_cast<std::uint64_t>(y)) * 2097143u +
+            static_cast<std::uint64_t>(x));
+  };
+  // Restricting to pairs with a selected triangle: only cells those triangles cover.
+  std::vector<std::uint64_t> wanted;
+  if (only)
+  {
+    for (std::size_t t = 0; t < nt; ++t)
+      if ((*only)[t])
+        forCells(t, [&](std::uint64_t c) { wanted.push_back(c); });
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    if (wanted.empty())
+      return result;
+  }
+  auto keep = [&](std::uint64_t c) {
+    return !only || std::binary_search(wanted.begin(), wanted.end(), c);
+  };
+  // Hash grid as compressed rows (counting sort by hash bucket).
+  std::size_t total = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    forCells(t, [&](std::uint64_t c) { total += keep(c); });
+  int bits = 4;
+  while ((std::size_t(1) << bits) < 2 * total)
+    ++bits;
+  const std::size_t M = std::size_t(1) << bits;
+  auto bucket = [&](std::uint64_t c) {
+    return static_cast<std::size_t>((c * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+  };
+  std::vector<std::uint32_t> start(M + 1, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    forCells(t, [&](std::uint64_t c) {
+      if (keep(c))
+        ++start[bucket(c) + 1];
+    });
+  for (std::size_t b = 0; b < M; ++b)
+    start[b + 1] += start[b];
+  std::vector<std::uint64_t> cellOfEntry(total);
+  std::vector<std::int32_t> triOfEntry(total);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      forCells(t, [&](std::uint64_t c) {
+        if (keep(c))
         {
-          overlap = bt[a] <= bu[3 + a] && bu[a] <= bt[3 + a];
-          ilo[a] = std::max(bt[a], bu[a]);
+          const std::uint32_t e = fill[bucket(c)]++;
+          cellOfEntry[e] = c;
+          triOfEntry[e] = static_cast<std::int32_t>(t);
         }
-        if (!overlap)
-          continue;
-        // Test each pair once: in the cell holding the low corner of the boxes' intersection.
-        const std::uint64_t cell =
-          (static_cast<std::uint64_t>(static_cast<int>((ilo[2] - lo[2]) * inv)) * 2097143u +
-            static_cast<std::uint64_t>(static_cast<int>((ilo[1] - lo[1]) * inv))) *
-            2097143u +
-          static_cast<std::uint64_t>(static_cast<int>((ilo[0] - lo[0]) * inv));
-        if (cell != pairs[s].first)
-          continue;
-        if (TrianglesIntersect(points, &triangles[3 * static_cast<std::size_t>(t)],
-              &triangles[3 * static_cast<std::size_t>(u)]))
-          result.emplace_back(std::min(t, u), std::max(t, u));
+      });
+  }
+  const int chunks = ParallelChunks(static_cast<std::int64_t>(M), 4096);
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> found(chunks);
+  ParallelFor(static_cast<std::int64_t>(M), 4096, [&](int chunk, std::int64_t b0, std::int64_t b1) {
+    auto& out = found[chunk];
+    for (std::int64_t b = b0; b < b1; ++b)
+    {
+      const std::uint32_t s = start[b], e = start[b + 1];
+      for (std::uint32_t i = s; i < e; ++i)
+      {
+        const std::int32_t t = triOfEntry[i];
+        const float* bt = &box[6 * static_cast<std::size_t>(t)];
+        for (std::uint32_t j = i + 1; j < e; ++j)
+        {
+          if (cellOfEntry[j] != cellOfEntry[i])
+            continue; // another cell in the same bucket
+          const std::int32_t u = triOfEntry[j];
+          if (only && !(*only)[t] && !(*only)[u])
+            continue;
+          const float* bu = &box[6 * static_cast<std::size_t>(u)];
+          bool overlap = true;
+          float ilo[3];
+          for (int a = 0; a < 3 && overlap; ++a)
+          {
+            overlap = bt[a] <= bu[3 + a] && bu[a] <= bt[3 + a];
+            ilo[a] = std::max(bt[a], bu[a]);
+          }
+          // Test each pair once: in the cell holding the low corner of the boxes' overlap.
+          if (!overlap || cellOf(ilo) != cellOfEntry[i])
+            continue;
+          if (TrianglesIntersect(points, &triangles[3 * static_cast<std::size_t>(t)],
+                &triangles[3 * static_cast<std::size_t>(u)]))
+            out.emplace_back(std::min(t, u), std::max(t, u));
+        }
       }
     }
-    s = e;
-  }
+  });
+  for (const auto& f : found)
+    result.insert(result.end(), f.begin(), f.end());
   std::sort(result.begin(), result.end());
   result.erase(std::unique(result.begin(), result.end()), result.end());
   return result;
