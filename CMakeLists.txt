@@ -124,4 +124,5 @@ install(FILES "${CMAKE_BINARY_DIR}/MultiMaterialMeshingConfig.cmake"
 if(MM_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
+  add_subdirectory(Testing/Python "${CMAKE_BINARY_DIR}/Testing/Python")
 endif()

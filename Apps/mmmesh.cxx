@@ -3,6 +3,8 @@
 //   mmmesh [options] INPUT OUTPUT
 // Exit status: 0 success, 2 bad usage or bad input (one-line reason on stderr), 1 failure.
 
+#include "Kernels/mmParallel.h"
+
 #include "vtkCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkConstrainedGeometricFlow.h"
@@ -21,7 +23,9 @@
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkNrrdReader.h"
+#include "vtkLogger.h"
 #include "vtkOBJWriter.h"
+#include "vtkOutputWindow.h"
 #include "vtkPLYWriter.h"
 #include "vtkPointData.h"
 #include "vtkCellData.h"
@@ -101,6 +105,28 @@ public:
     }
   }
   std::string Message;
+};
+
+// Keeps VTK's own messages (readers' parsers, ...) off the terminal; the last error is kept as
+// the reason when no observed filter reported one.
+class QuietOutputWindow : public vtkOutputWindow
+{
+public:
+  static QuietOutputWindow* New() { return new QuietOutputWindow; }
+  void DisplayText(const char* text) override
+  {
+    if (text && std::string(text).find("ERR|") != std::string::npos && this->LastError.empty())
+      this->LastError = text;
+  }
+  void DisplayErrorText(const char* text) override
+  {
+    if (text && this->LastError.empty())
+      this->LastError = text;
+  }
+  void DisplayWarningText(const char*) override {}
+  void DisplayGenericWarningText(const char*) override {}
+  void DisplayDebugText(const char*) override {}
+  std::string LastError;
 };
 
 // Progress bar on stderr (only when it is a terminal).
@@ -245,8 +271,12 @@ int main(int argc, char* argv[])
     !EndsWith(labelsFile, ".nii.gz"))
     return Fail(2, "--write-labels must end in .vti, .nii or .nii.gz");
 
+  vtkNew<QuietOutputWindow> quietWindow;
+  vtkOutputWindow::SetInstance(quietWindow);
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
   vtkSMPTools::SetBackend("STDThread");
   vtkSMPTools::Initialize(threads);
+  mm::SetNumberOfThreads(threads);
   const bool bar = !quiet && isatty(2);
 
   // Read.

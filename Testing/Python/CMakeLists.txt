@@ -1,0 +1,24 @@
+# Python, ParaView and packaging tests (ctest).
+set(_py_dir "${CMAKE_CURRENT_SOURCE_DIR}")
+set(_pypath "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+if(MM_BUILD_PYTHON)
+  add_test(NAME Python.Wrapping
+    COMMAND /usr/bin/python3 "${_py_dir}/TestWrapping.py")
+  set_tests_properties(Python.Wrapping PROPERTIES ENVIRONMENT "PYTHONPATH=${_pypath}")
+endif()
+if(MM_BUILD_PLUGIN)
+  find_program(MM_PVPYTHON pvpython)
+  set(_plugin_dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/MultiMaterialMeshing")
+  if(MM_PVPYTHON)
+    add_test(NAME ParaView.Plugin
+      COMMAND "${MM_PVPYTHON}" "${_py_dir}/TestPlugin.py" "${_plugin_dir}/MultiMaterialMeshing.so")
+    set_tests_properties(ParaView.Plugin PROPERTIES ENVIRONMENT "PYTHONPATH=${_pypath}")
+  endif()
+  add_test(NAME ParaView.GUI
+    COMMAND "${_py_dir}/TestGUI.sh" "${_plugin_dir}" "${CMAKE_BINARY_DIR}/Testing/paraview-gui.png")
+  set_tests_properties(ParaView.GUI PROPERTIES TIMEOUT 400 RUN_SERIAL ON)
+endif()
+add_test(NAME Install.Example
+  COMMAND "${_py_dir}/TestInstall.sh" "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
+set_tests_properties(Install.Example PROPERTIES TIMEOUT 600)
+add_test(NAME CLI.Usage COMMAND "${_py_dir}/TestCLI.sh" "$<TARGET_FILE:mmmesh>")

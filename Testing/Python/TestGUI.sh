@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Start the real ParaView GUI under Xvfb with the plugin, run the one-click filter on a volume
+# and save a screenshot of the whole window. Skipped (exit 0 with a message) without Xvfb.
+set -u
+PLUGIN_DIR=$1
+OUT=$2
+if ! command -v xvfb-run >/dev/null 2>&1 || ! command -v import >/dev/null 2>&1; then
+  echo "SKIP: xvfb-run or ImageMagick import missing"; exit 0
+fi
+HERE=$(cd "$(dirname "$0")" && pwd)
+rm -f "$OUT"
+cat > /tmp/mm_gui_$$.sh <<EOS
+paraview --plugin-search-paths="$PLUGIN_DIR" --plugins=MultiMaterialMeshing --script="$HERE/gui_script.py" &
+PV=\$!
+for i in \$(seq 1 120); do [ -f /tmp/mm_gui_ready ] && break; sleep 1; done
+sleep 3
+import -window root "$OUT"
+kill \$PV
+EOS
+rm -f /tmp/mm_gui_ready
+# A private settings folder: no welcome dialog (it is modal and would block the script).
+CFG=$(mktemp -d)
+mkdir -p "$CFG/ParaView"
+for ini in ParaView5.11.0.ini ParaView5.11.ini ParaView.ini; do
+  printf '[General]\nGeneralSettings.ShowWelcomeDialog=false\n' > "$CFG/ParaView/$ini"
+done
+export XDG_CONFIG_HOME="$CFG"
+export MM_TEST_DIR="$HERE"
+timeout 300 xvfb-run -a -s '-screen 0 1400x900x24' bash /tmp/mm_gui_$$.sh
+rm -f /tmp/mm_gui_$$.sh
+rm -rf "$CFG"
+[ -s "$OUT" ] || { echo "no screenshot"; exit 1; }
+echo "screenshot: $OUT"

@@ -1,0 +1,56 @@
+"""pvpython, headless: load the built plugin, check the proxies, run the chain on a synthetic
+volume and (when present) on the Brodmann atlas, and check the quality report."""
+import sys
+import os
+from paraview.simple import (LoadPlugin, TrivialProducer, servermanager, OpenDataFile,  # noqa: F401
+                             UpdatePipeline)
+plugin = sys.argv[1]
+LoadPlugin(plugin, remote=False, ns=globals())
+names = ['TinyRegionCure', 'NonManifoldCure', 'MultiMaterialPartition', 'ConstrainedGeometricFlow',
+         'MultiMaterialMesh', 'MultiMaterialMeshQuality']
+for n in names:
+    assert n in globals(), 'missing proxy ' + n
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mm_synthetic import three_materials  # noqa: E402
+
+
+def check(table, expected_rows):
+    assert table.GetNumberOfRows() == expected_rows, table.GetNumberOfRows()
+    cols = [table.GetColumnName(c) for c in range(table.GetNumberOfColumns())]
+    for r in range(table.GetNumberOfRows()):
+        row = dict(zip(cols, [table.GetValue(r, c).ToString() for c in range(len(cols))]))
+        assert int(row['Closed']) == 1, row
+        assert int(row['NonManifoldEdges']) == 0 and int(row['NonManifoldVertices']) == 0, row
+        assert abs(float(row['RelativeVolumeError'])) < 0.005, row
+
+
+src = TrivialProducer()
+src.GetClientSideObject().SetOutput(three_materials())
+tiny = TinyRegionCure(Input=src)
+tiny.Labels = ['POINTS', 'labels']
+tiny.MinimumRegionSize = 8
+nm = NonManifoldCure(Input=tiny)
+nm.Labels = ['POINTS', 'labels']
+part = MultiMaterialPartition(Input=nm)
+part.Labels = ['POINTS', 'labels']
+flow = ConstrainedGeometricFlow(Input=part)
+flow.NumberOfIterations = 10
+q = MultiMaterialMeshQuality(Input=flow)
+q.UpdatePipeline()
+check(servermanager.Fetch(q), 4)
+
+brodmann = '/usr/share/mricron/templates/brodmann.nii.gz'
+if os.path.exists(brodmann) and os.environ.get('MM_SKIP_BRODMANN') is None:
+    from vtkmodules.vtkIOImage import vtkNIFTIImageReader
+    r = vtkNIFTIImageReader()
+    r.SetFileName(brodmann)
+    r.Update()
+    src2 = TrivialProducer()
+    src2.GetClientSideObject().SetOutput(r.GetOutput())
+    mesh = MultiMaterialMesh(Input=src2)
+    mesh.Labels = ['POINTS', 'NIFTI']
+    q2 = MultiMaterialMeshQuality(Input=mesh)
+    q2.UpdatePipeline()
+    check(servermanager.Fetch(q2), 41)
+    print('Brodmann: 41 closed manifold areas')
+print('plugin OK')
