@@ -1,1 +1,36 @@
-# tests
+# GoogleTest suites (one executable per topic) and the mmphantom smoke test.
+# Each gtest case is its own ctest test (gtest_discover_tests). MM_FUZZ_COUNT in the environment
+# sets the number of random volumes of the property tests.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Optional real data (Debian package mricron-data); the tests skip when a file is absent.
+set(MM_ATLAS_DIR "/usr/share/mricron/templates" CACHE PATH "Folder holding brodmann.nii.gz and aal.nii.gz")
+
+function(mm_add_gtest name)
+  add_executable(${name} Cxx/${name}.cxx Cxx/mmMeshChecker.h Cxx/mmTestHelpers.h)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main MultiMaterial::Filters mmPhantoms
+    VTK::IOXML VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+  target_compile_definitions(${name} PRIVATE "MM_ATLAS_DIR=\"${MM_ATLAS_DIR}\"")
+  target_compile_options(${name} PRIVATE ${MM_WARNINGS})
+  gtest_discover_tests(${name}
+    TEST_PREFIX "${name}."
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 300 LABELS "${name}")
+endfunction()
+
+mm_add_gtest(TestPhantoms)
+mm_add_gtest(TestVoxelCures)
+mm_add_gtest(TestCureFilters)
+mm_add_gtest(TestPartition)
+
+# mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).
+set(mm_phantom_vti "${CMAKE_CURRENT_BINARY_DIR}/mmphantom-capsid72-24.vti")
+add_test(NAME mmphantom.write COMMAND mmphantom capsid72 "${mm_phantom_vti}" 24)
+set_tests_properties(mmphantom.write PROPERTIES FIXTURES_SETUP mm_phantom_vti)
+add_test(NAME mmphantom.unknown COMMAND mmphantom no-such-phantom "${CMAKE_CURRENT_BINARY_DIR}/x.vti")
+set_tests_properties(mmphantom.unknown PROPERTIES WILL_FAIL TRUE)
+add_test(NAME mmphantom.read COMMAND TestPhantoms --gtest_filter=PhantomFile.*)
+set_tests_properties(mmphantom.read PROPERTIES FIXTURES_REQUIRED mm_phantom_vti
+  ENVIRONMENT "MM_PHANTOM_VTI=${mm_phantom_vti}")

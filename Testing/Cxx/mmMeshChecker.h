@@ -94,9 +94,12 @@ namespace detail
 struct UnionFind
 {
   std::vector<std::int64_t> P;
-  explicit UnionFind(std::size_t n)
-    : P(n)
+  UnionFind() = default;
+  explicit UnionFind(std::size_t n) { this->Reset(n); }
+  /// n singletons; keeps the storage (no allocation once large enough).
+  void Reset(std::size_t n)
   {
+    P.resize(n);
     std::iota(P.begin(), P.end(), 0);
   }
   std::int64_t Find(std::int64_t x)
@@ -147,16 +150,17 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
         degenerate = degenerate || f[a] == f[b];
     r.DegenerateFaces += degenerate ? 1 : 0;
     for (int c = 0; c < k; ++c)
-      corners.push_back(Corner{ f[c], f[(c + k - 1) % k], f[(c + 1) % k},
+      corners.push_back(Corner{ f[c], f[(c + k - 1) % k], f[(c + 1) % k],
         static_cast<std::int64_t>(p) });
   }
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
-    return std::tie(a.V, a.Prev, a.Next, a.Poly) < std::tie(b.V, b.Prev, b.Next, b.Poly);
+    return a.V < b.V || (a.V == b.V && a.Poly < b.Poly);
   });
   std::vector<std::int64_t> vertexIds; // compact vertex index -> id
   detail::UnionFind uf(numPolygons);
   std::vector<std::int64_t> nodes;
   std::vector<int> degree;
+  detail::UnionFind link;
   for (std::size_t s = 0; s < corners.size();)
   {
     std::size_t e = s;
@@ -173,12 +177,14 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     degree.assign(nodes.size(), 0);
-    detail::UnionFind link(nodes.size());
+    link.Reset(nodes.size());
     bool ok = true;
     for (std::size_t q = s; q < e; ++q)
     {
-      const auto a = std::lower_bound(nodes.begin(), nodes.end(), corners[q].Prev) - nodes.begin();
-      const auto b = std::lower_bound(nodes.begin(), nodes.end(), corners[q].Next) - nodes.begin();
+      const std::int64_t a =
+        std::lower_bound(nodes.begin(), nodes.end(), corners[q].Prev) - nodes.begin();
+      const std::int64_t b =
+        std::lower_bound(nodes.begin(), nodes.end(), corners[q].Next) - nodes.begin();
       ok = ok && a != b;
       ++degree[a];
       ++degree[b];
@@ -216,9 +222,8 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
         static_cast<std::int64_t>(p) });
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return std::tie(x.A, x.B, x.Forward) < std::tie(y.A, y.B, y.Forward);
-  });
+  std::sort(edges.begin(), edges.end(),
+    [](const Edge& x, const Edge& y) { return x.A < y.A || (x.A == y.A && x.B < y.B); });
   // Components: roots of the polygon union-find, numbered in order.
   std::vector<std::int64_t> componentOf(numPolygons);
   std::vector<std::int64_t> rootToComponent(numPolygons, -1);
