@@ -46,14 +46,6 @@ void AddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffi
   fd->AddArray(h);
 }
 
-// Triangles of the complex adjacent to a given complex label (for per-block quality).
-std::vector<std::uint8_t> Select(const mm::InterfaceComplex& c, std::int32_t label)
-{
-  std::vector<std::uint8_t> s(c.NumberOfTriangles(), 0);
-  for (std::size_t t = 0; t < s.size(); ++t)
-    s[t] = c.Inner[t] == label || c.Outer[t] == label;
-  return s;
-}
 } // namespace
 
 vtkConstrainedGeometricFlow::vtkConstrainedGeometricFlow() = default;
@@ -113,42 +105,29 @@ int vtkConstrainedGeometricFlow::RequestData(
   p.PreventIntersections = this->PreventIntersections;
   p.MinimumAngle = this->MinimumAngle;
   p.VoxelSize = mapping.VoxelSize;
+  // Block b holds complex label blockLabel[b]: the rank of its Label value (else of its leaf
+  // index), the rule of mmMaterialsToComplex. The background block, if any, keeps no volume.
   std::vector<double> labelOfBlock;
-  for (vtkPolyData* pd : mapping.Blocks)
+  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
   {
-    vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
-    labelOfBlock.push_back(lab ? lab->GetComponent(0, 0) : -1e300);
+    vtkDataArray* lab = mapping.Blocks[b]->GetFieldData()->GetArray("Label");
+    labelOfBlock.push_back(
+      lab && lab->GetNumberOfTuples() ? lab->GetComponent(0, 0) : static_cast<double>(b));
   }
   std::vector<double> sorted = labelOfBlock;
   std::sort(sorted.begin(), sorted.end());
+  std::vector<std::int32_t> blockLabel(labelOfBlock.size());
   for (std::size_t b = 0; b < labelOfBlock.size(); ++b)
   {
+    blockLabel[b] = static_cast<std::int32_t>(
+      std::lower_bound(sorted.begin(), sorted.end(), labelOfBlock[b]) - sorted.begin());
     if (labelOfBlock[b] == static_cast<double>(this->BackgroundLabel))
-      p.FreeVolumeLabels.push_back(static_cast<std::int32_t>(
-        std::lower_bound(sorted.begin(), sorted.end(), labelOfBlock[b]) - sorted.begin()));
+      p.FreeVolumeLabels.push_back(blockLabel[b]);
   }
-  // Block index -> complex label (same rule as mmMaterialsToComplex).
-  std::vector<std::int32_t> blockLabel(labelOfBlock.size());
-
   this->SetProgressText("Constrained geometric flow");
-  const mm::QualitySummary before = mm::SummarizeQuality(complex.Points, complex.Triangles);
-  std::vector<mm::QualitySummary> blockBefore;
-  for (std::size_t b = 0; b < outBlocks.size(); ++b)
-  {
-    // mmMaterialsToComplex labels blocks by the rank of their Label (or leaf index).
-    vtkDataArray* lab = mapping.Blocks[b]->GetFieldData()->GetArray("Label");
-    const double value = lab && lab->GetNumberOfTuples() ? lab->GetComponent(0, 0) : static_cast<double>(b);
-    std::vector<double> values;
-    for (std::size_t q = 0; q < outBlocks.size(); ++q)
-    {
-      vtkDataArray* l2 = mapping.Blocks[q]->GetFieldData()->GetArray("Label");
-      values.push_back(l2 && l2->GetNumberOfTuples() ? l2->GetComponent(0, 0) : static_cast<double>(q));
-    }
-    std::sort(values.begin(), values.end());
-    blockLabel[b] = static_cast<std::int32_t>(std::lower_bound(values.begin(), values.end(), value) - values.begin());
-    const auto sel = Select(complex, blockLabel[b]);
-    blockBefore.push_back(mm::SummarizeQuality(complex.Points, complex.Triangles, &sel));
-  }
+  mm::QualitySummary before;
+  const std::vector<mm::QualitySummary> blockBefore = mm::SummarizeQualityByLabel(complex.Points,
+    complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, before);
   const mm::FlowResult r = mm::RunGeometricFlow(complex, p, [this](double f) {
     this->UpdateProgress(f);
     return !this->GetAbortExecute();
@@ -168,6 +147,9 @@ int vtkConstrainedGeometricFlow::RequestData(
   {
     vtkWarningMacro(<< r.RemainingIntersections << " triangle pairs still intersect");
   }
+  mm::QualitySummary after;
+  const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(complex.Points,
+    complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
   // New points: each block's points from the one complex position of their vertex.
   for (std::size_t b = 0; b < outBlocks.size(); ++b)
   {
@@ -182,13 +164,12 @@ int vtkConstrainedGeometricFlow::RequestData(
     vtkNew<vtkFieldData> fd;
     fd->ShallowCopy(outBlocks[b]->GetFieldData());
     outBlocks[b]->SetFieldData(fd);
-    AddQuality(fd, blockBefore[b], "Before");
-    const auto sel = Select(complex, blockLabel[b]);
-    AddQuality(fd, mm::SummarizeQuality(complex.Points, complex.Triangles, &sel), "After");
+    AddQuality(fd, blockBefore[blockLabel[b] + 1], "Before");
+    AddQuality(fd, blockAfter[blockLabel[b] + 1], "After");
   }
   vtkFieldData* fd = output->GetFieldData();
   AddQuality(fd, before, "Before");
-  AddQuality(fd, mm::SummarizeQuality(complex.Points, complex.Triangles), "After");
+  AddQuality(fd, after, "After");
   auto scalar = [&](const char* name, double value) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);

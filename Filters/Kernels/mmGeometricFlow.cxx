@@ -64,7 +64,12 @@ struct Flow
   std::vector<std::uint8_t> Moved;
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
+  // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
+  std::vector<double> WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset, WorkGradient;
+  std::vector<std::uint8_t> WorkActive;
+  std::vector<std::int32_t> WorkCheck, WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
+  std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
 
   Flow(InterfaceComplex& c, const FlowParameters& p, FlowResult& r)
     : C(c)
@@ -208,7 +213,8 @@ struct Flow
     const double minArea2 = 1e-6 * H * H;
     const double maxD = P.MaximumDisplacement * H;
     const double guard = std::cos(P.MinimumAngle * M_PI / 180.0);
-    std::vector<std::int32_t> changed;
+    std::vector<std::int32_t>& changed = WorkChanged;
+    changed.clear();
     for (const std::int32_t vv : MovedList)
     {
       const std::size_t v = static_cast<std::size_t>(vv);
@@ -252,7 +258,8 @@ struct Flow
     };
     std::vector<std::uint32_t>& triStamp = TriStamp;
     std::vector<std::uint32_t>& vertStamp = VertStamp;
-    std::vector<std::int32_t> check, bad;
+    std::vector<std::int32_t>& check = WorkCheck;
+    std::vector<std::int32_t>& bad = WorkBad;
     for (std::uint32_t round = 1;; ++round)
     {
       const std::uint32_t stamp = ++Stamp;
@@ -279,6 +286,8 @@ struct Flow
             check.push_back(t);
           }
         }
+      ++Rounds;
+      Checked += static_cast<std::int64_t>(check.size());
       const int chunks = ParallelChunks(static_cast<std::int64_t>(check.size()), 20000);
       std::vector<std::vector<std::int32_t>> found(chunks);
       ParallelFor(static_cast<std::int64_t>(check.size()), 20000,
@@ -357,7 +366,14 @@ struct Flow
   double SurfaceStep()
   {
     const std::size_t np = C.NumberOfPoints();
-    std::vector<double> Hc(np, 0.0), area(np, 0.0), normal(3 * np, 0.0), tang(3 * np, 0.0);
+    std::vector<double>& Hc = WorkH;
+    std::vector<double>& area = WorkArea;
+    std::vector<double>& normal = WorkNormal;
+    std::vector<double>& tang = WorkTangent;
+    Hc.assign(np, 0.0);
+    area.assign(np, 0.0);
+    normal.assign(3 * np, 0.0);
+    tang.assign(3 * np, 0.0);
     // Pass 1: area, normal, mean curvature (cotangent Laplacian of the position), centroid.
     ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
     for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
@@ -414,7 +430,8 @@ struct Flow
     const double dt = P.TimeStep * H * H * H * H;
     const double maxNormal = 0.25 * H;
     std::vector<double>& delta = normal; // reused: per-vertex displacement after pass 2
-    std::vector<std::uint8_t> active(np, 0);
+    std::vector<std::uint8_t>& active = WorkActive;
+    active.assign(np, 0);
     ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
     for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
     {
@@ -449,23 +466,28 @@ struct Flow
       active[v] = 1;
     }
     });
+    // The volume correction rides along with the flow step (one step control for both).
+    std::vector<double>& offset = WorkOffset;
+    const bool correct = P.PreserveVolume && ComputeCorrection(offset);
     for (std::size_t v = 0; v < np; ++v)
     {
       if (!active[v])
         continue;
       double q[3];
       for (int k = 0; k < 3; ++k)
-        q[k] = C.Points[3 * v + k] + delta[3 * v + k];
+        q[k] = C.Points[3 * v + k] + delta[3 * v + k] + (correct ? offset[3 * v + k] : 0.0);
       Propose(static_cast<std::int32_t>(v), q);
     }
     return Apply();
   }
 
-  // Per-material volume correction by normal offsets of the patch interiors.
-  void CorrectVolumes(int passes)
+  // Per-material volume correction by normal offsets of the patch interiors: fills `offset`
+  // (3 per vertex, surface vertices only) so that every kept material regains its start
+  // volume to first order. Returns false when all volumes are already within 1e-10.
+  bool ComputeCorrection(std::vector<double>& offset)
   {
     const std::size_t np = C.NumberOfPoints(), nl = V0.size();
-    for (int pass = 0; pass < passes; ++pass)
+    offset.assign(3 * np, 0.0);
     {
       const std::vector<double> V = MaterialVolumes(C);
       std::vector<double> err(nl, 0.0);
@@ -478,9 +500,10 @@ struct Flow
         worst = std::max(worst, std::fabs(err[l]) / std::fabs(V0[l]));
       }
       if (worst < 1e-10)
-        return;
+        return false;
       // Volume gradients g_v (inner side) and patch weights G.
-      std::vector<double> g(3 * np, 0.0);
+      std::vector<double>& g = WorkGradient;
+      g.assign(3 * np, 0.0);
       std::vector<double> G(Patches.size(), 0.0);
       for (std::size_t t = 0; t < C.NumberOfTriangles(); ++t)
       {
@@ -558,9 +581,27 @@ struct Flow
         const double gl = Norm(&g[3 * v]);
         if (gl <= 0 || s == 0)
           continue;
+        for (int k = 0; k < 3; ++k)
+          offset[3 * v + k] = s * g[3 * v + k] / gl;
+      }
+    }
+    return true;
+  }
+
+  void CorrectVolumes(int passes)
+  {
+    std::vector<double> offset;
+    for (int pass = 0; pass < passes; ++pass)
+    {
+      if (!ComputeCorrection(offset))
+        return;
+      for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
+      {
+        if (Class[v] != Surface)
+          continue;
         double q[3];
         for (int k = 0; k < 3; ++k)
-          q[k] = C.Points[3 * v + k] + s * g[3 * v + k] / gl;
+          q[k] = C.Points[3 * v + k] + offset[3 * v + k];
         Propose(static_cast<std::int32_t>(v), q);
       }
       Apply();
@@ -634,8 +675,6 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
     tCurve += lap();
     const double m2 = f.SurfaceStep();
     tSurface += lap();
-    if (p.PreserveVolume)
-      f.CorrectVolumes(1);
     tVolume += lap();
     r.Iterations = it + 1;
     if (std::max(m1, m2) < p.ConvergenceTolerance * f.H)
@@ -654,8 +693,11 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   }
   const double tEnd = lap();
   if (timing)
-    std::fprintf(stderr, "flow: setup %.3f curve %.3f surface %.3f volume %.3f end %.3f s\n",
-      tSetup, tCurve, tSurface, tVolume, tEnd);
+    std::fprintf(stderr,
+      "flow: setup %.3f curve %.3f surface %.3f volume %.3f end %.3f s; step control %lld "
+      "rounds, %lld triangle checks\n",
+      tSetup, tCurve, tSurface, tVolume, tEnd, static_cast<long long>(f.Rounds),
+      static_cast<long long>(f.Checked));
   // Final figures.
   const std::vector<double> V = MaterialVolumes(c);
   for (std::size_t l = 0; l < V.size(); ++l)

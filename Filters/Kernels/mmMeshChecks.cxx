@@ -403,4 +403,64 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
   return m;
 }
 
+std::vector<QualitySummary> SummarizeQualityByLabel(const std::vector<double>& points,
+  const std::vector<std::int32_t>& triangles, const std::vector<std::int32_t>& inner,
+  const std::vector<std::int32_t>& outer, int numberOfLabels, QualitySummary& overall)
+{
+  const std::size_t nt = triangles.size() / 3;
+  std::vector<double> angle(nt), rr(nt);
+  ParallelFor(static_cast<std::int64_t>(nt), 50000, [&](int, std::int64_t b, std::int64_t e) {
+    for (std::int64_t t = b; t < e; ++t)
+    {
+      const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
+      const double* p = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
+      const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
+      angle[t] = MinimumAngle(a, p, c);
+      rr[t] = RadiusRatio(a, p, c);
+    }
+  });
+  const std::size_t nl = static_cast<std::size_t>(numberOfLabels) + 1;
+  std::vector<std::vector<double>> angles(nl);
+  std::vector<QualitySummary> out(nl);
+  auto add = [](QualitySummary& q, std::vector<double>& list, double ang, double r) {
+    if (q.AngleHistogram.empty())
+    {
+      q.AngleHistogram.assign(12, 0);
+      q.MinimumAngle = 180;
+      q.MinimumRadiusRatio = 1;
+    }
+    list.push_back(ang);
+    q.MeanRadiusRatio += r;
+    q.MinimumRadiusRatio = std::min(q.MinimumRadiusRatio, r);
+    q.MinimumAngle = std::min(q.MinimumAngle, ang);
+    q.ShareBelow25 += ang < 25 ? 1 : 0;
+    ++q.AngleHistogram[std::min(11, std::max(0, static_cast<int>(ang / 5.0)))];
+  };
+  overall = QualitySummary();
+  std::vector<double> all;
+  all.reserve(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    add(overall, all, angle[t], rr[t]);
+    add(out[inner[t] + 1], angles[inner[t] + 1], angle[t], rr[t]);
+    add(out[outer[t] + 1], angles[outer[t] + 1], angle[t], rr[t]);
+  }
+  auto finish = [](QualitySummary& q, std::vector<double>& list) {
+    q.Triangles = static_cast<std::int64_t>(list.size());
+    if (list.empty())
+    {
+      q.AngleHistogram.assign(12, 0);
+      return;
+    }
+    std::nth_element(list.begin(), list.begin() + list.size() / 2, list.end());
+    q.MedianMinimumAngle = list[list.size() / 2];
+    q.ShareBelow25 /= static_cast<double>(q.Triangles);
+    q.MeanRadiusRatio /= static_cast<double>(q.Triangles);
+  };
+  finish(overall, all);
+  for (std::size_t l = 0; l < nl; ++l)
+    finish(out[l], angles[l]);
+  return out;
+}
+
 } // namespace mm

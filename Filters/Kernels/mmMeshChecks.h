@@ -45,6 +45,14 @@ struct QualitySummary
 QualitySummary SummarizeQuality(const std::vector<double>& points,
   const std::vector<std::int32_t>& triangles, const std::vector<std::uint8_t>* select = nullptr);
 
+/**
+ * Quality of every label's triangles in one pass: result[l + 1] summarises the triangles with
+ * label l on either side (index 0: the exterior pseudo-label -1); `overall` all triangles.
+ */
+std::vector<QualitySummary> SummarizeQualityByLabel(const std::vector<double>& points,
+  const std::vector<std::int32_t>& triangles, const std::vector<std::int32_t>& inner,
+  const std::vector<std::int32_t>& outer, int numberOfLabels, QualitySummary& overall);
+
 /// Topology of one triangle mesh (trusting only its connectivity).
 struct MeshTopology
 {
