@@ -32,7 +32,7 @@ option(MM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 find_package(ParaView 5.11 QUIET
   COMPONENTS RemotingCore RemotingServerManager RemotingClientServerStream ProcessXML WrapClientServer)
 set(MM_VTK_COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonMath CommonSystem
-  IOImage IOXML IOGeometry IOPLY IOLegacy)
+  IOImage IOXML IOGeometry IOPLY IOLegacy FiltersCore FiltersGeneral)
 if(MM_BUILD_PYTHON)
   list(APPEND MM_VTK_COMPONENTS Python WrappingPythonCore)
 endif()
@@ -108,6 +108,7 @@ endif()
 
 add_subdirectory(Apps)
 add_subdirectory(Data)
+add_subdirectory(bench)
 
 # Package config for consumers: find_package(MultiMaterialMeshing)
 include(CMakePackageConfigHelpers)

@@ -7,7 +7,7 @@ PACKAGES=(
   cmake g++ make ninja-build ccache
   libgtest-dev
   paraview-dev python3-paraview mpi-default-dev libdouble-conversion-dev
-  xvfb xauth imagemagick
+  xvfb xauth imagemagick time
   mricron-data
 )
 
