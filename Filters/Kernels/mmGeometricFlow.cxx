@@ -193,7 +193,7 @@ struct Flow
 
   // Step control: apply proposed positions Pn (for vertices flagged in `moved`): a move that
   // flips or collapses a triangle, or takes its smallest angle below the guard (and below its
-  // current value), is halved up to 3 times, then rejected. Only triangles around vertices
+  // current value), is halved twice, then rejected. Only triangles around vertices
   // changed in the previous round are re-checked. Returns the largest accepted move.
   // Start a batch of proposals: Pn holds current positions for the vertices to be proposed.
   void Propose(std::int32_t v, const double* p)
@@ -314,7 +314,7 @@ struct Flow
       {
         double* p = &Pn[3 * static_cast<std::size_t>(v)];
         const double* x = X(v);
-        if (round <= 3) // halve the move, then (round 4 on) reject it: rejections only shrink
+        if (round <= 2) // halve the move twice, then (round 3 on) reject it: rejections only shrink
         {
           for (int a = 0; a < 3; ++a)
             p[a] = x[a] + 0.5 * (p[a] - x[a]);
@@ -348,10 +348,15 @@ struct Flow
     return maxMove;
   }
 
-  double CurveStep()
+  // Junction curves first: propose the 0.2/0.6/0.2 averages and expose them (in C.Points) to
+  // the patch interiors' step; Step() restores the start positions before the step control.
+  std::vector<double> CurveStart;
+  void CurveStep()
   {
-    for (const std::int32_t v : CurveVertices)
+    CurveStart.resize(3 * CurveVertices.size());
+    for (std::size_t c = 0; c < CurveVertices.size(); ++c)
     {
+      const std::int32_t v = CurveVertices[c];
       const double* a = X(CurveA[v]);
       const double* b = X(CurveB[v]);
       const double* x = X(v);
@@ -360,10 +365,25 @@ struct Flow
         q[k] = x[k] + P.CurveSmoothing * (0.2 * a[k] + 0.2 * b[k] - 0.4 * x[k]);
       Propose(v, q);
     }
+    for (std::size_t c = 0; c < CurveVertices.size(); ++c)
+    {
+      double* x = &C.Points[3 * static_cast<std::size_t>(CurveVertices[c])];
+      std::copy_n(x, 3, &CurveStart[3 * c]);
+      std::copy_n(&Pn[3 * static_cast<std::size_t>(CurveVertices[c])], 3, x);
+    }
+  }
+
+  // One iteration: curves, then patch interiors (seeing the new curves), one step control.
+  double Step()
+  {
+    CurveStep();
+    SurfaceStep();
+    for (std::size_t c = 0; c < CurveVertices.size(); ++c)
+      std::copy_n(&CurveStart[3 * c], 3, &C.Points[3 * static_cast<std::size_t>(CurveVertices[c])]);
     return Apply();
   }
 
-  double SurfaceStep()
+  void SurfaceStep()
   {
     const std::size_t np = C.NumberOfPoints();
     std::vector<double>& Hc = WorkH;
@@ -478,7 +498,6 @@ struct Flow
         q[k] = C.Points[3 * v + k] + delta[3 * v + k] + (correct ? offset[3 * v + k] : 0.0);
       Propose(static_cast<std::int32_t>(v), q);
     }
-    return Apply();
   }
 
   // Per-material volume correction by normal offsets of the patch interiors: fills `offset`
@@ -671,9 +690,8 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
       r.Aborted = true;
       return r;
     }
-    const double m1 = f.CurveStep();
-    tCurve += lap();
-    const double m2 = f.SurfaceStep();
+    const double m1 = f.Step();
+    const double m2 = 0;
     tSurface += lap();
     tVolume += lap();
     r.Iterations = it + 1;
