@@ -7,7 +7,12 @@ include(GoogleTest)
 # Optional real data (Debian package mricron-data); the tests skip when a file is absent.
 set(MM_ATLAS_DIR "/usr/share/mricron/templates" CACHE PATH "Folder holding brodmann.nii.gz and aal.nii.gz")
 
+# mm_add_gtest(Name [gtest filter]): Cxx/Name.cxx, one ctest test per gtest case.
 function(mm_add_gtest name)
+  set(filter "*")
+  if(ARGC GREATER 1)
+    set(filter "${ARGV1}")
+  endif()
   add_executable(${name} Cxx/${name}.cxx Cxx/mmMeshChecker.h Cxx/mmTestHelpers.h)
   target_link_libraries(${name} PRIVATE GTest::gtest_main MultiMaterial::Filters mmPhantoms
     VTK::IOXML VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
@@ -16,11 +21,12 @@ function(mm_add_gtest name)
   target_compile_options(${name} PRIVATE ${MM_WARNINGS})
   gtest_discover_tests(${name}
     TEST_PREFIX "${name}."
+    TEST_FILTER "${filter}"
     DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 300 LABELS "${name}")
 endfunction()
 
-mm_add_gtest(TestPhantoms)
+mm_add_gtest(TestPhantoms "-PhantomFile.*") # PhantomFile: run by mmphantom.read below
 mm_add_gtest(TestVoxelCures)
 mm_add_gtest(TestCureFilters)
 mm_add_gtest(TestPartition)

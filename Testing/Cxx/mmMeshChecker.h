@@ -67,7 +67,8 @@ struct SurfaceReport
   std::int64_t BoundaryEdges = 0;       ///< Used by one face.
   std::int64_t NonManifoldEdges = 0;    ///< Used by more than two faces.
   std::int64_t NonManifoldVertices = 0; ///< Link is not a single cycle.
-  std::int64_t OrientationErrors = 0;   ///< Edges used by two faces in the same direction.
+  std::int64_t OrientationErrors = 0;   ///< Edges used by two faces in the same direction
+                                        ///< (edges with more than two faces are not judged).
   std::int64_t DegenerateFaces = 0;     ///< A vertex repeated in a face.
   std::vector<ComponentTopology> Components; ///< Sorted.
 
@@ -156,7 +157,6 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
     return a.V < b.V || (a.V == b.V && a.Poly < b.Poly);
   });
-  std::vector<std::int64_t> vertexIds; // compact vertex index -> id
   detail::UnionFind uf(numPolygons);
   std::vector<std::int64_t> nodes;
   std::vector<int> degree;
@@ -166,7 +166,7 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
     std::size_t e = s;
     while (e < corners.size() && corners[e].V == corners[s].V)
       ++e;
-    vertexIds.push_back(corners[s].V);
+    ++r.Vertices;
     // Link graph on the neighbours.
     nodes.clear();
     for (std::size_t q = s; q < e; ++q)
@@ -202,7 +202,6 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
     }
     s = e;
   }
-  r.Vertices = static_cast<std::int64_t>(vertexIds.size());
   // Edges: (min, max, forward?, polygon).
   struct Edge
   {
