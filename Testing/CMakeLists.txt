@@ -30,6 +30,7 @@ mm_add_gtest(TestPhantoms "-PhantomFile.*") # PhantomFile: run by mmphantom.read
 mm_add_gtest(TestVoxelCures)
 mm_add_gtest(TestCureFilters)
 mm_add_gtest(TestPartition)
+mm_add_gtest(TestFlow)
 
 # mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).
 set(mm_phantom_vti "${CMAKE_CURRENT_BINARY_DIR}/mmphantom-capsid72-24.vti")

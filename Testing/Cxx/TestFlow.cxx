@@ -1,0 +1,453 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkConstrainedGeometricFlow on phantoms and the atlases: closed manifold shared meshes after
+// the flow, volumes kept, displacement bound, no fold-over, no self-intersection (test-side
+// grid + Moller-Trumbore check, independent of the filter's own), a sphere getting rounder, a
+// flat interface staying flat, junction points fixed, generic multiblocks without global ids.
+#include "mmMeshChecker.h"
+#include "mmPhantoms.h"
+#include "mmTestHelpers.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkConstrainedGeometricFlow.h"
+#include "vtkExecutive.h"
+#include "vtkPoints.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkNIFTIImageReader.h"
+#include "vtkNew.h"
+#include "vtkNonManifoldCure.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace
+{
+using mmtest::Mesh;
+
+vtkSmartPointer<vtkImageData> ToImage(const mmdata::LabelVolume& v, double spacing = 1.0)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(v.Dims[0], v.Dims[1], v.Dims[2]);
+  img->SetSpacing(spacing, spacing, spacing);
+  auto arr = mmtest::MakeIntLabels(v);
+  img->GetPointData()->SetScalars(arr);
+  return img;
+}
+
+struct Chain
+{
+  vtkNew<vtkNonManifoldCure> Cure;
+  vtkNew<vtkMultiMaterialPartition> Partition;
+  vtkNew<vtkConstrainedGeometricFlow> Flow;
+  explicit Chain(vtkImageData* img, long long minRegion = 8)
+  {
+    this->Cure->SetInputData(img);
+    this->Cure->SetMinimumRegionSize(minRegion);
+    this->Partition->SetInputConnection(this->Cure->GetOutputPort());
+    this->Flow->SetInputConnection(this->Partition->GetOutputPort(0));
+  }
+};
+
+// Segment (p, q) crossing triangle (a, b, c) strictly inside both (Moller-Trumbore).
+bool SegmentHits(const double* p, const double* q, const double* a, const double* b, const double* c)
+{
+  double d[3], e1[3], e2[3], h[3], s[3], qq[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    d[i] = q[i] - p[i];
+    e1[i] = b[i] - a[i];
+    e2[i] = c[i] - a[i];
+  }
+  h[0] = d[1] * e2[2] - d[2] * e2[1];
+  h[1] = d[2] * e2[0] - d[0] * e2[2];
+  h[2] = d[0] * e2[1] - d[1] * e2[0];
+  const double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+  if (std::fabs(det) < 1e-14)
+    return false;
+  const double inv = 1.0 / det;
+  for (int i = 0; i < 3; ++i)
+    s[i] = p[i] - a[i];
+  const double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
+  if (u <= 1e-12 || u >= 1 - 1e-12)
+    return false;
+  qq[0] = s[1] * e1[2] - s[2] * e1[1];
+  qq[1] = s[2] * e1[0] - s[0] * e1[2];
+  qq[2] = s[0] * e1[1] - s[1] * e1[0];
+  const double v = inv * (d[0] * qq[0] + d[1] * qq[1] + d[2] * qq[2]);
+  if (v <= 1e-12 || u + v >= 1 - 1e-12)
+    return false;
+  const double t = inv * (e2[0] * qq[0] + e2[1] * qq[1] + e2[2] * qq[2]);
+  return t > 1e-12 && t < 1 - 1e-12;
+}
+
+// Intersecting pairs among all triangles of all blocks (vertices merged by coordinates).
+long long CountIntersections(const std::vector<Mesh>& meshes, double cell)
+{
+  std::map<mmcheck::PointKey, int> ids;
+  std::vector<std::array<double, 3>> pts;
+  std::map<std::array<int, 3>, int> triIndex;
+  std::vector<std::array<int, 3>> tris;
+  for (const Mesh& m : meshes)
+    for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+    {
+      std::array<int, 3> tri;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double* x = &m.Points[3 * m.Triangles[3 * t + k]];
+        auto it = ids.emplace(mmcheck::MakePointKey(x), static_cast<int>(pts.size()));
+        if (it.second)
+          pts.push_back({ x[0], x[1], x[2] });
+        tri[k] = it.first->second;
+      }
+      std::array<int, 3> key = tri;
+      std::sort(key.begin(), key.end());
+      if (triIndex.emplace(key, static_cast<int>(tris.size())).second)
+        tris.push_back(tri);
+    }
+  std::map<std::array<int, 3>, std::vector<int>> grid;
+  for (std::size_t t = 0; t < tris.size(); ++t)
+  {
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], pts[tris[t][k]][a]);
+        hi[a] = std::max(hi[a], pts[tris[t][k]][a]);
+      }
+    for (int x = int(std::floor(lo[0] / cell)); x <= int(std::floor(hi[0] / cell)); ++x)
+      for (int y = int(std::floor(lo[1] / cell)); y <= int(std::floor(hi[1] / cell)); ++y)
+        for (int z = int(std::floor(lo[2] / cell)); z <= int(std::floor(hi[2] / cell)); ++z)
+          grid[{ x, y, z }].push_back(static_cast<int>(t));
+  }
+  std::set<std::pair<int, int>> found;
+  for (const auto& g : grid)
+  {
+    const auto& list = g.second;
+    for (std::size_t i = 0; i < list.size(); ++i)
+      for (std::size_t j = i + 1; j < list.size(); ++j)
+      {
+        const auto& A = tris[list[i]];
+        const auto& B = tris[list[j]];
+        int shared = 0;
+        for (int a : A)
+          for (int b : B)
+            shared += a == b;
+        if (shared >= 2)
+          continue;
+        bool hit = false;
+        for (int e = 0; e < 3 && !hit; ++e)
+        {
+          const int p = A[e], q = A[(e + 1) % 3];
+          const bool touches = std::count(B.begin(), B.end(), p) || std::count(B.begin(), B.end(), q);
+          if (!touches)
+            hit = SegmentHits(pts[p].data(), pts[q].data(), pts[B[0]].data(), pts[B[1]].data(), pts[B[2]].data());
+          const int r = B[e], s = B[(e + 1) % 3];
+          const bool touches2 = std::count(A.begin(), A.end(), r) || std::count(A.begin(), A.end(), s);
+          if (!hit && !touches2)
+            hit = SegmentHits(pts[r].data(), pts[s].data(), pts[A[0]].data(), pts[A[1]].data(), pts[A[2]].data());
+        }
+        if (hit)
+          found.insert({ std::min(list[i], list[j]), std::max(list[i], list[j]) });
+      }
+  }
+  return static_cast<long long>(found.size());
+}
+
+std::vector<Mesh> Meshes(vtkMultiBlockDataSet* mb)
+{
+  std::vector<Mesh> out(mb->GetNumberOfBlocks());
+  for (unsigned b = 0; b < mb->GetNumberOfBlocks(); ++b)
+    EXPECT_TRUE(mmtest::ExtractTriangles(vtkPolyData::SafeDownCast(mb->GetBlock(b)), out[b]));
+  return out;
+}
+
+// Every invariant the flow promises, on one run.
+void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, double voxel,
+  double maxDisplacement, bool checkIntersections)
+{
+  ASSERT_EQ(before->GetNumberOfBlocks(), after->GetNumberOfBlocks());
+  const std::vector<Mesh> m0 = Meshes(before), m1 = Meshes(after);
+  for (std::size_t b = 0; b < m1.size(); ++b)
+  {
+    SCOPED_TRACE("block " + std::to_string(b));
+    ASSERT_EQ(m0[b].Triangles, m1[b].Triangles) << "connectivity changed";
+    const auto r = mmcheck::CheckTriangleMesh(m1[b].Points.data(), m1[b].NumberOfPoints(),
+      m1[b].Triangles.data(), m1[b].NumberOfTriangles());
+    EXPECT_EQ(r.Surface.BoundaryEdges, 0);
+    EXPECT_EQ(r.Surface.NonManifoldEdges, 0);
+    EXPECT_EQ(r.Surface.NonManifoldVertices, 0);
+    EXPECT_EQ(r.Surface.OrientationErrors, 0);
+    EXPECT_EQ(r.Surface.DegenerateFaces, 0);
+    EXPECT_EQ(r.CoincidentPoints, 0);
+    vtkDataArray* vv = vtkPolyData::SafeDownCast(after->GetBlock(b))->GetFieldData()->GetArray("VoxelVolume");
+    ASSERT_NE(vv, nullptr);
+    EXPECT_LT(std::fabs(r.SignedVolume - vv->GetComponent(0, 0)) / vv->GetComponent(0, 0), 0.005);
+    // Displacement bound, no normal flipped against its start.
+    for (std::size_t p = 0; p < m1[b].NumberOfPoints(); ++p)
+    {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a)
+        d2 += std::pow(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a], 2);
+      EXPECT_LE(std::sqrt(d2), maxDisplacement * voxel * (1 + 1e-9));
+    }
+    for (std::size_t t = 0; t < m1[b].NumberOfTriangles(); ++t)
+    {
+      double n[2][3];
+      for (int w = 0; w < 2; ++w)
+      {
+        const Mesh& m = w ? m1[b] : m0[b];
+        const double* a = &m.Points[3 * m.Triangles[3 * t]];
+        const double* c1 = &m.Points[3 * m.Triangles[3 * t + 1]];
+        const double* c2 = &m.Points[3 * m.Triangles[3 * t + 2]];
+        const double u[3] = { c1[0] - a[0], c1[1] - a[1], c1[2] - a[2] };
+        const double v[3] = { c2[0] - a[0], c2[1] - a[1], c2[2] - a[2] };
+        n[w][0] = u[1] * v[2] - u[2] * v[1];
+        n[w][1] = u[2] * v[0] - u[0] * v[2];
+        n[w][2] = u[0] * v[1] - u[1] * v[0];
+      }
+      EXPECT_GT(n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2], 0) << "fold-over";
+    }
+  }
+  // Interfaces still shared: every triangle of a block that has another material on its other
+  // side (BoundaryLabels) is in that material's block, reversed, bit-identical.
+  std::map<long long, std::size_t> blockOfLabel;
+  for (std::size_t b = 0; b < m1.size(); ++b)
+    blockOfLabel[static_cast<long long>(vtkPolyData::SafeDownCast(after->GetBlock(b))
+        ->GetFieldData()->GetArray("Label")->GetComponent(0, 0))] = b;
+  for (std::size_t b = 0; b < m1.size(); ++b)
+  {
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(after->GetBlock(b));
+    vtkDataArray* bl = pd->GetCellData()->GetArray("BoundaryLabels");
+    ASSERT_NE(bl, nullptr);
+    std::map<std::size_t, long long> expected;
+    for (vtkIdType t = 0; t < bl->GetNumberOfTuples(); ++t)
+    {
+      auto it = blockOfLabel.find(static_cast<long long>(bl->GetComponent(t, 1)));
+      if (it != blockOfLabel.end())
+        ++expected[it->second];
+    }
+    const auto kb = mmcheck::TriangleKeys(m1[b].Points.data(), m1[b].Triangles.data(), m1[b].NumberOfTriangles(), false);
+    for (const auto& e : expected)
+    {
+      const auto ko = mmcheck::TriangleKeys(m1[e.first].Points.data(), m1[e.first].Triangles.data(),
+        m1[e.first].NumberOfTriangles(), false);
+      EXPECT_EQ(mmcheck::CompareTriangles(kb, ko).Opposite, e.second) << "interface " << b << "/" << e.first;
+    }
+  }
+  if (checkIntersections)
+  {
+    EXPECT_EQ(CountIntersections(m1, voxel), 0);
+  }
+}
+} // namespace
+
+TEST(Flow, SphereGetsRounderAndKeepsVolume)
+{
+  mmdata::LabelVolume v = mmdata::Sphere(28, 9.5);
+  auto img = ToImage(v);
+  Chain c(img);
+  c.Flow->SetNumberOfIterations(30);
+  c.Flow->Update();
+  vtkMultiBlockDataSet* before = c.Partition->GetOutput(0);
+  vtkMultiBlockDataSet* after = c.Flow->GetOutput();
+  CheckFlowOutput(before, after, 1.0, c.Flow->GetMaximumDisplacement(), true);
+  // Rounder: the spread of the vertices' distances to the centre drops.
+  auto spread = [](vtkPolyData* pd) {
+    double ctr[3] = { 0, 0, 0 };
+    for (vtkIdType p = 0; p < pd->GetNumberOfPoints(); ++p)
+      for (int a = 0; a < 3; ++a)
+        ctr[a] += pd->GetPoint(p)[a] / pd->GetNumberOfPoints();
+    double s = 0, s2 = 0;
+    for (vtkIdType p = 0; p < pd->GetNumberOfPoints(); ++p)
+    {
+      const double* x = pd->GetPoint(p);
+      const double r = std::sqrt(std::pow(x[0] - ctr[0], 2) + std::pow(x[1] - ctr[1], 2) + std::pow(x[2] - ctr[2], 2));
+      s += r;
+      s2 += r * r;
+    }
+    const double n = pd->GetNumberOfPoints();
+    return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))) / (s / n);
+  };
+  const double s0 = spread(vtkPolyData::SafeDownCast(before->GetBlock(0)));
+  const double s1 = spread(vtkPolyData::SafeDownCast(after->GetBlock(0)));
+  std::cout << "relative radial spread: voxel " << s0 << ", after flow " << s1 << "\n";
+  EXPECT_LT(s1, 0.7 * s0);
+  EXPECT_LT(c.Flow->GetMaximumRelativeVolumeError(), 1e-4);
+}
+
+TEST(Flow, FlatInterfaceStaysFlat)
+{
+  // Two equal boxes 1 | 2 sharing the plane x = 10 (lattice), background around.
+  mmdata::LabelVolume v(20, 12, 12, 0);
+  for (int k = 2; k < 10; ++k)
+    for (int j = 2; j < 10; ++j)
+      for (int i = 2; i < 18; ++i)
+        v.Labels[(k * 12 + j) * 20 + i] = i < 10 ? 1 : 2;
+  auto img = ToImage(v);
+  Chain c(img, 1);
+  c.Flow->Update();
+  vtkPolyData* one = vtkPolyData::SafeDownCast(c.Flow->GetOutput()->GetBlock(0));
+  vtkDataArray* bl = one->GetCellData()->GetArray("BoundaryLabels");
+  vtkDataArray* lc = one->GetPointData()->GetArray("LabelCount");
+  // Point-data labels: voxel i spans [i - 0.5, i + 0.5], the interface plane is x = 9.5.
+  int checked = 0;
+  for (vtkIdType t = 0; t < one->GetNumberOfCells(); ++t)
+  {
+    if (bl->GetComponent(t, 1) != 2)
+      continue;
+    vtkIdType npts;
+    const vtkIdType* pts;
+    one->GetCellPoints(t, npts, pts);
+    for (int k = 0; k < 3; ++k)
+    {
+      if (lc->GetComponent(pts[k], 0) != 2)
+        continue; // curve vertices move along the curve, which lies in the plane too
+      EXPECT_NEAR(one->GetPoint(pts[k])[0], 9.5, 1e-9);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50);
+  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.5, true);
+}
+
+TEST(Flow, JunctionPointsDoNotMove)
+{
+  mmdata::LabelVolume v = mmdata::RandomBlobs(20, 20, 20, 5, 7);
+  auto img = ToImage(v, 0.8);
+  Chain c(img);
+  c.Flow->SetNumberOfIterations(10);
+  c.Flow->Update();
+  vtkMultiBlockDataSet* before = c.Partition->GetOutput(0);
+  vtkMultiBlockDataSet* after = c.Flow->GetOutput();
+  long long fixedSeen = 0;
+  for (unsigned b = 0; b < after->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* p0 = vtkPolyData::SafeDownCast(before->GetBlock(b));
+    vtkPolyData* p1 = vtkPolyData::SafeDownCast(after->GetBlock(b));
+    vtkDataArray* lc = p1->GetPointData()->GetArray("LabelCount");
+    for (vtkIdType p = 0; p < p1->GetNumberOfPoints(); ++p)
+      if (lc->GetComponent(p, 0) >= 4)
+      {
+        ++fixedSeen;
+        for (int a = 0; a < 3; ++a)
+          EXPECT_EQ(p0->GetPoint(p)[a], p1->GetPoint(p)[a]);
+      }
+  }
+  EXPECT_GT(fixedSeen, 0);
+  CheckFlowOutput(before, after, 0.8, 0.5, true);
+}
+
+TEST(Flow, GenericMultiblockWithoutGlobalIds)
+{
+  mmdata::LabelVolume v = mmdata::NestedShells(20, 3);
+  auto img = ToImage(v);
+  Chain c(img);
+  c.Partition->Update();
+  vtkNew<vtkMultiBlockDataSet> stripped;
+  stripped->DeepCopy(c.Partition->GetOutput(0));
+  for (unsigned b = 0; b < stripped->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(stripped->GetBlock(b));
+    pd->GetPointData()->SetGlobalIds(nullptr);
+    pd->GetPointData()->RemoveArray("LabelCount");
+  }
+  vtkNew<vtkConstrainedGeometricFlow> generic;
+  generic->SetInputData(stripped);
+  generic->Update();
+  c.Flow->Update();
+  for (unsigned b = 0; b < stripped->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* p0 = vtkPolyData::SafeDownCast(c.Flow->GetOutput()->GetBlock(b));
+    vtkPolyData* p1 = vtkPolyData::SafeDownCast(generic->GetOutput()->GetBlock(b));
+    ASSERT_EQ(p0->GetNumberOfPoints(), p1->GetNumberOfPoints());
+    for (vtkIdType p = 0; p < p0->GetNumberOfPoints(); ++p)
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(p0->GetPoint(p)[a], p1->GetPoint(p)[a], 1e-6);
+  }
+  CheckFlowOutput(c.Partition->GetOutput(0), generic->GetOutput(), 1.0, 0.5, true);
+}
+
+TEST(Flow, Capsid60)
+{
+  mmdata::LabelVolume v = mmdata::IcosahedralShell60(40);
+  auto img = ToImage(v);
+  Chain c(img);
+  c.Flow->Update();
+  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.5, true);
+  EXPECT_EQ(c.Flow->GetOutput()->GetNumberOfBlocks(), 60u);
+}
+
+TEST(Flow, BadInput)
+{
+  vtkNew<vtkMultiBlockDataSet> mb;
+  vtkNew<vtkPolyData> quads; // a polygon with 4 points: not a triangle mesh
+  vtkNew<vtkPoints> pts;
+  for (int i = 0; i < 4; ++i)
+    pts->InsertNextPoint(i & 1, i >> 1, 0);
+  quads->SetPoints(pts);
+  vtkNew<vtkCellArray> cells;
+  const vtkIdType q[4] = { 0, 1, 3, 2 };
+  cells->InsertNextCell(4, q);
+  quads->SetPolys(cells);
+  mb->SetBlock(0, quads);
+  vtkNew<vtkConstrainedGeometricFlow> f;
+  f->SetInputData(mb);
+  vtkNew<mmtest::ErrorObserver> errors;
+  f->AddObserver(vtkCommand::ErrorEvent, errors);
+  f->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  f->Update();
+  EXPECT_GT(errors->Errors, 0);
+  // Empty multiblock: empty output, no error.
+  vtkNew<vtkMultiBlockDataSet> empty;
+  vtkNew<vtkConstrainedGeometricFlow> g;
+  g->SetInputData(empty);
+  vtkNew<mmtest::ErrorObserver> e2;
+  g->AddObserver(vtkCommand::ErrorEvent, e2);
+  g->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, e2);
+  g->Update();
+  EXPECT_EQ(e2->Errors, 0);
+  EXPECT_EQ(g->GetOutput()->GetNumberOfBlocks(), 0u);
+}
+
+TEST(Flow, AtlasesKeepEveryInvariant)
+{
+  for (const char* name : { "brodmann.nii.gz", "aal.nii.gz" })
+  {
+    const std::string path = std::string(MM_ATLAS_DIR) + "/" + name;
+    if (!std::ifstream(path))
+    {
+      std::cout << "skip: " << path << " missing\n";
+      continue;
+    }
+    SCOPED_TRACE(name);
+    vtkNew<vtkNIFTIImageReader> r;
+    r->SetFileName(path.c_str());
+    vtkNew<vtkNonManifoldCure> cure;
+    cure->SetInputConnection(r->GetOutputPort());
+    cure->SetMinimumRegionSize(64);
+    vtkNew<vtkMultiMaterialPartition> part;
+    part->SetInputConnection(cure->GetOutputPort());
+    vtkNew<vtkConstrainedGeometricFlow> flow;
+    flow->SetInputConnection(part->GetOutputPort(0));
+    flow->Update();
+    EXPECT_EQ(flow->GetNumberOfRemainingIntersections(), 0);
+    EXPECT_LT(flow->GetMaximumRelativeVolumeError(), 0.005);
+    vtkFieldData* fd = flow->GetOutput()->GetFieldData();
+    EXPECT_GE(fd->GetArray("MinimumAngleAfter")->GetComponent(0, 0), 15.0);
+    EXPECT_LT(fd->GetArray("ShareBelow25DegreesAfter")->GetComponent(0, 0), 0.01);
+    // The test-side intersection check is quadratic per cell; on the atlases it runs too.
+    CheckFlowOutput(part->GetOutput(0), flow->GetOutput(), 1.0, 0.5, true);
+  }
+}
