@@ -3,6 +3,7 @@
 // the flow, volumes kept, displacement bound, no fold-over, no self-intersection (test-side
 // grid + Moller-Trumbore check, independent of the filter's own), a sphere getting rounder, a
 // flat interface staying flat, junction points fixed, generic multiblocks without global ids.
+#include "mmIntersections.h"
 #include "mmMeshChecker.h"
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
@@ -60,110 +61,7 @@ struct Chain
   }
 };
 
-// Segment (p, q) crossing triangle (a, b, c) strictly inside both (Moller-Trumbore).
-bool SegmentHits(const double* p, const double* q, const double* a, const double* b, const double* c)
-{
-  double d[3], e1[3], e2[3], h[3], s[3], qq[3];
-  for (int i = 0; i < 3; ++i)
-  {
-    d[i] = q[i] - p[i];
-    e1[i] = b[i] - a[i];
-    e2[i] = c[i] - a[i];
-  }
-  h[0] = d[1] * e2[2] - d[2] * e2[1];
-  h[1] = d[2] * e2[0] - d[0] * e2[2];
-  h[2] = d[0] * e2[1] - d[1] * e2[0];
-  const double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
-  if (std::fabs(det) < 1e-14)
-    return false;
-  const double inv = 1.0 / det;
-  for (int i = 0; i < 3; ++i)
-    s[i] = p[i] - a[i];
-  const double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
-  if (u <= 1e-12 || u >= 1 - 1e-12)
-    return false;
-  qq[0] = s[1] * e1[2] - s[2] * e1[1];
-  qq[1] = s[2] * e1[0] - s[0] * e1[2];
-  qq[2] = s[0] * e1[1] - s[1] * e1[0];
-  const double v = inv * (d[0] * qq[0] + d[1] * qq[1] + d[2] * qq[2]);
-  if (v <= 1e-12 || u + v >= 1 - 1e-12)
-    return false;
-  const double t = inv * (e2[0] * qq[0] + e2[1] * qq[1] + e2[2] * qq[2]);
-  return t > 1e-12 && t < 1 - 1e-12;
-}
-
-// Intersecting pairs among all triangles of all blocks (vertices merged by coordinates).
-long long CountIntersections(const std::vector<Mesh>& meshes, double cell)
-{
-  std::map<mmcheck::PointKey, int> ids;
-  std::vector<std::array<double, 3>> pts;
-  std::map<std::array<int, 3>, int> triIndex;
-  std::vector<std::array<int, 3>> tris;
-  for (const Mesh& m : meshes)
-    for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
-    {
-      std::array<int, 3> tri;
-      for (int k = 0; k < 3; ++k)
-      {
-        const double* x = &m.Points[3 * m.Triangles[3 * t + k]];
-        auto it = ids.emplace(mmcheck::MakePointKey(x), static_cast<int>(pts.size()));
-        if (it.second)
-          pts.push_back({ x[0], x[1], x[2] });
-        tri[k] = it.first->second;
-      }
-      std::array<int, 3> key = tri;
-      std::sort(key.begin(), key.end());
-      if (triIndex.emplace(key, static_cast<int>(tris.size())).second)
-        tris.push_back(tri);
-    }
-  std::map<std::array<int, 3>, std::vector<int>> grid;
-  for (std::size_t t = 0; t < tris.size(); ++t)
-  {
-    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
-    for (int k = 0; k < 3; ++k)
-      for (int a = 0; a < 3; ++a)
-      {
-        lo[a] = std::min(lo[a], pts[tris[t][k]][a]);
-        hi[a] = std::max(hi[a], pts[tris[t][k]][a]);
-      }
-    for (int x = int(std::floor(lo[0] / cell)); x <= int(std::floor(hi[0] / cell)); ++x)
-      for (int y = int(std::floor(lo[1] / cell)); y <= int(std::floor(hi[1] / cell)); ++y)
-        for (int z = int(std::floor(lo[2] / cell)); z <= int(std::floor(hi[2] / cell)); ++z)
-          grid[{ x, y, z }].push_back(static_cast<int>(t));
-  }
-  std::set<std::pair<int, int>> found;
-  for (const auto& g : grid)
-  {
-    const auto& list = g.second;
-    for (std::size_t i = 0; i < list.size(); ++i)
-      for (std::size_t j = i + 1; j < list.size(); ++j)
-      {
-        const auto& A = tris[list[i]];
-        const auto& B = tris[list[j]];
-        int shared = 0;
-        for (int a : A)
-          for (int b : B)
-            shared += a == b;
-        if (shared >= 2)
-          continue;
-        bool hit = false;
-        for (int e = 0; e < 3 && !hit; ++e)
-        {
-          const int p = A[e], q = A[(e + 1) % 3];
-          const bool touches = std::count(B.begin(), B.end(), p) || std::count(B.begin(), B.end(), q);
-          if (!touches)
-            hit = SegmentHits(pts[p].data(), pts[q].data(), pts[B[0]].data(), pts[B[1]].data(), pts[B[2]].data());
-          const int r = B[e], s = B[(e + 1) % 3];
-          const bool touches2 = std::count(A.begin(), A.end(), r) || std::count(A.begin(), A.end(), s);
-          if (!hit && !touches2)
-            hit = SegmentHits(pts[r].data(), pts[s].data(), pts[A[0]].data(), pts[A[1]].data(), pts[A[2]].data());
-        }
-        if (hit)
-          found.insert({ std::min(list[i], list[j]), std::max(list[i], list[j]) });
-      }
-  }
-  return static_cast<long long>(found.size());
-}
+using mmcheck::CountIntersections; // test-side check, shared with TestChainFuzz
 
 std::vector<Mesh> Meshes(vtkMultiBlockDataSet* mb)
 {
