@@ -103,7 +103,7 @@ bool IsIntegral(int type)
 } // namespace
 
 bool mmGetLabels(vtkDataArray* array, int association, vtkImageData* image,
-  long long backgroundLabel, mmLabelField& out, std::string& error)
+  long long backgroundLabel, mmLabelField& out, std::string& error, const char* requestedName)
 {
   if (!image)
   {
@@ -113,9 +113,14 @@ bool mmGetLabels(vtkDataArray* array, int association, vtkImageData* image,
   int dims[3];
   image->GetDimensions(dims);
   const bool emptyImage = dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0;
+  if (!array && requestedName && *requestedName)
+  {
+    error = std::string("no label array named '") + requestedName + "' in the input";
+    return false;
+  }
   if (!array)
   {
-    // Fall back to the active point scalars, then the active cell scalars.
+    // Nothing named: fall back to the active point scalars, then the active cell scalars.
     array = image->GetPointData()->GetScalars();
     association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
     if (!array)

@@ -31,6 +31,7 @@ mm_add_gtest(TestVoxelCures)
 mm_add_gtest(TestCureFilters)
 mm_add_gtest(TestPartition)
 mm_add_gtest(TestFlow)
+mm_add_gtest(TestBadInput)
 
 # mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).
 set(mm_phantom_vti "${CMAKE_CURRENT_BINARY_DIR}/mmphantom-capsid72-24.vti")

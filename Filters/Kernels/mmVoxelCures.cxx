@@ -376,6 +376,27 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
       break;
   }
 
+  // Background voxels on the border are connected through the outside: one region.
+  std::int32_t outside = -1;
+  auto joinOutside = [&](std::int64_t v) {
+    if (outside < 0)
+      outside = static_cast<std::int32_t>(v);
+    else
+      uf.Unite(outside, static_cast<std::int32_t>(v));
+  };
+  auto onBorder = [&](std::int64_t v) {
+    const int i = static_cast<int>(v % d.nx);
+    const int j = static_cast<int>((v / d.nx) % d.ny);
+    const int k = static_cast<int>(v / (static_cast<std::int64_t>(d.nx) * d.ny));
+    return i == 0 || j == 0 || k == 0 || i == d.nx - 1 || j == d.ny - 1 || k == d.nz - 1;
+  };
+  if (p.Background >= 0)
+  {
+    for (std::size_t v = 0; v < n; ++v)
+      if (ids[v] == p.Background && onBorder(static_cast<std::int64_t>(v)))
+        joinOutside(static_cast<std::int64_t>(v));
+  }
+
   for (std::size_t loop = 0; loop < thresholds.size(); ++loop)
   {
     if (!ReportProgress(progress, static_cast<double>(loop) / thresholds.size()))
@@ -386,25 +407,32 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
     const std::int64_t threshold = thresholds[loop];
     TinyRegionLoop stats;
     stats.Threshold = threshold;
-    // Regions, the largest of each label, and the small ones.
+    for (int pass = 0;; ++pass)
+    {
+    // Regions, the current largest of each label (ties: the smallest root), the small ones.
     std::fill(keptRoot.begin(), keptRoot.end(), -1);
     small.clear();
+    const std::int32_t outsideRoot = outside >= 0 ? uf.Find(outside) : -1;
     for (std::size_t v = 0; v < n; ++v)
     {
       if (uf.Parent[v] != static_cast<std::int32_t>(v))
         continue;
-      ++stats.Regions;
+      if (pass == 0)
+        ++stats.Regions;
       const std::int32_t l = ids[v];
       if (keptRoot[l] < 0 || uf.Size[v] > uf.Size[keptRoot[l]])
         keptRoot[l] = static_cast<std::int32_t>(v);
-      if (uf.Size[v] < threshold)
+      if (uf.Size[v] < threshold && static_cast<std::int32_t>(v) != outsideRoot)
         small.push_back(static_cast<std::int32_t>(v));
     }
+    const std::int64_t removedBefore = stats.RegionsRemoved;
     for (const std::int32_t seed : small)
     {
       const std::int32_t root = uf.Find(seed);
       const std::int32_t label = ids[root];
       if (uf.Size[root] >= threshold)
+        continue;
+      if (outside >= 0 && root == uf.Find(outside))
         continue;
       if (p.KeepLargestRegion && keptRoot[label] >= 0 && uf.Find(keptRoot[label]) == root)
         continue;
@@ -503,8 +531,15 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
             uf.Unite(v, static_cast<std::int32_t>(nb[a]));
         }
       }
+      if (p.Background >= 0)
+        for (const std::int32_t v : region)
+          if (ids[v] == p.Background && onBorder(v))
+            joinOutside(v);
       ++stats.RegionsRemoved;
       stats.VoxelsRelabelled += static_cast<std::int64_t>(region.size());
+    }
+    if (stats.RegionsRemoved == removedBefore)
+      break; // a pass that removed nothing: only kept regions are below the threshold
     }
     result.VoxelsRelabelled += stats.VoxelsRelabelled;
     result.Loops.push_back(stats);
@@ -752,7 +787,9 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
     CureIteration iteration;
     if (p.CureTinyRegions)
     {
-      iteration.Tiny = mm::CureTinyRegions(ids, d, numLabels, p.Tiny,
+      TinyRegionParameters tiny = p.Tiny;
+      tiny.Background = background;
+      iteration.Tiny = mm::CureTinyRegions(ids, d, numLabels, tiny,
         [&](double f) { return ReportProgress(progress, base + 0.5 * span * f); });
       if (iteration.Tiny.Aborted)
       {

@@ -42,6 +42,12 @@ struct TinyRegionParameters
   std::int64_t MinimumRegionSize = 64;
   /// Keep the largest region of every label even when it is small, so no label disappears.
   bool KeepLargestRegion = true;
+  /**
+   * Id of the background, or -1. The image's outside is background, so background voxels on
+   * the image border are one region with the outside: never small, never absorbed (else the
+   * non-manifold cure, which sees the outside, and this cure could undo each other forever).
+   */
+  std::int32_t Background = -1;
 };
 
 /// One loop of voxel cluster growing (one row of the left half of the paper's Table 1).
@@ -62,8 +68,10 @@ struct TinyRegionResult
 };
 
 /**
- * Voxel cluster growing, in place. Returns the per-loop statistics. A region with no neighbour
- * inside the image (the image holds one region only) cannot be absorbed and is kept.
+ * Voxel cluster growing, in place. Returns the per-loop statistics. At each threshold, passes
+ * repeat until no region below it remains but the kept ones: the largest of each label
+ * (recomputed every pass, since absorption grows regions) and the background's outside region.
+ * A region with no neighbour inside the image (the image holds one region only) is kept.
  */
 TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels,
   const TinyRegionParameters& p, const ProgressFunction& progress = {});

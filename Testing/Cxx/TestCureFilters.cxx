@@ -229,7 +229,7 @@ void CheckType(int vtkType, Which w, bool cellData, const mmtest::ImageGeometry&
   }
   if (w != Which::NonManifold)
   {
-    EXPECT_EQ(mmtest::CheckMinimumRegionSize(c.Ids.data(), c.Dims, 8, true), "");
+    EXPECT_EQ(mmtest::CheckMinimumRegionSize(c.Ids.data(), c.Dims, 8, true, c.Background), "");
   }
   // Statistics as field data.
   vtkFieldData* fd = out->GetFieldData();
@@ -745,7 +745,7 @@ TEST(CureFilters, BrodmannTable1)
   EXPECT_EQ(r.BadVertices.size(), 0u);
   EXPECT_EQ(r.BadEdges.size(), 0u);
   EXPECT_TRUE(r.Ok());
-  EXPECT_EQ(mmtest::CheckMinimumRegionSize(out.Ids.data(), dims, 64, true), "");
+  EXPECT_EQ(mmtest::CheckMinimumRegionSize(out.Ids.data(), dims, 64, true, out.Background), "");
   EXPECT_EQ(out.Names, in.Names); // no area disappears
 
   // The first non-manifold loop counts what the first tiny-region cure left: the checker agrees.
@@ -763,5 +763,5 @@ TEST(CureFilters, BrodmannTable1)
   for (vtkIdType row = 0; row < t1->GetNumberOfRows(); ++row)
     for (const char* col : { "Threshold", "Regions", "RegionsRemoved", "VoxelsRelabelled" })
       EXPECT_EQ(t1->GetValueByName(row, col).ToInt(), tiny->GetValueByName(row, col).ToInt()) << col;
-  EXPECT_EQ(mmtest::CheckMinimumRegionSize(afterTiny.Ids.data(), dims, 64, true), "");
+  EXPECT_EQ(mmtest::CheckMinimumRegionSize(afterTiny.Ids.data(), dims, 64, true, afterTiny.Background), "");
 }

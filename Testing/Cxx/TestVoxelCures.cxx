@@ -124,7 +124,7 @@ std::string CureAndCheck(std::vector<std::int32_t> ids, const int d[3], std::int
   if (p.CureTinyRegions && p.Tiny.MinimumRegionSize > 1)
   {
     const std::string t = mmtest::CheckMinimumRegionSize(
-      ids.data(), d, p.Tiny.MinimumRegionSize, p.Tiny.KeepLargestRegion);
+      ids.data(), d, p.Tiny.MinimumRegionSize, p.Tiny.KeepLargestRegion, background);
     if (!t.empty())
       s << "tiny: " << t << "; ";
   }
