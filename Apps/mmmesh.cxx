@@ -45,6 +45,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <malloc.h>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -189,6 +190,10 @@ void TableToJson(vtkTable* t, std::ostream& os)
 
 int main(int argc, char* argv[])
 {
+  // Keep freed memory for reuse instead of returning it to the system: the stages allocate
+  // and free mesh- and volume-sized arrays, each fresh mapping costs page faults.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   long long minRegion = 64;
   int iterations = 16;
   bool smooth = true, cure = true, quiet = false;

@@ -212,7 +212,6 @@ struct Flow
     const std::size_t np = C.NumberOfPoints();
     const double minArea2 = 1e-6 * H * H;
     const double maxD = P.MaximumDisplacement * H;
-    const double guard = std::cos(P.MinimumAngle * M_PI / 180.0);
     std::vector<std::int32_t>& changed = WorkChanged;
     changed.clear();
     for (const std::int32_t vv : MovedList)
@@ -226,18 +225,19 @@ struct Flow
           Pn[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
       changed.push_back(static_cast<std::int32_t>(v));
     }
-    auto maxCos = [](const double* a, const double* b, const double* c) {
-      const double* v[3] = { a, b, c };
-      double m = -1;
-      for (int k = 0; k < 3; ++k)
-      {
-        double u[3], w[3];
-        Sub(v[(k + 1) % 3], v[k], u);
-        Sub(v[(k + 2) % 3], v[k], w);
-        const double l = Norm(u) * Norm(w);
-        m = std::max(m, l > 0 ? Dot(u, w) / l : 1.0);
-      }
-      return m;
+    // sin^2 of the smallest angle (opposite the shortest edge): |n|^2 / (l_b^2 l_c^2), n the
+    // edge cross product and l_b, l_c the two longer edges. No square root, no division.
+    const double sinGuard = std::sin(P.MinimumAngle * M_PI / 180.0);
+    const double sin2Guard = sinGuard * sinGuard;
+    auto sin2Ratio = [](const double* a, const double* b, const double* c, double n2, double& den) {
+      double e0[3], e1[3], e2[3];
+      Sub(b, a, e0);
+      Sub(c, b, e1);
+      Sub(a, c, e2);
+      const double l0 = Dot(e0, e0), l1 = Dot(e1, e1), l2 = Dot(e2, e2);
+      const double shortest = std::min(l0, std::min(l1, l2));
+      den = shortest > 0 ? (l0 * l1 * l2) / shortest : 0.0; // product of the two longer
+      return n2;
     };
     auto pn = [&](std::int32_t v) { return &Pn[3 * static_cast<std::size_t>(v)]; };
     auto badTriangle = [&](std::int32_t t) {
@@ -246,13 +246,24 @@ struct Flow
       Sub(pn(tri[1]), pn(tri[0]), e1);
       Sub(pn(tri[2]), pn(tri[0]), e2);
       Cross(e1, e2, n);
-      const double len = Norm(n);
-      if (len < minArea2 || Dot(n, &N0[3 * static_cast<std::size_t>(t)]) < 0.05 * len)
-        return true;
+      const double n2 = Dot(n, n);
+      const double d = Dot(n, &N0[3 * static_cast<std::size_t>(t)]);
+      if (n2 < minArea2 * minArea2 || d < 0 || d * d < 0.0025 * n2)
+        return true; // collapsed, or flipped (> ~87 degrees) against its start
       if (P.MinimumAngle > 0)
       {
-        const double after = maxCos(pn(tri[0]), pn(tri[1]), pn(tri[2]));
-        return after > guard && after > maxCos(X(tri[0]), X(tri[1]), X(tri[2])) + 1e-12;
+        double den = 0;
+        sin2Ratio(pn(tri[0]), pn(tri[1]), pn(tri[2]), n2, den);
+        if (n2 >= sin2Guard * den)
+          return false; // smallest angle at or above the guard
+        // Below the guard: bad only if worse than now (ratios compared without division).
+        double f1[3], f2[3], m[3], den0 = 0;
+        Sub(X(tri[1]), X(tri[0]), f1);
+        Sub(X(tri[2]), X(tri[0]), f2);
+        Cross(f1, f2, m);
+        const double m2 = Dot(m, m);
+        sin2Ratio(X(tri[0]), X(tri[1]), X(tri[2]), m2, den0);
+        return n2 * den0 < m2 * den * (1 - 1e-12);
       }
       return false;
     };
