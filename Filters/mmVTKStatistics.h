@@ -11,7 +11,10 @@
 #ifndef mmVTKStatistics_h
 #define mmVTKStatistics_h
 
+#include "Kernels/mmGeometricFlow.h"
 #include "Kernels/mmVoxelCures.h"
+
+#include <string>
 
 class vtkFieldData;
 class vtkTable;
@@ -22,5 +25,25 @@ void mmTinyRegionTable(const mm::CureResult& r, vtkTable* table);
 void mmNonManifoldTable(const mm::CureResult& r, vtkTable* table);
 /// Add the columns of a table to field data, each name prefixed.
 void mmAddTableToFieldData(vtkTable* table, const char* prefix, vtkFieldData* fd);
+
+/// The flow's figures as one-value field data arrays: FlowIterations, RejectedMoves,
+/// IntersectionRepairs, RemainingIntersections, MaximumRelativeVolumeError,
+/// MaximumDisplacementVoxels.
+void mmAddFlowFigures(vtkFieldData* fd, const mm::FlowResult& r);
+
+/// Set a one-value double array `name` in field data (replacing one of the same name).
+void mmSetScalar(vtkFieldData* fd, const char* name, double value);
+
+class vtkAlgorithm;
+class vtkImageData;
+struct mmLabelField;
+/**
+ * The shared body of the cure filters once the labels are fetched: run mm::CureLabels on
+ * `field` with progress and abort, then replace the label array of `output` (a shallow copy of
+ * the input). Returns false with `error` set when the cure failed (output emptied); an abort
+ * empties the output and returns true.
+ */
+bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
+  const mm::CureParameters& p, mm::CureResult& result, std::string& error);
 
 #endif

@@ -4,6 +4,7 @@
 #include "Kernels/mmGeometricFlow.h"
 #include "Kernels/mmMeshChecks.h"
 #include "mmVTKComplex.h"
+#include "mmVTKStatistics.h"
 
 #include "vtkDataObjectTreeIterator.h"
 #include "vtkDoubleArray.h"
@@ -26,18 +27,12 @@ namespace
 {
 void AddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffix)
 {
-  auto scalar = [&](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName((std::string(name) + suffix).c_str());
-    a->InsertNextValue(value);
-    fd->RemoveArray(a->GetName());
-    fd->AddArray(a);
-  };
-  scalar("MinimumAngle", q.MinimumAngle);
-  scalar("MedianMinimumAngle", q.MedianMinimumAngle);
-  scalar("ShareBelow25Degrees", q.ShareBelow25);
-  scalar("MinimumRadiusRatio", q.MinimumRadiusRatio);
-  scalar("MeanRadiusRatio", q.MeanRadiusRatio);
+  const std::string s = suffix;
+  mmSetScalar(fd, ("MinimumAngle" + s).c_str(), q.MinimumAngle);
+  mmSetScalar(fd, ("MedianMinimumAngle" + s).c_str(), q.MedianMinimumAngle);
+  mmSetScalar(fd, ("ShareBelow25Degrees" + s).c_str(), q.ShareBelow25);
+  mmSetScalar(fd, ("MinimumRadiusRatio" + s).c_str(), q.MinimumRadiusRatio);
+  mmSetScalar(fd, ("MeanRadiusRatio" + s).c_str(), q.MeanRadiusRatio);
   vtkNew<vtkIdTypeArray> h;
   h->SetName((std::string("MinimumAngleHistogram") + suffix).c_str());
   for (const auto c : q.AngleHistogram)
@@ -170,19 +165,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   vtkFieldData* fd = output->GetFieldData();
   AddQuality(fd, before, "Before");
   AddQuality(fd, after, "After");
-  auto scalar = [&](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    fd->RemoveArray(name);
-    fd->AddArray(a);
-  };
-  scalar("FlowIterations", r.Iterations);
-  scalar("RejectedMoves", static_cast<double>(r.RejectedMoves));
-  scalar("IntersectionRepairs", static_cast<double>(r.IntersectionRepairs));
-  scalar("RemainingIntersections", static_cast<double>(r.RemainingIntersections));
-  scalar("MaximumRelativeVolumeError", r.MaximumRelativeVolumeError);
-  scalar("MaximumDisplacementVoxels", r.MaximumDisplacement);
+  mmAddFlowFigures(fd, r);
   return 1;
 }
 

@@ -121,17 +121,8 @@ int vtkMultiMaterialMesh::RequestData(
     mmNonManifoldTable(cure, t);
     mmAddTableToFieldData(t, "NonManifold", output->GetFieldData());
   }
-  auto scalar = [&](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    output->GetFieldData()->AddArray(a);
-  };
-  scalar("FlowIterations", flow.Iterations);
-  scalar("RejectedMoves", static_cast<double>(flow.RejectedMoves));
-  scalar("IntersectionRepairs", static_cast<double>(flow.IntersectionRepairs));
-  scalar("RemainingIntersections", static_cast<double>(flow.RemainingIntersections));
-  scalar("MaximumRelativeVolumeError", flow.MaximumRelativeVolumeError);
+  vtkFieldData* fd = output->GetFieldData();
+  mmAddFlowFigures(fd, flow);
   this->UpdateProgress(1.0);
   return 1;
 }

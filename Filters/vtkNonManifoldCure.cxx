@@ -70,21 +70,15 @@ int vtkNonManifoldCure::RequestData(
   p.NonManifold.Seed = this->Seed;
   p.NonManifold.JoinLoops = this->JoinLoops;
   p.NonManifold.MaximumLoops = this->MaximumLoops;
-  const mm::CureResult r = mm::CureLabels(field.Ids.data(), field.Dims, field.Background,
-    field.NumberOfLabels, p, [this](double f) {
-      this->UpdateProgress(f);
-      return !this->GetAbortExecute();
-    });
+  mm::CureResult r;
+  if (!mmRunCure(this, output, field, p, r, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
   if (r.Aborted)
   {
-    output->Initialize();
     return 1;
-  }
-  if (!r.Error.empty())
-  {
-    output->Initialize();
-    vtkErrorMacro(<< r.Error);
-    return 0;
   }
   this->NumberOfIterations = static_cast<int>(r.Iterations.size());
   this->NumberOfVoxelsRelabelled = r.VoxelsRelabelled;
@@ -93,7 +87,6 @@ int vtkNonManifoldCure::RequestData(
     this->InitialNonManifoldVertices = r.Iterations[0].NonManifold.Loops[0].Vertices;
     this->InitialNonManifoldEdges = r.Iterations[0].NonManifold.Loops[0].Edges;
   }
-  mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
   mmNonManifoldTable(r, this->NonManifoldStatistics);
   mmAddTableToFieldData(this->NonManifoldStatistics, "NonManifold", output->GetFieldData());
   if (p.CureTinyRegions)

@@ -59,19 +59,18 @@ int vtkTinyRegionCure::RequestData(
   p.CureNonManifold = false;
   p.Tiny.MinimumRegionSize = this->MinimumRegionSize;
   p.Tiny.KeepLargestRegion = this->KeepLargestRegion;
-  const mm::CureResult r = mm::CureLabels(field.Ids.data(), field.Dims, field.Background,
-    field.NumberOfLabels, p, [this](double f) {
-      this->UpdateProgress(f);
-      return !this->GetAbortExecute();
-    });
+  mm::CureResult r;
+  if (!mmRunCure(this, output, field, p, r, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
   if (r.Aborted)
   {
-    output->Initialize();
     return 1;
   }
   this->NumberOfVoxelsRelabelled = r.VoxelsRelabelled;
   this->NumberOfRegions = r.FinalRegions;
-  mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
   mmTinyRegionTable(r, this->LoopStatistics);
   mmAddTableToFieldData(this->LoopStatistics, "TinyRegion", output->GetFieldData());
   return 1;
