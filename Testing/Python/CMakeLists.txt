@@ -22,3 +22,4 @@ add_test(NAME Install.Example
   COMMAND "${_py_dir}/TestInstall.sh" "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")
 set_tests_properties(Install.Example PROPERTIES TIMEOUT 600)
 add_test(NAME CLI.Usage COMMAND "${_py_dir}/TestCLI.sh" "$<TARGET_FILE:mmmesh>")
+add_test(NAME CLI.BadInput COMMAND "${_py_dir}/TestBadInputCLI.sh" "$<TARGET_FILE:mmmesh>")
