@@ -762,7 +762,9 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   }
-  result.Remaining = CountNonManifold(ids, d, background);
+  // Verify with a full pass, unless the first (full) pass found nothing to change.
+  if (result.VoxelsRelabelled > 0)
+    result.Remaining = CountNonManifold(ids, d, background);
   result.Converged = result.Remaining.Total() == 0;
   ReportProgress(progress, 1.0);
   return result;
@@ -838,8 +840,8 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
   for (std::size_t v = 0; v < n; ++v)
     result.VoxelsRelabelled += ids[v] != input[v] ? 1 : 0;
   result.FinalRegions = CountRegions(ids, d, numLabels).Regions;
-  if (p.CureNonManifold)
-    result.Remaining = CountNonManifold(ids, d, background);
+  if (p.CureNonManifold && !result.Iterations.empty())
+    result.Remaining = result.Iterations.back().NonManifold.Remaining;
   ReportProgress(progress, 1.0);
   return result;
 }
