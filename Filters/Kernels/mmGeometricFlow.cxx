@@ -65,11 +65,12 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset, WorkGradient;
+  std::vector<double> WorkCot, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset, WorkGradient;
   std::vector<std::uint8_t> WorkActive;
   std::vector<std::int32_t> WorkCheck, WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
   std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
+  double ProposeSeconds = 0, ApplySeconds = 0;
 
   Flow(InterfaceComplex& c, const FlowParameters& p, FlowResult& r)
     : C(c)
@@ -387,11 +388,17 @@ struct Flow
   // One iteration: curves, then patch interiors (seeing the new curves), one step control.
   double Step()
   {
+    const auto t0 = std::chrono::steady_clock::now();
     CurveStep();
     SurfaceStep();
     for (std::size_t c = 0; c < CurveVertices.size(); ++c)
       std::copy_n(&CurveStart[3 * c], 3, &C.Points[3 * static_cast<std::size_t>(CurveVertices[c])]);
-    return Apply();
+    const auto t1 = std::chrono::steady_clock::now();
+    const double m = Apply();
+    const auto t2 = std::chrono::steady_clock::now();
+    ProposeSeconds += std::chrono::duration<double>(t1 - t0).count();
+    ApplySeconds += std::chrono::duration<double>(t2 - t1).count();
+    return m;
   }
 
   void SurfaceStep()
@@ -401,6 +408,8 @@ struct Flow
     std::vector<double>& area = WorkArea;
     std::vector<double>& normal = WorkNormal;
     std::vector<double>& tang = WorkTangent;
+    std::vector<double>& cot = WorkCot; // per vertex-triangle entry: cot at j, cot at k
+    cot.resize(2 * VT.Triangles.size());
     Hc.assign(np, 0.0);
     area.assign(np, 0.0);
     normal.assign(3 * np, 0.0);
@@ -432,11 +441,14 @@ struct Flow
           cen[k] += 0.5 * (xj[k] + xk[k]);
         }
         A += 0.5 * a2;
+        cot[2 * q] = cot[2 * q + 1] = 0;
         if (a2 <= 0)
           continue;
         // cot at j: vectors xi-xj and xk-xj; cot at k: xi-xk and xj-xk.
         const double cotJ = std::min(5.0, std::max(0.0, -Dot(eij, ejk) / a2));
         const double cotK = std::min(5.0, std::max(0.0, Dot(eik, ejk) / a2));
+        cot[2 * q] = cotJ;
+        cot[2 * q + 1] = cotK;
         for (int k = 0; k < 3; ++k)
           K[k] += 0.5 * cotK * eij[k] + 0.5 * cotJ * eik[k];
       }
@@ -475,17 +487,7 @@ struct Flow
         const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
         const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
         const std::int32_t j = tri[(s + 1) % 3], k = tri[(s + 2) % 3];
-        const double* xi = X(tri[s]);
-        double eij[3], eik[3], ejk[3], c[3];
-        Sub(X(j), xi, eij);
-        Sub(X(k), xi, eik);
-        Sub(X(k), X(j), ejk);
-        Cross(eij, eik, c);
-        const double a2 = Norm(c);
-        if (a2 <= 0)
-          continue;
-        const double cotJ = std::min(5.0, std::max(0.0, -Dot(eij, ejk) / a2));
-        const double cotK = std::min(5.0, std::max(0.0, Dot(eik, ejk) / a2));
+        const double cotJ = cot[2 * q], cotK = cot[2 * q + 1];
         const double hj = Class[j] == Surface ? Hc[j] : Hc[v];
         const double hk = Class[k] == Surface ? Hc[k] : Hc[v];
         lap += 0.5 * cotK * (hj - Hc[v]) + 0.5 * cotJ * (hk - Hc[v]);
@@ -724,9 +726,9 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   if (timing)
     std::fprintf(stderr,
       "flow: setup %.3f curve %.3f surface %.3f volume %.3f end %.3f s; step control %lld "
-      "rounds, %lld triangle checks\n",
+      "rounds, %lld triangle checks; propose %.3f s, step control %.3f s\n",
       tSetup, tCurve, tSurface, tVolume, tEnd, static_cast<long long>(f.Rounds),
-      static_cast<long long>(f.Checked));
+      static_cast<long long>(f.Checked), f.ProposeSeconds, f.ApplySeconds);
   // Final figures.
   const std::vector<double> V = MaterialVolumes(c);
   for (std::size_t l = 0; l < V.size(); ++l)
