@@ -88,9 +88,16 @@ inline long long CountIntersections(const std::vector<mmtest::Mesh>& meshes, dou
     }
   // (cell, triangle) pairs sorted by cell: one run per occupied cell.
   std::vector<std::pair<std::array<long long, 3>, int>> entries;
+  std::vector<std::array<double, 6>> boxes(tris.size());
   for (std::size_t t = 0; t < tris.size(); ++t)
   {
-    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    double* lo = boxes[t].data();
+    double* hi = lo + 3;
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = 1e300;
+      hi[a] = -1e300;
+    }
     for (int k = 0; k < 3; ++k)
       for (int a = 0; a < 3; ++a)
       {
@@ -118,6 +125,11 @@ inline long long CountIntersections(const std::vector<mmtest::Mesh>& meshes, dou
     for (std::size_t i = s; i < e; ++i)
       for (std::size_t j = i + 1; j < e; ++j)
       {
+        const auto& bi = boxes[entries[i].second];
+        const auto& bj = boxes[entries[j].second];
+        if (bi[0] > bj[3] || bj[0] > bi[3] || bi[1] > bj[4] || bj[1] > bi[4] || bi[2] > bj[5] ||
+          bj[2] > bi[5])
+          continue; // disjoint boxes: no crossing possible
         const auto& A = tris[entries[i].second];
         const auto& B = tris[entries[j].second];
         int shared = 0;

@@ -1,0 +1,398 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Property test of the whole chain on random label volumes: vtkNonManifoldCure (MinimumRegionSize
+// random in 1..16) -> vtkMultiMaterialPartition -> vtkConstrainedGeometricFlow (1..4
+// iterations). Volumes: 1..40 voxels per axis, 1..12 labels, patterns blobs / noise /
+// checkerboard / mixtures, random spacing (isotropic or anisotropic up to 4:1), sometimes cell
+// labels or a rotated direction; every volume comes from its seed alone (SplitMix64).
+// Invariants, checked test-side after every stage (mmBlockChecks.h, mmIntersections.h):
+//   cure       no error; no region below the threshold but each label's kept largest (and the
+//              background's outside region); no non-manifold voxel configuration;
+//   partition  no error or warning; one block per label; each block closed, oriented, 2-manifold;
+//              volume exact (1e-9); interfaces shared exactly;
+//   flow       no error or warning; the same; volume within 0.5 %; connectivity unchanged,
+//              displacement bound, no fold-over; no self-intersection (independent check).
+// MM_FUZZ_COUNT volumes (default 24, about 20 s) from seed MM_FUZZ_FIRST (default 1). A
+// violating volume prints its reproducer (MM_FUZZ_FIRST=seed MM_FUZZ_COUNT=1) and, with
+// MM_FUZZ_DUMP=DIR, is written to DIR/fuzz-SEED.vti; MM_FUZZ_VERBOSE=1 names each volume first.
+// The last line sums up:
+//   "fuzz: N volumes tried, V volumes with violations, T invariant violations" + per invariant.
+#include "mmBlockChecks.h"
+#include "mmIntersections.h"
+#include "mmMeshChecker.h"
+#include "mmPhantoms.h"
+#include "mmTestHelpers.h"
+
+#include "vtkCommand.h"
+#include "vtkConstrainedGeometricFlow.h"
+#include "vtkExecutive.h"
+#include "vtkImageData.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkNew.h"
+#include "vtkNonManifoldCure.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkCellArray.h"
+#include "vtkXMLImageDataWriter.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+enum class Pattern
+{
+  Blobs,
+  Noise,
+  Checkerboard,
+  Mixture
+};
+const char* PatternName(Pattern p)
+{
+  switch (p)
+  {
+    case Pattern::Blobs:
+      return "blobs";
+    case Pattern::Noise:
+      return "noise";
+    case Pattern::Checkerboard:
+      return "checkerboard";
+    default:
+      return "mixture";
+  }
+}
+
+/// Everything about one random volume, drawn from its seed.
+struct FuzzCase
+{
+  std::uint64_t Seed = 0;
+  int Dims[3] = { 1, 1, 1 };
+  int Labels = 1;
+  Pattern Kind = Pattern::Blobs;
+  double Density = 0.5;  // noise
+  double Radius = 3;     // blobs
+  int Cell = 2;          // checkerboard
+  mmtest::ImageGeometry Geometry;
+  bool Rotated = false;
+  long long MinimumRegionSize = 1;
+  int Iterations = 2;
+
+  std::string Text() const
+  {
+    std::ostringstream s;
+    s << "seed " << Seed << ": " << Dims[0] << "x" << Dims[1] << "x" << Dims[2] << " "
+      << PatternName(Kind) << ", " << Labels << " labels, spacing " << Geometry.Spacing[0] << " "
+      << Geometry.Spacing[1] << " " << Geometry.Spacing[2] << (Geometry.CellData ? ", cell data" : "")
+      << (Rotated ? ", rotated" : "") << ", MinimumRegionSize " << MinimumRegionSize
+      << ", flow iterations " << Iterations;
+    return s.str();
+  }
+};
+
+FuzzCase Draw(std::uint64_t seed)
+{
+  mmdata::Random r(seed * 0x9E3779B97F4A7C15ull + 12345);
+  FuzzCase c;
+  c.Seed = seed;
+  for (int a = 0; a < 3; ++a)
+    c.Dims[a] = r.Integer(1, 40);
+  c.Labels = r.Integer(1, 12);
+  c.Kind = static_cast<Pattern>(r.Integer(0, 3));
+  c.Density = 0.05 + 0.9 * r.Uniform();
+  c.Radius = 1 + 5 * r.Uniform();
+  c.Cell = r.Integer(1, 4);
+  // Spacing: half isotropic (scale 0.1 .. 10), half anisotropic (each axis x 0.5 .. 2).
+  const double scale = std::pow(10.0, -1 + 2 * r.Uniform());
+  const bool anisotropic = r.Integer(0, 1) == 1;
+  for (int a = 0; a < 3; ++a)
+    c.Geometry.Spacing[a] = scale * (anisotropic ? std::pow(2.0, -1 + 2 * r.Uniform()) : 1.0);
+  for (int a = 0; a < 3; ++a)
+    c.Geometry.Origin[a] = 20 * (r.Uniform() - 0.5);
+  c.Geometry.CellData = r.Integer(0, 3) == 0;
+  c.Rotated = r.Integer(0, 7) == 0;
+  if (c.Rotated)
+    mmtest::RotationMatrix(r.Uniform() - 0.5, r.Uniform() - 0.5, r.Uniform() + 0.1,
+      6.283185307179586 * r.Uniform(), c.Geometry.Direction);
+  c.MinimumRegionSize = r.Integer(1, 16);
+  c.Iterations = r.Integer(1, 4);
+  return c;
+}
+
+mmdata::LabelVolume Generate(const FuzzCase& c)
+{
+  const int nx = c.Dims[0], ny = c.Dims[1], nz = c.Dims[2];
+  const std::uint64_t s = c.Seed * 7919 + 1;
+  auto checker = [&](mmdata::LabelVolume& v, int i0, int i1, int j0, int j1, int k0, int k1) {
+    // Labels 0..L cycling, so the background takes part.
+    for (int k = k0; k < k1; ++k)
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i)
+          v.At(i, j, k) = (i / c.Cell + j / c.Cell + k / c.Cell) % (c.Labels + 1);
+  };
+  switch (c.Kind)
+  {
+    case Pattern::Blobs:
+      return mmdata::RandomBlobs(nx, ny, nz, c.Labels, s, 0, c.Radius);
+    case Pattern::Noise:
+      return mmdata::RandomNoise(nx, ny, nz, c.Labels, c.Density, s);
+    case Pattern::Checkerboard:
+    {
+      mmdata::LabelVolume v(nx, ny, nz, 0);
+      checker(v, 0, nx, 0, ny, 0, nz);
+      return v;
+    }
+    default:
+    {
+      // Blobs, sparse noise over them, a checkerboard box in one corner.
+      mmdata::LabelVolume v = mmdata::RandomBlobs(nx, ny, nz, c.Labels, s, 0, c.Radius);
+      const mmdata::LabelVolume n =
+        mmdata::RandomNoise(nx, ny, nz, c.Labels, 0.25 * c.Density, s + 1);
+      for (std::size_t x = 0; x < v.Size(); ++x)
+        if (n.Labels[x])
+          v.Labels[x] = n.Labels[x];
+      checker(v, 0, (nx + 1) / 2, 0, (ny + 1) / 2, 0, (nz + 1) / 2);
+      return v;
+    }
+  }
+}
+
+void Watch(vtkAlgorithm* a, mmtest::ErrorObserver* o)
+{
+  a->AddObserver(vtkCommand::ErrorEvent, o);
+  a->AddObserver(vtkCommand::WarningEvent, o);
+  a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, o);
+}
+
+/// The invariant a violation belongs to (for the summary).
+std::string Category(const std::string& stage, const std::string& v)
+{
+  std::string what = "other";
+  if (v.find("(test-side check)") != std::string::npos)
+    what = "intersection";
+  else if (v.rfind("error", 0) == 0)
+    what = "error";
+  else if (v.rfind("warning", 0) == 0)
+    what = v.find("intersect") != std::string::npos ? "warning-intersections" : "warning";
+  else if (v.find("volume ") != std::string::npos)
+    what = "volume";
+  else if (v.find("manifold") != std::string::npos)
+    what = "topology";
+  else if (v.find("interface") != std::string::npos || v.find(" faces ") != std::string::npos)
+    what = "interface";
+  else if (v.find("region") != std::string::npos)
+    what = "regions";
+  else if (v.find("blocks") != std::string::npos || v.find("material") != std::string::npos ||
+    v.find("field data") != std::string::npos)
+    what = "blocks";
+  else if (v.find("moved") != std::string::npos)
+    what = "displacement";
+  else if (v.find("folded") != std::string::npos)
+    what = "fold-over";
+  else if (v.find("connectivity") != std::string::npos)
+    what = "connectivity";
+  return stage + "." + what;
+}
+
+struct Outcome
+{
+  std::vector<std::pair<std::string, std::string>> Violations; // (category, text)
+  void Add(const std::string& stage, const std::vector<std::string>& list)
+  {
+    for (const std::string& v : list)
+      this->Violations.emplace_back(Category(stage, v), stage + ": " + v);
+  }
+  void Add(const std::string& stage, const std::string& v)
+  {
+    this->Violations.emplace_back(Category(stage, v), stage + ": " + v);
+  }
+};
+
+/// One volume through the chain, every invariant after every stage.
+Outcome RunOne(const FuzzCase& c, vtkSmartPointer<vtkImageData>* imageOut = nullptr)
+{
+  Outcome out;
+  const mmdata::LabelVolume v = Generate(c);
+  auto image = mmtest::MakeImage(v.Dims, c.Geometry, mmtest::MakeIntLabels(v));
+  if (imageOut)
+    *imageOut = image;
+  const double vv = mmtest::VoxelVolumeOf(c.Geometry);
+  const int* dims = v.Dims;
+
+  vtkNew<mmtest::ErrorObserver> oc, op, of;
+  vtkNew<vtkNonManifoldCure> cure;
+  cure->SetInputData(image);
+  cure->SetMinimumRegionSize(c.MinimumRegionSize);
+  Watch(cure, oc);
+  cure->Update();
+  if (oc->Errors)
+    out.Add("cure", "error: " + oc->ErrorText);
+  if (oc->Warnings)
+    out.Add("cure", "warning: " + oc->WarningText);
+  vtkDataArray* cured = c.Geometry.CellData ? cure->GetOutput()->GetCellData()->GetScalars()
+                                            : cure->GetOutput()->GetPointData()->GetScalars();
+  if (!cured || cured->GetNumberOfTuples() != static_cast<vtkIdType>(v.Size()))
+  {
+    out.Add("cure", "error: no cured label array");
+    return out;
+  }
+  mmtest::CompactVolume cv;
+  if (!mmtest::ToCompactVolume(cured, dims, cv))
+  {
+    out.Add("cure", "error: cured labels unreadable");
+    return out;
+  }
+  out.Add("cure", mmtest::CheckRegionRule(cv.Ids.data(), dims, cv.Background, c.MinimumRegionSize));
+  out.Add("cure", mmtest::CheckManifoldVoxels(cv.Ids.data(), dims, cv.Background));
+
+  vtkNew<vtkMultiMaterialPartition> part;
+  part->SetInputData(cure->GetOutput());
+  Watch(part, op);
+  part->Update();
+  if (op->Errors)
+    out.Add("partition", "error: " + op->ErrorText);
+  if (op->Warnings)
+    out.Add("partition", "warning: " + op->WarningText);
+  const mmtest::ExpectedMaterials e = mmtest::ExpectedFromLabels(cured, vv);
+  out.Add("partition", mmtest::CheckMaterials(part->GetOutput(0), e, 1e-9));
+
+  vtkNew<vtkConstrainedGeometricFlow> flow;
+  flow->SetInputData(part->GetOutput(0));
+  flow->SetNumberOfIterations(c.Iterations);
+  Watch(flow, of);
+  flow->Update();
+  if (of->Errors)
+    out.Add("flow", "error: " + of->ErrorText);
+  if (of->Warnings)
+    out.Add("flow", "warning: " + of->WarningText);
+  out.Add("flow", mmtest::CheckMaterials(flow->GetOutput(), e, 0.005));
+  const double h = std::cbrt(vv);
+  out.Add("flow", mmtest::CheckFlowMotion(
+    part->GetOutput(0), flow->GetOutput(), flow->GetMaximumDisplacement() * h));
+  const long long crossings = mmcheck::CountIntersections(mmtest::MeshesOf(flow->GetOutput()), h);
+  if (crossings)
+    out.Add("flow", std::to_string(crossings) + " intersecting triangle pairs (test-side check)");
+  return out;
+}
+} // namespace
+
+// The checkers used below can fail: planted defects are seen.
+TEST(ChainFuzz, CheckersSeeDefects)
+{
+  // Two voxels of label 1 sharing only an edge: non-manifold for label 1.
+  mmdata::LabelVolume v(3, 3, 1, 0);
+  v.At(0, 0, 0) = 1;
+  v.At(1, 1, 0) = 1;
+  EXPECT_FALSE(mmtest::CheckManifoldVoxels(v.Labels.data(), v.Dims, 0).empty());
+  // Label 1 in two regions of 1 and 2 voxels inside a 5^3 volume, threshold 4: the 1-voxel one
+  // is a violation (the 2-voxel one is the label's largest).
+  mmdata::LabelVolume w(5, 5, 5, 0);
+  w.At(1, 1, 1) = 1;
+  w.At(3, 3, 2) = 1;
+  w.At(3, 3, 3) = 1;
+  EXPECT_EQ(mmtest::CheckRegionRule(w.Labels.data(), w.Dims, 0, 4).size(), 1u);
+  EXPECT_TRUE(mmtest::CheckRegionRule(w.Labels.data(), w.Dims, 0, 1).empty());
+  // Two triangles crossing: one intersecting pair.
+  mmtest::Mesh m;
+  m.Points = { 0, 0, 0, 2, 0, 0, 0, 2, 0, 0.5, 0.5, -1, 0.5, 0.5, 1, 1.5, 1.5, 0 };
+  m.Triangles = { 0, 1, 2, 3, 4, 5 };
+  EXPECT_EQ(mmcheck::CountIntersections({ m }, 1.0), 1);
+  m.Points[11] = 4; // the second triangle lifted above the first: none
+  m.Points[14] = 6;
+  m.Points[17] = 5;
+  EXPECT_EQ(mmcheck::CountIntersections({ m }, 1.0), 0);
+  // A partition checked against wrong voxel counts: volume and VoxelVolume violations.
+  mmdata::LabelVolume cube(4, 4, 4, 0);
+  cube.At(1, 1, 1) = cube.At(2, 1, 1) = 1;
+  auto image = mmtest::MakeImage(cube.Dims, mmtest::ImageGeometry(), mmtest::MakeIntLabels(cube));
+  vtkNew<vtkMultiMaterialPartition> p;
+  p->SetInputData(image);
+  p->Update();
+  mmtest::ExpectedMaterials e;
+  e.Voxels["0"] = 61;
+  e.Voxels["1"] = 3;
+  EXPECT_EQ(mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9).size(), 2u);
+  e.Voxels["1"] = 2;
+  EXPECT_TRUE(mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9).empty());
+  e.Voxels["2"] = 5; // a missing block
+  EXPECT_FALSE(mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9).empty());
+}
+
+// The same seed gives the same volume and case.
+TEST(ChainFuzz, CasesAreDeterministic)
+{
+  for (std::uint64_t s : { 1ull, 77ull, 123456789ull })
+  {
+    EXPECT_EQ(Draw(s).Text(), Draw(s).Text());
+    EXPECT_EQ(Generate(Draw(s)).Labels, Generate(Draw(s)).Labels);
+  }
+  EXPECT_NE(Draw(1).Text(), Draw(2).Text());
+}
+
+TEST(ChainFuzz, RandomVolumes)
+{
+  const int count = mmtest::EnvInt("MM_FUZZ_COUNT", 24);
+  const int first = mmtest::EnvInt("MM_FUZZ_FIRST", 1);
+  const char* dump = std::getenv("MM_FUZZ_DUMP");
+  const bool verbose = mmtest::EnvInt("MM_FUZZ_VERBOSE", 0) > 0; // names each seed first
+  const auto t0 = std::chrono::steady_clock::now();
+  long long tried = 0, badVolumes = 0, violations = 0, voxels = 0;
+  std::map<std::string, long long> byCategory, volumesByCategory;
+  for (int n = 0; n < count; ++n)
+  {
+    const FuzzCase c = Draw(static_cast<std::uint64_t>(first) + n);
+    if (verbose)
+    {
+      std::printf("fuzz: running seed %s\n", c.Text().c_str());
+      std::fflush(stdout);
+    }
+    vtkSmartPointer<vtkImageData> image;
+    const Outcome o = RunOne(c, &image);
+    ++tried;
+    voxels += static_cast<long long>(c.Dims[0]) * c.Dims[1] * c.Dims[2];
+    if (o.Violations.empty())
+      continue;
+    ++badVolumes;
+    violations += static_cast<long long>(o.Violations.size());
+    std::map<std::string, int> here;
+    for (const auto& v : o.Violations)
+    {
+      ++byCategory[v.first];
+      here[v.first] = 1;
+    }
+    for (const auto& h : here)
+      ++volumesByCategory[h.first];
+    if (badVolumes <= 20)
+    {
+      std::string text;
+      for (std::size_t i = 0; i < o.Violations.size() && i < 8; ++i)
+        text += "\n    " + o.Violations[i].second.substr(0, 400);
+      ADD_FAILURE() << c.Text() << " (" << o.Violations.size() << " violations; reproduce with "
+                    << "MM_FUZZ_FIRST=" << c.Seed << " MM_FUZZ_COUNT=1)" << text;
+    }
+    if (dump && *dump)
+    {
+      vtkNew<vtkXMLImageDataWriter> w;
+      const std::string file = std::string(dump) + "/fuzz-" + std::to_string(c.Seed) + ".vti";
+      w->SetFileName(file.c_str());
+      w->SetInputData(image);
+      w->Write();
+    }
+  }
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("fuzz: seeds %d..%d, %lld voxels, %.1f s\n", first, first + count - 1, voxels, seconds);
+  for (const auto& b : byCategory)
+    std::printf("fuzz:   %-24s %8lld violations in %6lld volumes\n", b.first.c_str(), b.second,
+      volumesByCategory[b.first]);
+  std::printf("fuzz: %lld volumes tried, %lld volumes with violations, %lld invariant violations\n",
+    tried, badVolumes, violations);
+  std::fflush(stdout);
+  EXPECT_EQ(badVolumes, 0);
+}
