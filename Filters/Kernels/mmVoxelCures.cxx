@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmVoxelCures.h"
 
+#include "mmParallel.h"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -285,25 +287,49 @@ int NonManifoldPlusEdges(const std::int32_t cube[8])
   return __builtin_popcount(EvaluateCube(cube).Edges & 7);
 }
 
+// Every bad lattice vertex (non-manifold vertex or + edge) in lattice order, with the counts;
+// slabs of k in parallel, merged in slab order (the same for every thread count).
+static void ScanNonManifold(const std::int32_t* ids, const Dims& d, std::int32_t background,
+  NonManifoldCount& count, std::vector<std::int64_t>* bad)
+{
+  const int slabs = std::min(d.nz + 1, 64);
+  std::vector<NonManifoldCount> counts(static_cast<std::size_t>(slabs));
+  std::vector<std::vector<std::int64_t>> lists(static_cast<std::size_t>(slabs));
+  ParallelFor(slabs, 1, [&](int, std::int64_t s0, std::int64_t s1) {
+    for (std::int64_t s = s0; s < s1; ++s)
+    {
+      const int k0 = static_cast<int>(s * (d.nz + 1) / slabs);
+      const int k1 = static_cast<int>((s + 1) * (d.nz + 1) / slabs);
+      std::int32_t c[8];
+      for (int k = k0; k < k1; ++k)
+        for (int j = 0; j <= d.ny; ++j)
+          for (int i = 0; i <= d.nx; ++i)
+          {
+            Gather(ids, d, i, j, k, background, c);
+            const CubeState st = EvaluateCube(c);
+            if (!st.Bad())
+              continue;
+            counts[s].Vertices += st.Vertex ? 1 : 0;
+            counts[s].Edges += __builtin_popcount(st.Edges & 7);
+            if (bad)
+              lists[s].push_back((static_cast<std::int64_t>(k) * (d.ny + 1) + j) * (d.nx + 1) + i);
+          }
+    }
+  });
+  for (int s = 0; s < slabs; ++s)
+  {
+    count.Vertices += counts[s].Vertices;
+    count.Edges += counts[s].Edges;
+    if (bad)
+      bad->insert(bad->end(), lists[s].begin(), lists[s].end());
+  }
+}
+
 NonManifoldCount CountNonManifold(const std::int32_t* ids, const Dims& d, std::int32_t background)
 {
   NonManifoldCount n;
-  if (d.Empty())
-    return n;
-  std::int32_t c[8];
-  for (int k = 0; k <= d.nz; ++k)
-  {
-    for (int j = 0; j <= d.ny; ++j)
-    {
-      for (int i = 0; i <= d.nx; ++i)
-      {
-        Gather(ids, d, i, j, k, background, c);
-        const CubeState s = EvaluateCube(c);
-        n.Vertices += s.Vertex ? 1 : 0;
-        n.Edges += __builtin_popcount(s.Edges & 7);
-      }
-    }
-  }
+  if (!d.Empty())
+    ScanNonManifold(ids, d, background, n, nullptr);
   return n;
 }
 
@@ -630,11 +656,10 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
     };
     if (all)
     {
-      std::int64_t lv = 0;
-      for (int k = 0; k <= d.nz; ++k)
-        for (int j = 0; j <= d.ny; ++j)
-          for (int i = 0; i <= d.nx; ++i, ++lv)
-            visit(lv, i, j, k);
+      NonManifoldCount found;
+      ScanNonManifold(ids, d, background, found, &bad);
+      stats.Vertices = found.Vertices;
+      stats.Edges = found.Edges;
     }
     else
     {
