@@ -221,13 +221,42 @@ void mmComplexToPatches(
   }
 }
 
+long double mmExactLabelValue(vtkDataArray* a)
+{
+  switch (a->GetDataType())
+  {
+    case VTK_LONG:
+    case VTK_LONG_LONG:
+    case VTK_ID_TYPE:
+      if (a->GetDataTypeSize() == 8)
+      {
+        std::int64_t v;
+        std::memcpy(&v, a->GetVoidPointer(0), 8);
+        return static_cast<long double>(v);
+      }
+      break;
+    case VTK_UNSIGNED_LONG:
+    case VTK_UNSIGNED_LONG_LONG:
+      if (a->GetDataTypeSize() == 8)
+      {
+        std::uint64_t v;
+        std::memcpy(&v, a->GetVoidPointer(0), 8);
+        return static_cast<long double>(v);
+      }
+      break;
+    default:
+      break;
+  }
+  return static_cast<long double>(a->GetComponent(0, 0));
+}
+
 bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
   mmComplexMapping& mapping, std::string& error)
 {
   mapping = mmComplexMapping();
   c.Clear();
   // Leaves and their labels.
-  std::vector<double> labelValues;
+  std::vector<long double> labelValues;
   {
     vtkSmartPointer<vtkDataObjectTreeIterator> it;
     it.TakeReference(in->NewTreeIterator());
@@ -243,13 +272,14 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       }
       mapping.Blocks.push_back(pd);
       vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
-      labelValues.push_back(lab && lab->GetNumberOfTuples() > 0 ? lab->GetComponent(0, 0) : leaf);
+      labelValues.push_back(
+        lab && lab->GetNumberOfTuples() > 0 ? mmExactLabelValue(lab) : static_cast<long double>(leaf));
       vtkDataArray* vs = pd->GetFieldData()->GetArray("VoxelSize");
       if (vs && vs->GetNumberOfTuples() > 0)
         mapping.VoxelSize = vs->GetComponent(0, 0);
     }
   }
-  std::vector<double> sortedValues = labelValues;
+  std::vector<long double> sortedValues = labelValues;
   std::sort(sortedValues.begin(), sortedValues.end());
   if (std::adjacent_find(sortedValues.begin(), sortedValues.end()) != sortedValues.end())
   {

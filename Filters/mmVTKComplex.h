@@ -40,6 +40,10 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
 void mmComplexToPatches(
   const mm::InterfaceComplex& c, const mmComplexLabels& labels, vtkMultiBlockDataSet* out);
 
+/// The value of a one-tuple integral label array, exact for every 64-bit value (long double
+/// has a 64-bit mantissa on x86-64); other arrays through GetComponent.
+long double mmExactLabelValue(vtkDataArray* array);
+
 /// Where each point of each leaf block of a multiblock lives in the complex.
 struct mmComplexMapping
 {

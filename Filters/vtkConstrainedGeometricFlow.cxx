@@ -102,21 +102,21 @@ int vtkConstrainedGeometricFlow::RequestData(
   p.VoxelSize = mapping.VoxelSize;
   // Block b holds complex label blockLabel[b]: the rank of its Label value (else of its leaf
   // index), the rule of mmMaterialsToComplex. The background block, if any, keeps no volume.
-  std::vector<double> labelOfBlock;
+  std::vector<long double> labelOfBlock;
   for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
   {
     vtkDataArray* lab = mapping.Blocks[b]->GetFieldData()->GetArray("Label");
     labelOfBlock.push_back(
-      lab && lab->GetNumberOfTuples() ? lab->GetComponent(0, 0) : static_cast<double>(b));
+      lab && lab->GetNumberOfTuples() ? mmExactLabelValue(lab) : static_cast<long double>(b));
   }
-  std::vector<double> sorted = labelOfBlock;
+  std::vector<long double> sorted = labelOfBlock;
   std::sort(sorted.begin(), sorted.end());
   std::vector<std::int32_t> blockLabel(labelOfBlock.size());
   for (std::size_t b = 0; b < labelOfBlock.size(); ++b)
   {
     blockLabel[b] = static_cast<std::int32_t>(
       std::lower_bound(sorted.begin(), sorted.end(), labelOfBlock[b]) - sorted.begin());
-    if (labelOfBlock[b] == static_cast<double>(this->BackgroundLabel))
+    if (labelOfBlock[b] == static_cast<long double>(this->BackgroundLabel))
       p.FreeVolumeLabels.push_back(blockLabel[b]);
   }
   this->SetProgressText("Constrained geometric flow");

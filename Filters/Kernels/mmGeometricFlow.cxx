@@ -264,7 +264,8 @@ struct Flow
         Cross(f1, f2, m);
         const double m2 = Dot(m, m);
         sin2Ratio(X(tri[0]), X(tri[1]), X(tri[2]), m2, den0);
-        return n2 * den0 < m2 * den * (1 - 1e-12);
+        // A relative slack of 1e-6 lets the tiny volume-correction offsets through.
+        return n2 * den0 < m2 * den * (1 - 1e-6);
       }
       return false;
     };
@@ -620,6 +621,8 @@ struct Flow
     return true;
   }
 
+  // Correct until every kept volume is within 1e-10 (relative) or `passes` passes: vertices the
+  // step control holds back leave part of the error to the next pass.
   void CorrectVolumes(int passes)
   {
     std::vector<double> offset;
@@ -651,6 +654,8 @@ struct Flow
       const auto pairs = FindIntersectingTriangles(C.Points, C.Triangles, H, first ? nullptr : &only);
       first = false;
       R.RemainingIntersections = static_cast<std::int64_t>(pairs.size());
+      if (std::getenv("MM_FLOW_TIMING"))
+        std::fprintf(stderr, "flow: intersection repair round %d: %zu pairs\n", round, pairs.size());
       if (pairs.empty())
         return;
       std::vector<std::uint8_t> mark(np, 0);
@@ -658,15 +663,20 @@ struct Flow
         for (const std::int32_t t : { pr.first, pr.second })
           for (int a = 0; a < 3; ++a)
             mark[C.Triangles[3 * static_cast<std::size_t>(t) + a]] = 1;
+      bool reverted = false;
       for (std::size_t v = 0; v < np; ++v)
       {
         if (!mark[v])
           continue;
+        reverted = reverted || C.Points[3 * v] != X0[3 * v] || C.Points[3 * v + 1] != X0[3 * v + 1] ||
+          C.Points[3 * v + 2] != X0[3 * v + 2];
         ++R.IntersectionRepairs;
         const double f = round < 4 ? 0.5 : 0.0;
         for (int k = 0; k < 3; ++k)
           C.Points[3 * v + k] = X0[3 * v + k] + f * (C.Points[3 * v + k] - X0[3 * v + k]);
       }
+      if (!reverted)
+        return; // the pairs left intersect at the start positions: nothing to pull back
       only.assign(nt, 0);
       for (std::size_t t = 0; t < nt; ++t)
         for (int a = 0; a < 3; ++a)
@@ -718,7 +728,7 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   }
   if (p.PreserveVolume)
   {
-    f.CorrectVolumes(3);
+    f.CorrectVolumes(30);
     if (p.PreventIntersections && r.IntersectionRepairs > 0)
       f.RepairIntersections();
   }

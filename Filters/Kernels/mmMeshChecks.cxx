@@ -18,18 +18,22 @@ inline double Orient(const double* a, const double* b, const double* c, const do
   return ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
 }
 
-// Does segment pq cross the interior of triangle abc (proper crossing)?
-bool SegmentCrossesTriangle(
-  const double* p, const double* q, const double* a, const double* b, const double* c)
+// Does segment pq cross the interior of triangle abc? Proper crossings only: an orientation
+// within `eps` (a volume, about 1e-9 cell^3) of zero counts as touching, not crossing, so that
+// the many touching configurations of a voxel complex under rounding (rotated grids) are not
+// taken for intersections.
+bool SegmentCrossesTriangle(const double* p, const double* q, const double* a, const double* b,
+  const double* c, double eps)
 {
   const double o1 = Orient(a, b, c, p), o2 = Orient(a, b, c, q);
-  if ((o1 > 0 && o2 > 0) || (o1 < 0 && o2 < 0) || (o1 == 0 && o2 == 0))
+  if (!((o1 > eps && o2 < -eps) || (o1 < -eps && o2 > eps)))
     return false;
   const double s1 = Orient(p, q, a, b), s2 = Orient(p, q, b, c), s3 = Orient(p, q, c, a);
-  return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
+  return (s1 > eps && s2 > eps && s3 > eps) || (s1 < -eps && s2 < -eps && s3 < -eps);
 }
 
-bool TrianglesIntersect(const std::vector<double>& P, const std::int32_t* t, const std::int32_t* u)
+bool TrianglesIntersect(
+  const std::vector<double>& P, const std::int32_t* t, const std::int32_t* u, double eps)
 {
   int shared = 0, ti = -1, ui = -1;
   for (int a = 0; a < 3; ++a)
@@ -46,13 +50,14 @@ bool TrianglesIntersect(const std::vector<double>& P, const std::int32_t* t, con
   if (shared == 1)
   {
     // Only the edges opposite the shared vertex can cross the other triangle.
-    return SegmentCrossesTriangle(X(t[(ti + 1) % 3]), X(t[(ti + 2) % 3]), X(u[0]), X(u[1]), X(u[2])) ||
-      SegmentCrossesTriangle(X(u[(ui + 1) % 3]), X(u[(ui + 2) % 3]), X(t[0]), X(t[1]), X(t[2]));
+    return SegmentCrossesTriangle(
+             X(t[(ti + 1) % 3]), X(t[(ti + 2) % 3]), X(u[0]), X(u[1]), X(u[2]), eps) ||
+      SegmentCrossesTriangle(X(u[(ui + 1) % 3]), X(u[(ui + 2) % 3]), X(t[0]), X(t[1]), X(t[2]), eps);
   }
   for (int e = 0; e < 3; ++e)
   {
-    if (SegmentCrossesTriangle(X(t[e]), X(t[(e + 1) % 3]), X(u[0]), X(u[1]), X(u[2])) ||
-      SegmentCrossesTriangle(X(u[e]), X(u[(e + 1) % 3]), X(t[0]), X(t[1]), X(t[2])))
+    if (SegmentCrossesTriangle(X(t[e]), X(t[(e + 1) % 3]), X(u[0]), X(u[1]), X(u[2]), eps) ||
+      SegmentCrossesTriangle(X(u[e]), X(u[(e + 1) % 3]), X(t[0]), X(t[1]), X(t[2]), eps))
       return true;
   }
   return false;
@@ -72,6 +77,7 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
     for (int a = 0; a < 3; ++a)
       lo[a] = std::min(lo[a], points[3 * v + a]);
   const double inv = 1.0 / cellSize;
+  const double eps = 1e-9 * cellSize * cellSize * cellSize;
   auto cellOf = [&](const float* p) {
     return (static_cast<std::uint64_t>(static_cast<int>((p[2] - lo[2]) * inv)) * 2097143u +
              static_cast<std::uint64_t>(static_cast<int>((p[1] - lo[1]) * inv))) *
@@ -184,7 +190,7 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
           if (!overlap || cellOf(ilo) != cellOfEntry[i])
             continue;
           if (TrianglesIntersect(points, &triangles[3 * static_cast<std::size_t>(t)],
-                &triangles[3 * static_cast<std::size_t>(u)]))
+                &triangles[3 * static_cast<std::size_t>(u)], eps))
             out.emplace_back(std::min(t, u), std::max(t, u));
         }
       }
