@@ -27,6 +27,7 @@ option(MM_BUILD_PLUGIN "Build the ParaView plugin (needs ParaView)" ON)
 option(MM_BUILD_PYTHON "Wrap the module for Python as package 'multimaterial'" ON)
 option(MM_BUILD_TESTING "Build the tests" ON)
 option(MM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MM_BUILD_FUZZERS "Build the libFuzzer targets of Testing/Fuzz (clang; scripts/fuzz-libfuzzer.sh)" OFF)
 
 # ParaView first, with explicit components (without them it needs Qt, GDAL, HDF5 ...).
 find_package(ParaView 5.11 QUIET
@@ -121,6 +122,10 @@ write_basic_package_version_file("${CMAKE_BINARY_DIR}/MultiMaterialMeshingConfig
 install(FILES "${CMAKE_BINARY_DIR}/MultiMaterialMeshingConfig.cmake"
   "${CMAKE_BINARY_DIR}/MultiMaterialMeshingConfigVersion.cmake"
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/MultiMaterialMeshing")
+
+if(MM_BUILD_FUZZERS)
+  add_subdirectory(Testing/Fuzz)
+endif()
 
 if(MM_BUILD_TESTING)
   enable_testing()

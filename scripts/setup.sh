@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Install, idempotently, every Debian 12 package MultiMaterialMeshing needs to build, test and run.
 # Run as root, or as a user with sudo. Packages already present are not reinstalled.
+#   setup.sh [--fuzz]   --fuzz: also FUZZ_PACKAGES (below), for scripts/fuzz-libfuzzer.sh
 set -euo pipefail
 
 PACKAGES=(
@@ -10,6 +11,12 @@ PACKAGES=(
   xvfb xauth imagemagick time
   mricron-data
 )
+# Only for scripts/fuzz-libfuzzer.sh, which runs `setup.sh --fuzz`: clang and its libFuzzer and
+# sanitizer runtimes.
+FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=("${FUZZ_PACKAGES[@]}")
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

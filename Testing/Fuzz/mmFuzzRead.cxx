@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// libFuzzer target: file reading + the pipeline entry points (scripts/fuzz-libfuzzer.sh).
+// Input: one mode byte, then the bytes of a file.
+//   mode bit 0      0: .vti (vtkXMLImageDataReader, ReadFromInputString), 1: NIfTI (written to a
+//                   temporary file and read by vtkNIFTIImageReader)
+//   mode bit 1      NIfTI file name .nii.gz (else .nii)
+//   mode bits 2..5  MinimumRegionSize - 1 of the cures (1..16)
+//   mode bit 6      labels from the cell scalars (else the point scalars)
+// An image of at most 8192 voxels and 48 per axis (known from UpdateInformation, before any
+// voxel is read) goes through vtkTinyRegionCure, vtkNonManifoldCure -> vtkMultiMaterialPartition
+// -> vtkConstrainedGeometricFlow -> vtkMultiMaterialMeshQuality, and vtkMultiMaterialMesh.
+// Errors are expected (bad input); crashes, sanitizer reports, leaks of the project's own
+// objects and hangs are findings.
+#include "vtkCellData.h"
+#include "vtkConstrainedGeometricFlow.h"
+#include "vtkDataArray.h"
+#include "vtkDataObject.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkLogger.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialMesh.h"
+#include "vtkMultiMaterialMeshQuality.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkNIFTIImageReader.h"
+#include "vtkNew.h"
+#include "vtkNonManifoldCure.h"
+#include "vtkObject.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTinyRegionCure.h"
+#include "vtkXMLImageDataReader.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <unistd.h>
+
+namespace
+{
+const long long MaxVoxels = 8192;
+const int MaxAxis = 48;
+
+struct Quiet
+{
+  Quiet()
+  {
+    vtkObject::GlobalWarningDisplayOff();
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  }
+} quiet;
+
+/// Read the information only; true when the whole extent is within the cap.
+bool SmallEnough(vtkAlgorithm* reader)
+{
+  reader->UpdateInformation();
+  vtkInformation* info = reader->GetOutputInformation(0);
+  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    return false;
+  int e[6];
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), e);
+  long long n = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    const long long len = static_cast<long long>(e[2 * a + 1]) - e[2 * a] + 1;
+    if (len < 0 || len > MaxAxis)
+      return false;
+    n *= len;
+  }
+  return n <= MaxVoxels;
+}
+
+void Pipeline(vtkImageData* image, int minRegion, bool cells)
+{
+  const int association =
+    cells ? vtkDataObject::FIELD_ASSOCIATION_CELLS : vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* scalars =
+    cells ? image->GetCellData()->GetScalars() : image->GetPointData()->GetScalars();
+  const char* name = scalars && scalars->GetName() ? scalars->GetName() : nullptr;
+  auto select = [&](vtkAlgorithm* a) {
+    if (name)
+      a->SetInputArrayToProcess(0, 0, 0, association, name);
+  };
+  {
+    vtkNew<vtkTinyRegionCure> tiny;
+    tiny->SetInputData(image);
+    tiny->SetMinimumRegionSize(minRegion);
+    select(tiny);
+    tiny->Update();
+  }
+  vtkNew<vtkNonManifoldCure> cure;
+  cure->SetInputData(image);
+  cure->SetMinimumRegionSize(minRegion);
+  select(cure);
+  vtkNew<vtkMultiMaterialPartition> partition;
+  partition->SetInputConnection(cure->GetOutputPort());
+  select(partition);
+  vtkNew<vtkConstrainedGeometricFlow> flow;
+  flow->SetInputConnection(partition->GetOutputPort(0));
+  flow->SetNumberOfIterations(2);
+  vtkNew<vtkMultiMaterialMeshQuality> quality;
+  quality->SetInputConnection(flow->GetOutputPort());
+  quality->Update();
+  partition->Update(); // port 1 too
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  mesh->SetMinimumRegionSize(minRegion);
+  mesh->SetNumberOfIterations(1);
+  select(mesh);
+  mesh->Update();
+}
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+  if (size < 2)
+    return 0;
+  const std::uint8_t mode = data[0];
+  const std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
+  const int minRegion = 1 + ((mode >> 2) & 15);
+  const bool cells = (mode & 64) != 0;
+  try
+  {
+    if ((mode & 1) == 0)
+    {
+      vtkNew<vtkXMLImageDataReader> reader;
+      reader->ReadFromInputStringOn();
+      reader->SetInputString(bytes);
+      if (!SmallEnough(reader))
+        return 0;
+      reader->Update();
+      if (vtkImageData* image = reader->GetOutput())
+        Pipeline(image, minRegion, cells);
+    }
+    else
+    {
+      const std::string file = "/tmp/mmFuzzRead-" + std::to_string(getpid()) +
+        ((mode & 2) ? ".nii.gz" : ".nii");
+      if (FILE* f = std::fopen(file.c_str(), "wb"))
+      {
+        std::fwrite(bytes.data(), 1, bytes.size(), f);
+        std::fclose(f);
+      }
+      vtkNew<vtkNIFTIImageReader> reader;
+      reader->SetFileName(file.c_str());
+      if (SmallEnough(reader))
+      {
+        reader->Update();
+        if (vtkImageData* image = reader->GetOutput())
+          Pipeline(image, minRegion, cells);
+      }
+      std::remove(file.c_str());
+    }
+  }
+  catch (const std::exception&)
+  {
+    // A reader running out of memory on a corrupt header throws; mmmesh must catch it too.
+  }
+  return 0;
+}
