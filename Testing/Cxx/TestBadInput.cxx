@@ -627,6 +627,23 @@ TEST(BadInput, OneByOneByN)
   ExpectCorrect(Image<vtkIntArray>(v, Identity(4), ImageGeometry()), ImageGeometry(), s);
 }
 
+// CORRECT: the shortest column with a middle material, 1x1x3 labels 1 2 3: 3 blocks, the middle
+// one a cube whose 8 vertices all lie on junction curves (3 labels); volumes within 0.5 % after
+// the flow like every other material (README: volumes kept per material to 1e-6).
+TEST(BadInput, OneByOneByThreeLabels)
+{
+  mmdata::LabelVolume v(1, 1, 3, 0);
+  for (int k = 0; k < 3; ++k)
+    v.At(0, 0, k) = k + 1;
+  Correct s;
+  s.Blocks = 3;
+  s.CuredBlocks = 3;
+  s.MinimumRegionSize = 1;
+  s.Iterations = 16;
+  s.SameLabelsAfterCure = true;
+  ExpectCorrect(Image<vtkIntArray>(v, Identity(4), ImageGeometry()), ImageGeometry(), s);
+}
+
 // CORRECT: non-unit and anisotropic spacing (0.5, 2, 3.25), an origin and an extent not at 0,
 // point and cell labels: volumes are voxels x 3.25 exactly.
 TEST(BadInput, AnisotropicSpacing)
