@@ -32,6 +32,7 @@
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 #include "vtkSTLWriter.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkSmartPointer.h"
 #include "vtkTable.h"
 #include "vtkVariant.h"
@@ -188,7 +189,7 @@ void TableToJson(vtkTable* t, std::ostream& os)
 }
 } // namespace
 
-int main(int argc, char* argv[])
+int Run(int argc, char* argv[])
 {
   // Keep freed memory for reuse instead of returning it to the system: the stages allocate
   // and free mesh- and volume-sized arrays, each fresh mapping costs page faults.
@@ -326,6 +327,23 @@ int main(int argc, char* argv[])
   vtkNew<ErrorCatcher> readErrors;
   reader->AddObserver(vtkCommand::ErrorEvent, readErrors);
   reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, readErrors);
+  // The header first: refuse extents no volume of labels can have before allocating them.
+  reader->UpdateInformation();
+  if (!readErrors->Message.empty())
+    return Fail(2, "cannot read '" + input + "': " + readErrors->Message);
+  {
+    int we[6] = { 0, -1, 0, -1, 0, -1 };
+    vtkInformation* info = reader->GetOutputInformation(0);
+    if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+      info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), we);
+    long double points = 1;
+    for (int a = 0; a < 3; ++a)
+      points *= std::max<long double>(0, static_cast<long double>(we[2 * a + 1]) - we[2 * a] + 1);
+    if (points > 2147483647.0L)
+      return Fail(2, "cannot read '" + input + "': its header claims " +
+          std::to_string(static_cast<long long>(std::min<long double>(points, 9e18L))) +
+          " voxels (more than 2^31-1); the file is corrupt or too large");
+  }
   reader->Update();
   vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
   if (!readErrors->Message.empty())
@@ -374,7 +392,9 @@ int main(int argc, char* argv[])
       vtkNew<vtkXMLImageDataWriter> w;
       w->SetFileName(labelsFile.c_str());
       w->SetInputData(labels);
-      ok = w->Write();
+      vtkNew<ErrorCatcher> we;
+      w->AddObserver(vtkCommand::ErrorEvent, we);
+      ok = w->Write() && we->Message.empty();
     }
     else
     {
@@ -386,7 +406,8 @@ int main(int argc, char* argv[])
       w->Write();
       ok = we->Message.empty();
     }
-    if (!ok)
+    struct stat lst;
+    if (!ok || stat(labelsFile.c_str(), &lst) != 0 || lst.st_size == 0)
       return Fail(2, "cannot write '" + labelsFile + "'");
   }
   vtkNew<vtkMultiMaterialPartition> partition;
@@ -415,7 +436,17 @@ int main(int argc, char* argv[])
   }
 
   // Write.
-  if (toVtm)
+  if (toVtm && meshes->GetNumberOfBlocks() == 0)
+  {
+    // No material: VTK's writer writes nothing for an empty multiblock; write a valid empty one.
+    std::ofstream vtm(output);
+    vtm << "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" "
+           "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <vtkMultiBlockDataSet>\n"
+           "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
+    if (!vtm.good())
+      return Fail(2, "cannot write '" + output + "'");
+  }
+  else if (toVtm)
   {
     vtkNew<vtkXMLMultiBlockDataWriter> w;
     w->SetFileName(output.c_str());
@@ -568,4 +599,20 @@ int main(int argc, char* argv[])
     js << "\n}\n";
   }
   return 0;
+}
+
+int main(int argc, char* argv[])
+{
+  try
+  {
+    return Run(argc, argv);
+  }
+  catch (const std::bad_alloc&)
+  {
+    return Fail(2, "out of memory (is the input much larger than it should be?)");
+  }
+  catch (const std::exception& e)
+  {
+    return Fail(1, std::string("internal error: ") + e.what());
+  }
 }

@@ -292,7 +292,8 @@ int NonManifoldPlusEdges(const std::int32_t cube[8])
 static void ScanNonManifold(const std::int32_t* ids, const Dims& d, std::int32_t background,
   NonManifoldCount& count, std::vector<std::int64_t>* bad)
 {
-  const int slabs = std::min(d.nz + 1, 64);
+  // Slabs (and threads) only when the volume is large enough to pay for them.
+  const int slabs = d.Size() < (std::size_t(1) << 20) ? 1 : std::min(d.nz + 1, 64);
   std::vector<NonManifoldCount> counts(static_cast<std::size_t>(slabs));
   std::vector<std::vector<std::int64_t>> lists(static_cast<std::size_t>(slabs));
   ParallelFor(slabs, 1, [&](int, std::int64_t s0, std::int64_t s1) {
