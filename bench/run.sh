@@ -7,6 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 THREADS=${1:-$(nproc)}
 RUNS=${RUNS:-3}
+RUNS_LARGE=${RUNS_LARGE:-1} # runs on the upsampled volumes (minutes each)
 ./scripts/setup.sh
 command -v /usr/bin/time >/dev/null || apt-get install -y -qq time
 ./scripts/build.sh
@@ -21,6 +22,7 @@ DATASETS="brodmann:$T/brodmann.nii.gz aal:$T/aal.nii.gz brodmann2x:$W/brodmann2x
 
 median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 measure() { # measure NAME CMD... -> "wall_s peak_kb" medians
+  shift
   local walls="" mems=""
   for r in $(seq 1 "$RUNS"); do
     /usr/bin/time -f "%e %M" -o "$W/time.txt" "$@" > "$W/out.txt" 2>&1 || { cat "$W/out.txt"; return 1; }
@@ -36,6 +38,8 @@ OUT=bench/results.md
 } > "$OUT"
 for ds in $DATASETS; do
   name=${ds%%:*}; file=${ds#*:}
+  RUNS_SMALL=$RUNS
+  case $name in *2x|*3x) RUNS=$RUNS_LARGE ;; esac
   read -r ow om < <(measure ours $B/mmmesh --quiet --threads "$THREADS" "$file" "$W/$name.vtm" --stats "$W/$name.json")
   stats=$(/usr/bin/python3 -c "
 import json; s=json.load(open('$W/$name.json')); t=s['times']
@@ -50,13 +54,12 @@ r.SetFileName(f); r.UpdateInformation(); e=r.GetOutputInformation(0).Get(r.GetEx
 print((e[1]-e[0]+1)*(e[3]-e[2]+1)*(e[5]-e[4]+1))")
   echo "| $name | $vox | ours ($stages) | $ow | $((om / 1024)) | $otri | 1 |" >> "$OUT"
   for peer in slicer dmc; do
-    if [ "$name" = brodmann3x ] && [ "$peer" = slicer ] && [ -z "${BENCH_ALL:-}" ]; then RUNSAVE=$RUNS; RUNS=1; fi
     read -r pw pm < <(measure $peer $B/mmpeers $peer "$file" "$THREADS")
     ptri=$(awk '{print $4}' "$W/out.txt")
     ratio=$(awk -v a="$ow" -v b="$pw" 'BEGIN {printf "%.2f", a / b}')
     echo "| $name | $vox | peer $peer | $pw | $((pm / 1024)) | $ptri | $ratio |" >> "$OUT"
-    [ -n "${RUNSAVE:-}" ] && RUNS=$RUNSAVE && unset RUNSAVE
   done
+  RUNS=$RUNS_SMALL
 done
-echo "threads: $THREADS, runs: $RUNS (median), $(nproc) cores" >> "$OUT"
+echo "threads: $THREADS; medians of $RUNS runs ($RUNS_LARGE on the upsampled volumes); $(nproc) cores" >> "$OUT"
 cat "$OUT"
