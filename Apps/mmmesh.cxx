@@ -391,6 +391,7 @@ int Run(int argc, char* argv[])
     {
       vtkNew<vtkXMLImageDataWriter> w;
       w->SetFileName(labelsFile.c_str());
+      w->SetDataModeToBinary(); // no appended section, see below
       w->SetInputData(labels);
       vtkNew<ErrorCatcher> we;
       w->AddObserver(vtkCommand::ErrorEvent, we);
@@ -451,6 +452,10 @@ int Run(int argc, char* argv[])
     vtkNew<vtkXMLMultiBlockDataWriter> w;
     w->SetFileName(output.c_str());
     w->SetCompressionLevel(1); // fast zlib
+    // Inline binary, not the default appended section: Debian 12's security update of expat
+    // (2.5.0-1+deb12u2, reparse deferral) makes ParaView 5.11's reader fail on large appended
+    // sections ("not well-formed (invalid token)"); inline data reads everywhere.
+    w->SetDataModeToBinary();
     w->SetInputData(meshes);
     vtkNew<ErrorCatcher> we;
     w->AddObserver(vtkCommand::ErrorEvent, we);
@@ -480,6 +485,7 @@ int Run(int argc, char* argv[])
       {
         auto x = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
         x->SetFileName(file.c_str());
+        x->SetDataModeToBinary(); // see the .vtm writer
         w = x;
       }
       else if (format == "stl")

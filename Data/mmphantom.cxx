@@ -66,6 +66,7 @@ int main(int argc, char* argv[])
   }
   image->GetPointData()->SetScalars(labels);
   vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetDataModeToBinary(); // inline: large appended sections trip Debian 12's updated expat
   writer->SetFileName(argv[2]);
   writer->SetInputData(image);
   if (writer->Write() != 1)

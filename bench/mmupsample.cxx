@@ -48,7 +48,6 @@ int main(int argc, char* argv[])
   w->SetInputData(out);
   w->SetFileName(argv[3]);
   w->SetCompressorTypeToNone();
-  w->SetDataModeToAppended();
-  w->EncodeAppendedDataOff();
+  w->SetDataModeToBinary(); // inline: large appended sections trip Debian 12's updated expat
   return w->Write() ? 0 : 1;
 }
