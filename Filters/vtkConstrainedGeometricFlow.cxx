@@ -138,6 +138,11 @@ int vtkConstrainedGeometricFlow::RequestData(
   this->NumberOfRemainingIntersections = r.RemainingIntersections;
   this->MaximumRelativeVolumeError = r.MaximumRelativeVolumeError;
   this->MaximumDisplacementDone = r.MaximumDisplacement;
+  if (this->PreserveVolume && r.MaximumRelativeVolumeError > 1e-3)
+  {
+    vtkWarningMacro(<< "a material's volume is off by " << 100 * r.MaximumRelativeVolumeError
+                    << " % after the flow (too few movable vertices)");
+  }
   if (r.RemainingIntersections > 0)
   {
     vtkWarningMacro(<< r.RemainingIntersections << " triangle pairs still intersect");

@@ -146,6 +146,28 @@ struct Flow
         CurveB[v] = found[1];
       }
     }
+    // A patch without interior vertices cannot move to give back the volume its bounding
+    // curves would take (a one-voxel-wide strip, a single face): the curve vertices around such
+    // a patch stay fixed, so every material's volume can be kept.
+    std::vector<std::int64_t> interior(Patches.size(), 0);
+    for (std::size_t v = 0; v < np; ++v)
+      if (Class[v] == Surface)
+        ++interior[Patch[v]];
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (Class[v] != Curve)
+        continue;
+      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+      {
+        const std::int32_t t = VT.Triangles[q];
+        auto it = patchIds.find(std::make_pair(C.Inner[t], C.Outer[t]));
+        if (it == patchIds.end() || interior[it->second] == 0)
+        {
+          Class[v] = Fixed;
+          break;
+        }
+      }
+    }
     for (std::size_t v = 0; v < np; ++v)
       if (Class[v] == Curve)
         CurveVertices.push_back(static_cast<std::int32_t>(v));
