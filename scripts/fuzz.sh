@@ -8,6 +8,7 @@
 #                               FIRST (seed 1),
 #                               MM_FUZZ_DUMP=DIR (write violating volumes as DIR/fuzz-SEED.vti)
 # Reproduce one volume: MM_FUZZ_FIRST=SEED MM_FUZZ_COUNT=1 $BUILD_DIR/bin/TestChainFuzz
+# Each violating volume is listed in $BUILD_DIR/fuzz-violations.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 COUNT=${1:-10000}
@@ -40,7 +41,10 @@ for f in "$LOGS"/shard*.log; do # a shard without its summary died: name the vol
     tail -5 "$f"
   fi
 done
-# Reproducers of the first violating volumes, then the sums over the shards.
+# Every violating volume, one line each, in $BUILD_DIR/fuzz-violations.txt; the reproducers of
+# the first ones; then the sums over the shards.
+grep -h '^fuzz: violating seed' "$LOGS"/shard*.log | sort -t' ' -k4n > "$BUILD_DIR/fuzz-violations.txt" || true
+echo "fuzz: $(wc -l < "$BUILD_DIR/fuzz-violations.txt") violating volumes listed in $BUILD_DIR/fuzz-violations.txt"
 grep -h -E '^(seed [0-9]+:|    (cure|partition|flow): )' "$LOGS"/shard*.log | head -60 || true
 awk -v secs=$(($(date +%s) - start)) -v jobs=${#pids[@]} '
   /^fuzz: [0-9]+ volumes tried/ { tried += $2; bad += $5; viol += $9; shards++ }

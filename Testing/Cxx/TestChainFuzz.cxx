@@ -9,7 +9,8 @@
 //              background's outside region); no non-manifold voxel configuration;
 //   partition  no error or warning; one block per label; each block closed, oriented, 2-manifold;
 //              volume exact (1e-9); interfaces shared exactly;
-//   flow       no error or warning; the same; volume within 0.5 %; connectivity unchanged,
+//   flow       no error or warning (but "volume is off": judged by the volumes); the same;
+//              volume within 0.5 %; connectivity unchanged,
 //              displacement bound, no fold-over; no self-intersection (independent check).
 // MM_FUZZ_COUNT volumes (default 24, about 20 s) from seed MM_FUZZ_FIRST (default 1). A
 // violating volume prints its reproducer (MM_FUZZ_FIRST=seed MM_FUZZ_COUNT=1) and, with
@@ -269,7 +270,13 @@ Outcome RunOne(const FuzzCase& c, vtkSmartPointer<vtkImageData>* imageOut = null
   flow->Update();
   if (of->Errors)
     out.Add("flow", "error: " + of->ErrorText);
-  if (of->Warnings)
+  // The flow warns when it could not keep a volume: the measured volumes below judge that
+  // (0.5 %); any other warning (intersections left) is a violation.
+  int volumeWarnings = 0;
+  for (std::size_t at = of->WarningText.find("volume is off"); at != std::string::npos;
+       at = of->WarningText.find("volume is off", at + 1))
+    ++volumeWarnings;
+  if (of->Warnings > volumeWarnings)
     out.Add("flow", "warning: " + of->WarningText);
   out.Add("flow", mmtest::CheckMaterials(flow->GetOutput(), e, 0.005));
   const double h = std::cbrt(vv);
@@ -307,6 +314,13 @@ TEST(ChainFuzz, CheckersSeeDefects)
   m.Points[14] = 6;
   m.Points[17] = 5;
   EXPECT_EQ(mmcheck::CountIntersections({ m }, 1.0), 0);
+  // Coplanar triangles: overlapping is one pair, side by side (touching) is none.
+  mmtest::Mesh flat;
+  flat.Points = { 0, 0, 0, 2, 0, 0, 0, 2, 0, 0.5, 0.5, 0, 3, 0.5, 0, 0.5, 3, 0 };
+  flat.Triangles = { 0, 1, 2, 3, 4, 5 };
+  EXPECT_EQ(mmcheck::CountIntersections({ flat }, 1.0), 1);
+  flat.Points = { 0, 0, 0, 2, 0, 0, 0, 2, 0, 2, 2, 0, 0, 2.5, 0, 2.5, 0, 0 };
+  EXPECT_EQ(mmcheck::CountIntersections({ flat }, 1.0), 0);
   // A partition checked against wrong voxel counts: volume and VoxelVolume violations.
   mmdata::LabelVolume cube(4, 4, 4, 0);
   cube.At(1, 1, 1) = cube.At(2, 1, 1) = 1;
@@ -366,8 +380,13 @@ TEST(ChainFuzz, RandomVolumes)
       ++byCategory[v.first];
       here[v.first] = 1;
     }
+    std::string names;
     for (const auto& h : here)
+    {
       ++volumesByCategory[h.first];
+      names += (names.empty() ? "" : ",") + h.first;
+    }
+    std::printf("fuzz: violating %s [%s]\n", c.Text().c_str(), names.c_str());
     if (badVolumes <= 20)
     {
       std::string text;

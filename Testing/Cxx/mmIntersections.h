@@ -6,7 +6,9 @@
  * All triangles of all meshes are merged by bit-identical coordinates (a triangle shared by two
  * materials counts once), hashed into a uniform grid of cubic cells, and every pair in a cell
  * that shares fewer than two vertices is tested: an edge of one triangle that does not touch a
- * shared vertex crossing the other triangle strictly inside both (Moller-Trumbore). Pairs
+ * shared vertex crossing the other triangle strictly inside both (Moller-Trumbore; coplanar
+ * configurations, which rounding makes common in flat voxel patches, by an exact-in-the-plane
+ * overlap test instead of the ill-conditioned 3D one). Pairs
  * sharing an edge are left to the fold-over test (normals never flip). Any cell size gives the
  * same answer; about the edge length is fastest. Header-only; used by TestFlow and
  * TestChainFuzz. Nothing here includes a project header.
@@ -29,7 +31,44 @@
 namespace mmcheck
 {
 
-/// Segment (p, q) crossing triangle (a, b, c) strictly inside both (Moller-Trumbore).
+/// Coplanar case: segment (p, q) and triangle (a, b, c) in one plane of normal n; true when the
+/// segment enters the triangle's interior (an endpoint strictly inside, or an edge crossed
+/// properly), with tolerances relative to `length2` (a squared length of the configuration).
+inline bool CoplanarSegmentHits(const double* p, const double* q, const double* a,
+  const double* b, const double* c, const double n[3], double length2)
+{
+  int drop = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::fabs(n[k]) > std::fabs(n[drop]))
+      drop = k;
+  const int x = drop == 0 ? 1 : 0, y = drop == 2 ? 1 : 2;
+  auto orient = [&](const double* u, const double* v, const double* w) {
+    return (v[x] - u[x]) * (w[y] - u[y]) - (v[y] - u[y]) * (w[x] - u[x]);
+  };
+  const double eps = 1e-9 * length2;
+  const double s = orient(a, b, c) > 0 ? 1.0 : -1.0;
+  auto inside = [&](const double* w) {
+    return s * orient(a, b, w) > eps && s * orient(b, c, w) > eps && s * orient(c, a, w) > eps;
+  };
+  if (inside(p) || inside(q))
+    return true;
+  const double* tri[3] = { a, b, c };
+  for (int e = 0; e < 3; ++e)
+  {
+    const double* u = tri[e];
+    const double* w = tri[(e + 1) % 3];
+    const double o1 = orient(p, q, u), o2 = orient(p, q, w), o3 = orient(u, w, p),
+                 o4 = orient(u, w, q);
+    if (((o1 > eps && o2 < -eps) || (o1 < -eps && o2 > eps)) &&
+      ((o3 > eps && o4 < -eps) || (o3 < -eps && o4 > eps)))
+      return true;
+  }
+  return false;
+}
+
+/// Segment (p, q) crossing triangle (a, b, c) strictly inside both (Moller-Trumbore); a segment
+/// parallel to the triangle's plane (relative to the lengths) crosses only when it lies in the
+/// plane and enters the triangle (CoplanarSegmentHits).
 inline bool SegmentHits(
   const double* p, const double* q, const double* a, const double* b, const double* c)
 {
@@ -44,8 +83,26 @@ inline bool SegmentHits(
   h[1] = d[2] * e2[0] - d[0] * e2[2];
   h[2] = d[0] * e2[1] - d[1] * e2[0];
   const double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
-  if (std::fabs(det) < 1e-14)
-    return false;
+  auto norm = [](const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
+  const double ld = norm(d), l1 = norm(e1), l2 = norm(e2);
+  if (std::fabs(det) <= 1e-12 * ld * l1 * l2)
+  {
+    const double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+      e1[0] * e2[1] - e1[1] * e2[0] };
+    const double nn = norm(n);
+    const double L = std::max(ld, std::max(l1, l2));
+    if (!(nn > 0))
+      return false; // degenerate triangle: the topology checks report it
+    double dp = 0, dq = 0;
+    for (int i = 0; i < 3; ++i)
+    {
+      dp += (p[i] - a[i]) * n[i] / nn;
+      dq += (q[i] - a[i]) * n[i] / nn;
+    }
+    if (std::fabs(dp) > 1e-9 * L || std::fabs(dq) > 1e-9 * L)
+      return false; // parallel, off the plane
+    return CoplanarSegmentHits(p, q, a, b, c, n, L * L);
+  }
   const double inv = 1.0 / det;
   for (int i = 0; i < 3; ++i)
     s[i] = p[i] - a[i];
