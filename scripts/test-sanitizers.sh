@@ -12,10 +12,10 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${JOBS:-2}
-# detect_leaks=0: VTK's and ParaView's libraries keep objects alive until exit (singletons,
-# factories, the output window), which LeakSanitizer reports from every VTK executable; the
-# filters' own leaks would be among them, unreadable. Everything else ASan checks stays on.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
+# LeakSanitizer stays on: these python-less VTK executables report no leak at exit (checked
+# with ParaView 5.11's VTK of Debian 12). Should a VTK update bring exit-time leaks of its
+# singletons, run with ASAN_OPTIONS=detect_leaks=0.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 if [ "${KEEP:-0}" != 1 ]; then
   rm -rf "$BUILD_DIR"
