@@ -100,10 +100,19 @@ expect2 "$W/trunc2.vti" "$W/o.vtm"
 # Only the closing tags missing (data complete): exit 2, or exit 0 with the intact labels.
 head -c $((vsize - 30)) "$W/s.vti" > "$W/notags.vti"
 same_or2 "$W/notags.vti" "$W/intact2.vti"
-# Appended data starts after '_' in <AppendedData>: overwrite some of it with other base64.
-start=$(grep -abo '<AppendedData' "$W/s.vti" | head -1 | cut -d: -f1)
-under=$(tail -c +$((start + 1)) "$W/s.vti" | grep -abo '_' | head -1 | cut -d: -f1)
-data=$((start + under + 1))
+# The labels' base64 data: after '_' in <AppendedData>, or inline after the first binary
+# DataArray's '>' and its indentation. Overwrite some of it with other base64.
+if grep -q '<AppendedData' "$W/s.vti"; then
+  start=$(grep -abo '<AppendedData' "$W/s.vti" | head -1 | cut -d: -f1)
+  under=$(tail -c +$((start + 1)) "$W/s.vti" | grep -abo '_' | head -1 | cut -d: -f1)
+  data=$((start + under + 1))
+else
+  start=$(grep -abo 'format="binary"' "$W/s.vti" | head -1 | cut -d: -f1)
+  gt=$(tail -c +$((start + 1)) "$W/s.vti" | grep -abo '>' | head -1 | cut -d: -f1)
+  data=$((start + gt + 1))
+  while [ "$(tail -c +$((data + 1)) "$W/s.vti" | head -c 1 | tr -d ' \n')" = "" ]; do data=$((data + 1)); done
+fi
+[ "$(tail -c +$((data + 1)) "$W/s.vti" | head -c 4)" = "AQAA" ] || { echo "FAIL: no base64 data block found in s.vti"; exit 1; }
 { head -c $((data + 40)) "$W/s.vti"; printf 'AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA'; tail -c +$((data + 81)) "$W/s.vti"; } > "$W/damaged.vti"
 cmp -s "$W/damaged.vti" "$W/s.vti" && fail "damaged.vti not damaged"
 expect2 "$W/damaged.vti" "$W/o.vtm"
