@@ -424,6 +424,11 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
         joinOutside(static_cast<std::int64_t>(v));
   }
 
+  std::vector<std::int32_t> roots;
+  for (std::size_t v = 0; v < n; ++v)
+    if (uf.Parent[v] == static_cast<std::int32_t>(v))
+      roots.push_back(static_cast<std::int32_t>(v));
+
   for (std::size_t loop = 0; loop < thresholds.size(); ++loop)
   {
     if (!ReportProgress(progress, static_cast<double>(loop) / thresholds.size()))
@@ -437,13 +442,23 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
     for (int pass = 0;; ++pass)
     {
     // Regions, the current largest of each label (ties: the smallest root), the small ones.
+    // The root list is kept up to date (no scan of the whole volume per pass): stale entries
+    // are dropped, roots made by absorptions were appended; ascending order as a full scan.
     std::fill(keptRoot.begin(), keptRoot.end(), -1);
     small.clear();
     const std::int32_t outsideRoot = outside >= 0 ? uf.Find(outside) : -1;
-    for (std::size_t v = 0; v < n; ++v)
     {
-      if (uf.Parent[v] != static_cast<std::int32_t>(v))
-        continue;
+      std::size_t w = 0;
+      for (const std::int32_t r : roots)
+        if (uf.Parent[r] == r)
+          roots[w++] = r;
+      roots.resize(w);
+      std::sort(roots.begin(), roots.end());
+      roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+    }
+    for (const std::int32_t rv : roots)
+    {
+      const std::size_t v = static_cast<std::size_t>(rv);
       if (pass == 0)
         ++stats.Regions;
       const std::int32_t l = ids[v];
@@ -562,6 +577,9 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
         for (const std::int32_t v : region)
           if (ids[v] == p.Background && onBorder(v))
             joinOutside(v);
+      for (const std::int32_t v : region)
+        if (uf.Parent[v] == v)
+          roots.push_back(v);
       ++stats.RegionsRemoved;
       stats.VoxelsRelabelled += static_cast<std::int64_t>(region.size());
     }
@@ -571,11 +589,10 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
     result.VoxelsRelabelled += stats.VoxelsRelabelled;
     result.Loops.push_back(stats);
   }
-  for (std::size_t v = 0; v < n; ++v)
-  {
-    if (uf.Parent[v] == static_cast<std::int32_t>(v))
-      ++result.FinalRegions;
-  }
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  for (const std::int32_t r : roots)
+    result.FinalRegions += uf.Parent[r] == r ? 1 : 0;
   ReportProgress(progress, 1.0);
   return result;
 }
