@@ -665,6 +665,70 @@ struct Flow
     }
   }
 
+  // Last resort for the volume guarantee: when a kept material is still off by more than
+  // `tolerance` (its patches have too few movable vertices), blend the vertices of the
+  // offending materials back toward their start, X0 + a (X - X0), with the largest a that
+  // keeps every kept material within the tolerance (bisection). At a = 0 those materials are
+  // exact; a neighbour pushed out of tolerance joins the set, so this ends, at worst with
+  // every vertex at its start. Returns true when positions changed.
+  bool EnforceVolumeTolerance(double tolerance)
+  {
+    const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
+    auto worstError = [&](std::vector<std::uint8_t>* badLabels) {
+      const std::vector<double> V = MaterialVolumes(C);
+      double worst = 0;
+      for (std::size_t l = 0; l < V.size(); ++l)
+      {
+        if (FreeVolume[l] || V0[l] == 0)
+          continue;
+        const double e = std::fabs(V[l] - V0[l]) / std::fabs(V0[l]);
+        worst = std::max(worst, e);
+        if (badLabels && e > tolerance)
+          (*badLabels)[l] = 1;
+      }
+      return worst;
+    };
+    std::vector<std::uint8_t> badLabels(V0.size(), 0), inSet(np, 0);
+    if (worstError(&badLabels) <= tolerance)
+      return false;
+    const std::vector<double> end = C.Points;
+    for (int expansion = 0; expansion < 1000; ++expansion)
+    {
+      for (std::size_t t = 0; t < nt; ++t)
+        if (badLabels[C.Inner[t] + 1] || badLabels[C.Outer[t] + 1])
+          for (int a = 0; a < 3; ++a)
+            inSet[C.Triangles[3 * t + a]] = 1;
+      auto place = [&](double alpha) {
+        for (std::size_t v = 0; v < np; ++v)
+          if (inSet[v])
+            for (int k = 0; k < 3; ++k)
+              C.Points[3 * v + k] = X0[3 * v + k] + alpha * (end[3 * v + k] - X0[3 * v + k]);
+      };
+      place(0.0);
+      std::vector<std::uint8_t> newBad(V0.size(), 0);
+      if (worstError(&newBad) > tolerance)
+      {
+        bool grew = false;
+        for (std::size_t l = 0; l < V0.size(); ++l)
+          if (newBad[l] && !badLabels[l])
+            badLabels[l] = 1, grew = true;
+        if (grew)
+          continue; // a neighbour left the tolerance: take it in as well
+      }
+      double lo = 0, hi = 1;
+      for (int it = 0; it < 30; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        place(mid);
+        (worstError(nullptr) <= tolerance ? lo : hi) = mid;
+      }
+      place(lo);
+      ++R.VolumeFallbacks;
+      return true;
+    }
+    return true;
+  }
+
   // Pull vertices of intersecting triangles back toward their start until none intersect.
   void RepairIntersections()
   {
@@ -753,6 +817,10 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
     f.CorrectVolumes(30);
     if (p.PreventIntersections && r.IntersectionRepairs > 0)
       f.RepairIntersections();
+    // The guarantee: every kept volume within 0.1 %, blending back where the flow could not.
+    for (int round = 0; round < 3 && f.EnforceVolumeTolerance(1e-3); ++round)
+      if (p.PreventIntersections)
+        f.RepairIntersections();
   }
   const double tEnd = lap();
   if (timing)

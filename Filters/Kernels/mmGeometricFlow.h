@@ -55,6 +55,7 @@ struct FlowResult
   std::int64_t RejectedMoves = 0;        ///< Moves halved to nothing by the step control.
   std::int64_t IntersectionRepairs = 0;  ///< Vertices pulled back by the intersection repair.
   std::int64_t RemainingIntersections = 0;
+  int VolumeFallbacks = 0; ///< Times vertices were blended back to keep a volume within 0.1 %.
   double MaximumDisplacement = 0;        ///< Largest |x - x0| at the end, in voxels.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, at the end.
   double VoxelSize = 0;
