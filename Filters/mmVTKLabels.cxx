@@ -2,6 +2,7 @@
 #include "mmVTKLabels.h"
 
 #include "Kernels/mmLabels.h"
+#include "mmVTKComplex.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkCellData.h"
@@ -264,4 +265,17 @@ void mmReplaceLabelArray(vtkImageData* output, const mmLabelField& f, vtkDataArr
   {
     attributes->AddArray(labels);
   }
+}
+
+mmComplexLabels mmComplexLabelsOf(const mmLabelField& field)
+{
+  mmComplexLabels labels;
+  labels.Values = field.Values;
+  labels.Background = field.Background;
+  labels.VoxelSize = field.VoxelSize;
+  labels.Counts = field.Counts;
+  labels.VoxelVolume = field.VoxelVolume;
+  for (int l = 0; l < field.NumberOfLabels; ++l)
+    labels.Names.push_back(mmLabelText(field, l));
+  return labels;
 }

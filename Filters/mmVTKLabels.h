@@ -69,6 +69,11 @@ vtkSmartPointer<vtkDataArray> mmMakeLabelArray(const mmLabelField& field, const 
 /// The label value of compact id `id` as text (exact for every integral type).
 std::string mmLabelText(const mmLabelField& field, std::int32_t id);
 
+struct mmComplexLabels;
+/// The labels of a complex built from `field`: values, names, background, voxel size/volume and
+/// voxel counts (the blocks' field data).
+mmComplexLabels mmComplexLabelsOf(const mmLabelField& field);
+
 /// Replace the label array of `output` (a shallow copy of the input) by `labels`.
 void mmReplaceLabelArray(vtkImageData* output, const mmLabelField& field, vtkDataArray* labels);
 

@@ -104,14 +104,7 @@ int vtkMultiMaterialMesh::RequestData(
     if (aborted || flow.Aborted)
       return 1;
   }
-  mmComplexLabels labels;
-  labels.Values = field.Values;
-  labels.Background = field.Background;
-  labels.VoxelSize = field.VoxelSize;
-  labels.Counts = field.Counts;
-  labels.VoxelVolume = field.VoxelVolume;
-  for (int l = 0; l < field.NumberOfLabels; ++l)
-    labels.Names.push_back(mmLabelText(field, l));
+  const mmComplexLabels labels = mmComplexLabelsOf(field);
   mmComplexToMaterials(complex, labels, this->IncludeBackground, output);
   if (this->Cure)
   {

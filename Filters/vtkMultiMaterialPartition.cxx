@@ -80,14 +80,7 @@ int vtkMultiMaterialPartition::RequestData(
   {
     return 1;
   }
-  mmComplexLabels labels;
-  labels.Values = field.Values;
-  labels.Background = field.Background;
-  labels.VoxelSize = field.VoxelSize;
-  labels.Counts = field.Counts;
-  labels.VoxelVolume = field.VoxelVolume;
-  for (int l = 0; l < field.NumberOfLabels; ++l)
-    labels.Names.push_back(mmLabelText(field, l));
+  const mmComplexLabels labels = mmComplexLabelsOf(field);
   mmComplexToMaterials(complex, labels, this->IncludeBackground, materials);
   this->UpdateProgress(0.9);
   if (this->GenerateInterfacePatches)
