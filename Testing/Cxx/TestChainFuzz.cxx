@@ -12,7 +12,7 @@
 //   flow       no error or warning (but "volume is off": judged by the volumes); the same;
 //              volume within 0.5 %; connectivity unchanged,
 //              displacement bound, no fold-over; no self-intersection (independent check).
-// MM_FUZZ_COUNT volumes (default 24, about 20 s) from seed MM_FUZZ_FIRST (default 1). A
+// MM_FUZZ_COUNT volumes (default 40, 10 to 20 s) from seed MM_FUZZ_FIRST (default 1). A
 // violating volume prints its reproducer (MM_FUZZ_FIRST=seed MM_FUZZ_COUNT=1) and, with
 // MM_FUZZ_DUMP=DIR, is written to DIR/fuzz-SEED.vti; MM_FUZZ_VERBOSE=1 names each volume first.
 // The last line sums up:
@@ -351,7 +351,7 @@ TEST(ChainFuzz, CasesAreDeterministic)
 
 TEST(ChainFuzz, RandomVolumes)
 {
-  const int count = mmtest::EnvInt("MM_FUZZ_COUNT", 24);
+  const int count = mmtest::EnvInt("MM_FUZZ_COUNT", 40);
   const int first = mmtest::EnvInt("MM_FUZZ_FIRST", 1);
   const char* dump = std::getenv("MM_FUZZ_DUMP");
   const bool verbose = mmtest::EnvInt("MM_FUZZ_VERBOSE", 0) > 0; // names each seed first
