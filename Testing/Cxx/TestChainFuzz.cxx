@@ -216,10 +216,11 @@ struct Outcome
 };
 
 /// One volume through the chain, every invariant after every stage.
-Outcome RunOne(const FuzzCase& c, vtkSmartPointer<vtkImageData>* imageOut = nullptr)
+/// One volume through the chain with the geometry and parameters of `c`.
+Outcome RunVolume(const mmdata::LabelVolume& v, const FuzzCase& c,
+  vtkSmartPointer<vtkImageData>* imageOut = nullptr)
 {
   Outcome out;
-  const mmdata::LabelVolume v = Generate(c);
   auto image = mmtest::MakeImage(v.Dims, c.Geometry, mmtest::MakeIntLabels(v));
   if (imageOut)
     *imageOut = image;
@@ -287,6 +288,19 @@ Outcome RunOne(const FuzzCase& c, vtkSmartPointer<vtkImageData>* imageOut = null
     out.Add("flow", std::to_string(crossings) + " intersecting triangle pairs (test-side check)");
   return out;
 }
+
+Outcome RunOne(const FuzzCase& c, vtkSmartPointer<vtkImageData>* imageOut = nullptr)
+{
+  return RunVolume(Generate(c), c, imageOut);
+}
+
+std::string Text(const Outcome& o)
+{
+  std::string t;
+  for (const auto& v : o.Violations)
+    t += "\n    " + v.second.substr(0, 300);
+  return t;
+}
 } // namespace
 
 // The checkers used below can fail: planted defects are seen.
@@ -347,6 +361,46 @@ TEST(ChainFuzz, CasesAreDeterministic)
     EXPECT_EQ(Generate(Draw(s)).Labels, Generate(Draw(s)).Labels);
   }
   EXPECT_NE(Draw(1).Text(), Draw(2).Text());
+}
+
+// Volumes the 10000-volume runs found, minimized by hand, and seeds that violated on earlier
+// code: every invariant must hold on them.
+TEST(ChainFuzz, FoundByTheFuzz)
+{
+  {
+    // 3x13x9, label (i + j + k + 1) mod 3, spacing (1, 0.333, 1), MinimumRegionSize 9, 3 flow
+    // iterations (from seed 4970): the flow left triangles crossing (the test-side check found
+    // 8 pairs) and reported none.
+    FuzzCase c;
+    c.Geometry.Spacing[1] = 0.333;
+    c.MinimumRegionSize = 9;
+    c.Iterations = 3;
+    mmdata::LabelVolume v(3, 13, 9, 0);
+    for (int k = 0; k < 9; ++k)
+      for (int j = 0; j < 13; ++j)
+        for (int i = 0; i < 3; ++i)
+          v.At(i, j, k) = (i + j + k + 1) % 3;
+    const Outcome o = RunVolume(v, c);
+    EXPECT_TRUE(o.Violations.empty()) << "3x13x9 checkerboard, spacing 1 0.333 1" << Text(o);
+  }
+  {
+    // 2x2x2, label 1 but voxel (0, 0, 1) label 3, 2 flow iterations: material 3 lost 28 % of
+    // its volume.
+    FuzzCase c;
+    c.MinimumRegionSize = 1;
+    c.Iterations = 2;
+    mmdata::LabelVolume v(2, 2, 2, 1);
+    v.At(0, 0, 1) = 3;
+    const Outcome o = RunVolume(v, c);
+    EXPECT_TRUE(o.Violations.empty()) << "2x2x2 with one corner voxel" << Text(o);
+  }
+  // Seeds that violated the volume invariant at commit 55b3782 (and 4970 an intersection).
+  for (std::uint64_t seed : { 59ull, 112ull, 275ull, 349ull, 1029ull, 4970ull, 5195ull })
+  {
+    const FuzzCase c = Draw(seed);
+    const Outcome o = RunOne(c);
+    EXPECT_TRUE(o.Violations.empty()) << c.Text() << Text(o);
+  }
 }
 
 TEST(ChainFuzz, RandomVolumes)
