@@ -815,7 +815,9 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   if (p.PreserveVolume)
   {
     f.CorrectVolumes(30);
-    if (p.PreventIntersections && r.IntersectionRepairs > 0)
+    // The correction moves whole patches along their normals: it can make crossings where the
+    // flow left none, so the repair runs again whatever the first one found.
+    if (p.PreventIntersections)
       f.RepairIntersections();
     // The guarantee: every kept volume within 0.1 %, blending back where the flow could not.
     for (int round = 0; round < 3 && f.EnforceVolumeTolerance(1e-3); ++round)

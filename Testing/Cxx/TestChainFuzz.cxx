@@ -365,15 +365,13 @@ TEST(ChainFuzz, CasesAreDeterministic)
 
 // Volumes the 10000-volume runs found, minimized by hand, and seeds that violated on earlier
 // code: every invariant must hold on them.
-// Known open bug (disabled so CI stays green; run with --gtest_also_run_disabled_tests): on
-// this anisotropic checkerboard the flow leaves triangles crossing that its own intersection
-// search (which skips coplanar contacts) does not see.
-TEST(ChainFuzz, DISABLED_FoundByTheFuzzCoplanarCrossings)
+TEST(ChainFuzz, FoundByTheFuzzCrossingsAfterVolumeCorrection)
 {
   {
     // 3x13x9, label (i + j + k + 1) mod 3, spacing (1, 0.333, 1), MinimumRegionSize 9, 3 flow
     // iterations (from seed 4970): the flow left triangles crossing (the test-side check found
-    // 8 pairs) and reported none.
+    // 8 pairs) and reported none. The volume correction made them after the intersection
+    // repair had found nothing, and the repair did not run again.
     FuzzCase c;
     c.Geometry.Spacing[1] = 0.333;
     c.MinimumRegionSize = 9;
