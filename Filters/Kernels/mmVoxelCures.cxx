@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <numeric>
 
@@ -47,13 +50,19 @@ struct UnionFind
   }
 };
 
-// Build the 6-connected components of equal labels.
+// Build the 6-connected components of equal labels. A fresh voxel joins its -x neighbour's set
+// directly; its -y (-z) union is skipped when the -x, -y and -x-y (-x, -z, -x-z) neighbours all
+// share its label, because the -y (-z) neighbour is then already in the -x neighbour's set. In
+// uniform regions that leaves one cheap union per voxel. The sets (and roots: smallest index)
+// are those of the plain 3-union loop.
 void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
 {
   const std::size_t n = d.Size();
   uf.Parent.resize(n);
-  uf.Size.assign(n, 1);
-  const std::int64_t sx = 1, sy = d.nx, sz = static_cast<std::int64_t>(d.nx) * d.ny;
+  uf.Size.resize(n);
+  const std::int64_t sy = d.nx, sz = static_cast<std::int64_t>(d.nx) * d.ny;
+  std::int32_t* parent = uf.Parent.data();
+  std::int32_t* size = uf.Size.data();
   std::int64_t v = 0;
   for (int k = 0; k < d.nz; ++k)
   {
@@ -61,20 +70,24 @@ void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
     {
       for (int i = 0; i < d.nx; ++i, ++v)
       {
-        uf.Parent[v] = static_cast<std::int32_t>(v);
         const std::int32_t l = ids[v];
-        if (i > 0 && ids[v - sx] == l)
+        const bool left = i > 0 && ids[v - 1] == l;
+        if (left)
         {
-          uf.Unite(static_cast<std::int32_t>(v - sx), static_cast<std::int32_t>(v));
+          const std::int32_t r = uf.Find(static_cast<std::int32_t>(v - 1));
+          parent[v] = r;
+          size[v] = 1;
+          ++size[r];
         }
-        if (j > 0 && ids[v - sy] == l)
+        else
         {
+          parent[v] = static_cast<std::int32_t>(v);
+          size[v] = 1;
+        }
+        if (j > 0 && ids[v - sy] == l && !(left && ids[v - sy - 1] == l))
           uf.Unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
-        }
-        if (k > 0 && ids[v - sz] == l)
-        {
+        if (k > 0 && ids[v - sz] == l && !(left && ids[v - sz - 1] == l))
           uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
-        }
       }
     }
   }
@@ -386,8 +399,8 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
   UnionFind uf;
   BuildComponents(ids, d, uf);
 
-  std::vector<std::uint32_t> stamp(n, 0);
-  std::uint32_t currentStamp = 0;
+  // The region being absorbed is marked in place: its voxels hold ~label (negative) until they
+  // are relabelled, so no per-voxel work array is needed.
   std::vector<std::int32_t> region;  // voxels of the region being absorbed
   std::vector<std::int32_t> pending; // not yet relabelled
   std::vector<std::pair<std::int32_t, std::int32_t>> layer;
@@ -419,9 +432,17 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
   };
   if (p.Background >= 0)
   {
-    for (std::size_t v = 0; v < n; ++v)
-      if (ids[v] == p.Background && onBorder(static_cast<std::int64_t>(v)))
-        joinOutside(static_cast<std::int64_t>(v));
+    // The border voxels only, in ascending order (the first one found is the outside's seed).
+    for (int k = 0; k < d.nz; ++k)
+      for (int j = 0; j < d.ny; ++j)
+      {
+        const std::int64_t row = (static_cast<std::int64_t>(k) * d.ny + j) * d.nx;
+        const bool face = k == 0 || j == 0 || k == d.nz - 1 || j == d.ny - 1;
+        const int step = face ? 1 : std::max(1, d.nx - 1);
+        for (int i = 0; i < d.nx; i += step)
+          if (ids[row + i] == p.Background)
+            joinOutside(row + i);
+      }
   }
 
   std::vector<std::int32_t> roots;
@@ -479,19 +500,19 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
       if (p.KeepLargestRegion && keptRoot[label] >= 0 && uf.Find(keptRoot[label]) == root)
         continue;
       // Flood fill the region (6-connected, same label) from its root.
-      ++currentStamp;
+      const std::int32_t marker = ~label;
       region.clear();
       region.push_back(root);
-      stamp[root] = currentStamp;
+      ids[root] = marker;
       for (std::size_t q = 0; q < region.size(); ++q)
       {
         std::int64_t nb[6];
         const int cnt = FaceNeighbours(d, region[q], nb);
         for (int a = 0; a < cnt; ++a)
         {
-          if (ids[nb[a]] == label && stamp[nb[a]] != currentStamp)
+          if (ids[nb[a]] == label)
           {
-            stamp[nb[a]] = currentStamp;
+            ids[nb[a]] = marker;
             region.push_back(static_cast<std::int32_t>(nb[a]));
           }
         }
@@ -513,7 +534,7 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
           for (int a = 0; a < cnt; ++a)
           {
             const std::int32_t u = static_cast<std::int32_t>(nb[a]);
-            if (stamp[u] == currentStamp && ids[u] == label)
+            if (ids[u] == marker)
               continue; // still part of the region
             const std::int32_t l = ids[u];
             int b = 0;
@@ -546,7 +567,7 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
         std::size_t w = 0;
         for (const std::int32_t v : pending)
         {
-          if (ids[v] == label)
+          if (ids[v] == marker)
             pending[w++] = v;
         }
         pending.resize(w);
@@ -825,6 +846,16 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
   }
   const std::size_t n = d.Size();
   const std::vector<std::int32_t> input(ids, ids + n);
+  // MM_CURE_TIMING=1 prints the time of each phase to stderr (for benchmarks).
+  const bool timing = std::getenv("MM_CURE_TIMING") != nullptr;
+  auto clock0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* what, int it) {
+    const auto now = std::chrono::steady_clock::now();
+    if (timing)
+      std::fprintf(stderr, "cure: iteration %d %s %.3f s\n", it, what,
+        std::chrono::duration<double>(now - clock0).count());
+    clock0 = now;
+  };
   for (int it = 0; it < p.MaximumIterations; ++it)
   {
     const double base = it == 0 ? 0.0 : 0.5 + 0.5 * (1.0 - 1.0 / (it + 1));
@@ -842,11 +873,13 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
         result.Iterations.push_back(iteration);
         return result;
       }
+      lap("tiny regions", it);
     }
     if (p.CureNonManifold)
     {
       iteration.NonManifold = mm::CureNonManifold(ids, d, background, numLabels, p.NonManifold,
         [&](double f) { return ReportProgress(progress, base + span * (0.5 + 0.5 * f)); });
+      lap("non-manifold", it);
       result.Iterations.push_back(iteration);
       if (iteration.NonManifold.Aborted)
       {
@@ -883,6 +916,7 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
   for (std::size_t v = 0; v < n; ++v)
     result.VoxelsRelabelled += ids[v] != input[v] ? 1 : 0;
   result.FinalRegions = CountRegions(ids, d, numLabels).Regions;
+  lap("final count", static_cast<int>(result.Iterations.size()));
   if (p.CureNonManifold && !result.Iterations.empty())
     result.Remaining = result.Iterations.back().NonManifold.Remaining;
   ReportProgress(progress, 1.0);
