@@ -737,11 +737,15 @@ struct Flow
     bool first = true;
     for (int round = 0; round < 1000; ++round)
     {
-      const auto pairs = FindIntersectingTriangles(C.Points, C.Triangles, H, first ? nullptr : &only);
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto pairs =
+        FindIntersectingTriangles(C.Points, C.Triangles, H, first ? nullptr : &only);
       first = false;
       R.RemainingIntersections = static_cast<std::int64_t>(pairs.size());
       if (std::getenv("MM_FLOW_TIMING"))
-        std::fprintf(stderr, "flow: intersection repair round %d: %zu pairs\n", round, pairs.size());
+        std::fprintf(stderr, "flow: intersection repair round %d: %zu pairs, %.3f s\n", round,
+          pairs.size(),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (pairs.empty())
         return;
       std::vector<std::uint8_t> mark(np, 0);
@@ -807,18 +811,21 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
     if (std::max(m1, m2) < p.ConvergenceTolerance * f.H)
       break;
   }
+  // The volume correction first, then the intersection repair: the correction moves whole
+  // patches along their normals and can make crossings, so the repair must see its result.
+  // Only when the repair moved vertices (which changes volumes) is the pair run again.
+  ReportProgress(progress, 0.92);
+  if (p.PreserveVolume)
+    f.CorrectVolumes(30);
   if (p.PreventIntersections)
-  {
-    ReportProgress(progress, 0.92);
     f.RepairIntersections();
-  }
   if (p.PreserveVolume)
   {
-    f.CorrectVolumes(30);
-    // The correction moves whole patches along their normals: it can make crossings where the
-    // flow left none, so the repair runs again whatever the first one found.
-    if (p.PreventIntersections)
+    if (p.PreventIntersections && r.IntersectionRepairs > 0)
+    {
+      f.CorrectVolumes(30);
       f.RepairIntersections();
+    }
     // The guarantee: every kept volume within 0.1 %, blending back where the flow could not.
     for (int round = 0; round < 3 && f.EnforceVolumeTolerance(1e-3); ++round)
       if (p.PreventIntersections)

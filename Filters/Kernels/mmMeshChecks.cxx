@@ -19,7 +19,7 @@ inline double Orient(const double* a, const double* b, const double* c, const do
 }
 
 // Does segment pq cross the interior of triangle abc? Proper crossings only: an orientation
-// within `eps` (a volume, about 1e-9 cell^3) of zero counts as touching, not crossing, so that
+// within `eps` (a volume, 1e-9 edge^3) of zero counts as touching, not crossing, so that
 // the many touching configurations of a voxel complex under rounding (rotated grids) are not
 // taken for intersections.
 bool SegmentCrossesTriangle(const double* p, const double* q, const double* a, const double* b,
@@ -30,6 +30,32 @@ bool SegmentCrossesTriangle(const double* p, const double* q, const double* a, c
     return false;
   const double s1 = Orient(p, q, a, b), s2 = Orient(p, q, b, c), s3 = Orient(p, q, c, a);
   return (s1 > eps && s2 > eps && s3 > eps) || (s1 < -eps && s2 < -eps && s3 < -eps);
+}
+
+// Separating planes: SegmentCrossesTriangle needs an edge's ends on opposite sides of the
+// other triangle's plane, beyond eps. When every vertex of u lies within eps / 2 of one closed
+// side of t's plane (plane: unnormalised normal n_t, the same scale as Orient, and the index
+// of t's first vertex a_t, the distances taken as n_t . (x - a_t)), no edge of u can cross t; likewise with t and u swapped. Half the tolerance
+// covers the rounding difference between the two formulas, so this only rejects pairs the full
+// test would reject, at the cost of 6 dot products instead of up to 30 orientations.
+bool SeparatedByPlanes(const std::vector<double>& P, const double* planes, const std::int32_t* t,
+  const std::int32_t* u, std::int32_t tIndex, std::int32_t uIndex, double eps)
+{
+  auto oneSide = [&](const double* plane, const std::int32_t* tri) {
+    const double* a = &P[3 * static_cast<std::size_t>(static_cast<std::int32_t>(plane[3]))];
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double* x = &P[3 * static_cast<std::size_t>(tri[k])];
+      const double s =
+        plane[0] * (x[0] - a[0]) + plane[1] * (x[1] - a[1]) + plane[2] * (x[2] - a[2]);
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+    return lo >= -0.5 * eps || hi <= 0.5 * eps;
+  };
+  return oneSide(&planes[4 * static_cast<std::size_t>(tIndex)], u) &&
+    oneSide(&planes[4 * static_cast<std::size_t>(uIndex)], t);
 }
 
 bool TrianglesIntersect(
@@ -65,19 +91,20 @@ bool TrianglesIntersect(
 } // namespace
 
 std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
-  const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double cellSize,
+  const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double edgeLength,
   const std::vector<std::uint8_t>* only)
 {
+  const double cellSize = 2 * edgeLength;
   std::vector<std::pair<std::int32_t, std::int32_t>> result;
   const std::size_t nt = triangles.size() / 3;
-  if (nt < 2 || !(cellSize > 0))
+  if (nt < 2 || !(edgeLength > 0))
     return result;
   double lo[3] = { 1e300, 1e300, 1e300 };
   for (std::size_t v = 0; v < points.size() / 3; ++v)
     for (int a = 0; a < 3; ++a)
       lo[a] = std::min(lo[a], points[3 * v + a]);
   const double inv = 1.0 / cellSize;
-  const double eps = 1e-9 * cellSize * cellSize * cellSize;
+  const double eps = 1e-9 * edgeLength * edgeLength * edgeLength;
   auto cellOf = [&](const float* p) {
     return (static_cast<std::uint64_t>(static_cast<int>((p[2] - lo[2]) * inv)) * 2097143u +
              static_cast<std::uint64_t>(static_cast<int>((p[1] - lo[1]) * inv))) *
@@ -112,6 +139,24 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
           f((static_cast<std::uint64_t>(z) * 2097143u + static_cast<std::uint64_t>(y)) * 2097143u +
             static_cast<std::uint64_t>(x));
   };
+  // Planes for the separating-plane rejection: unnormalised normal n = (b - a) x (c - a), the
+  // way Orient scales, and the index of a.
+  std::vector<double> planes(4 * nt);
+  ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int, std::int64_t t0, std::int64_t t1) {
+    for (std::int64_t t = t0; t < t1; ++t)
+    {
+      const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
+      const double* b = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
+      const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
+      const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+      double* n = &planes[4 * static_cast<std::size_t>(t)];
+      n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+      n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+      n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+      n[3] = static_cast<double>(triangles[3 * t]); // exact: indices are below 2^31
+    }
+  });
   // Restricting to pairs with a selected triangle: only cells those triangles cover.
   std::vector<std::uint64_t> wanted;
   if (only)
@@ -189,8 +234,15 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
           // Test each pair once: in the cell holding the low corner of the boxes' overlap.
           if (!overlap || cellOf(ilo) != cellOfEntry[i])
             continue;
-          if (TrianglesIntersect(points, &triangles[3 * static_cast<std::size_t>(t)],
-                &triangles[3 * static_cast<std::size_t>(u)], eps))
+          const std::int32_t* tt = &triangles[3 * static_cast<std::size_t>(t)];
+          const std::int32_t* uu = &triangles[3 * static_cast<std::size_t>(u)];
+          const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
+            (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
+            (tt[2] == uu[1]) + (tt[2] == uu[2]);
+          if (shared >= 2)
+            continue; // edge neighbours: the fold-over test's business
+          if (!SeparatedByPlanes(points, planes.data(), tt, uu, t, u, eps) &&
+            TrianglesIntersect(points, tt, uu, eps))
             out.emplace_back(std::min(t, u), std::max(t, u));
         }
       }
@@ -205,26 +257,29 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
 
 double MinimumAngle(const double a[3], const double b[3], const double c[3])
 {
+  // The smallest angle is opposite the shortest edge: one atan2 (of |u x w| and u . w, the
+  // well-conditioned form) at the vertex facing it.
   const double* v[3] = { a, b, c };
-  double best = 180.0;
-  for (int k = 0; k < 3; ++k)
+  auto len2 = [](const double* p, const double* q) {
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+      (p[2] - q[2]) * (p[2] - q[2]);
+  };
+  const double l[3] = { len2(b, c), len2(c, a), len2(a, b) }; // l[k]: edge facing vertex k
+  const int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+  const double* p = v[k];
+  const double* q = v[(k + 1) % 3];
+  const double* r = v[(k + 2) % 3];
+  double u[3], w[3];
+  for (int x = 0; x < 3; ++x)
   {
-    const double* p = v[k];
-    const double* q = v[(k + 1) % 3];
-    const double* r = v[(k + 2) % 3];
-    double u[3], w[3];
-    for (int x = 0; x < 3; ++x)
-    {
-      u[x] = q[x] - p[x];
-      w[x] = r[x] - p[x];
-    }
-    const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-      u[0] * w[1] - u[1] * w[0] };
-    const double s = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    const double d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-    best = std::min(best, std::atan2(s, d) * 180.0 / M_PI);
+    u[x] = q[x] - p[x];
+    w[x] = r[x] - p[x];
   }
-  return best;
+  const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+    u[0] * w[1] - u[1] * w[0] };
+  const double s = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+  const double d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+  return std::atan2(s, d) * 180.0 / M_PI;
 }
 
 double RadiusRatio(const double a[3], const double b[3], const double c[3])

@@ -18,11 +18,14 @@ namespace mm
 {
 
 /**
- * All pairs (s < t) of intersecting triangles. `cellSize` is the hashing grid's cell (about the
- * edge length). Triangles are indices into `points` (3 doubles each).
+ * All pairs (s < t) of intersecting triangles. `edgeLength` is about the edge length: it sets
+ * the tolerance below which a contact counts as touching, not crossing (an orientation volume
+ * of 1e-9 edgeLength^3), and the hashing grid (cubic cells of 2 edgeLength, faster than 1 on
+ * voxel meshes: fewer cells per triangle). Triangles are indices into `points` (3 doubles
+ * each). With `onlyTriangles`, only pairs with at least one flagged triangle are tested.
  */
 std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
-  const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double cellSize,
+  const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double edgeLength,
   const std::vector<std::uint8_t>* onlyTriangles = nullptr);
 
 /// Smallest angle of a triangle, in degrees.
