@@ -451,7 +451,9 @@ int Run(int argc, char* argv[])
   {
     vtkNew<vtkXMLMultiBlockDataWriter> w;
     w->SetFileName(output.c_str());
-    w->SetCompressionLevel(1); // fast zlib
+    // LZ4: about 4 times faster to write than zlib level 1 for a few percent more bytes; every
+    // VTK reader since 8.0 reads it.
+    w->SetCompressorTypeToLZ4();
     // Inline binary, not the default appended section: Debian 12's security update of expat
     // (2.5.0-1+deb12u2, reparse deferral) makes ParaView 5.11's reader fail on large appended
     // sections ("not well-formed (invalid token)"); inline data reads everywhere.
@@ -486,6 +488,7 @@ int Run(int argc, char* argv[])
         auto x = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
         x->SetFileName(file.c_str());
         x->SetDataModeToBinary(); // see the .vtm writer
+        x->SetCompressorTypeToLZ4();
         w = x;
       }
       else if (format == "stl")
