@@ -65,7 +65,8 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkCot, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset, WorkGradient;
+  std::vector<double> WorkCot, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset, WorkGradient,
+    WorkCross;
   std::vector<std::uint8_t> WorkActive;
   std::vector<std::int32_t> WorkCheck, WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
@@ -557,21 +558,38 @@ struct Flow
       if (worst < 1e-10)
         return false;
       // Volume gradients g_v (inner side) and patch weights G.
+      // Per-triangle cross products, then per-vertex sums over the incident triangles in
+      // ascending order (both in parallel; the sums are the same for every thread count).
       std::vector<double>& g = WorkGradient;
       g.assign(3 * np, 0.0);
       std::vector<double> G(Patches.size(), 0.0);
-      for (std::size_t t = 0; t < C.NumberOfTriangles(); ++t)
-      {
-        const std::int32_t* tri = &C.Triangles[3 * t];
-        double e1[3], e2[3], c[3];
-        Sub(X(tri[1]), X(tri[0]), e1);
-        Sub(X(tri[2]), X(tri[0]), e2);
-        Cross(e1, e2, c);
-        for (int a = 0; a < 3; ++a)
-          if (Class[tri[a]] == Surface)
+      const std::size_t nt = C.NumberOfTriangles();
+      std::vector<double>& cross = WorkCross;
+      cross.resize(3 * nt);
+      ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
+        for (std::int64_t t = t0; t < t1; ++t)
+        {
+          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+          double e1[3], e2[3];
+          Sub(X(tri[1]), X(tri[0]), e1);
+          Sub(X(tri[2]), X(tri[0]), e2);
+          Cross(e1, e2, &cross[3 * static_cast<std::size_t>(t)]);
+        }
+      });
+      ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
+        for (std::int64_t v = v0; v < v1; ++v)
+        {
+          if (Class[v] != Surface)
+            continue;
+          double* gv = &g[3 * static_cast<std::size_t>(v)];
+          for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+          {
+            const double* c = &cross[3 * static_cast<std::size_t>(VT.Triangles[q])];
             for (int k = 0; k < 3; ++k)
-              g[3 * static_cast<std::size_t>(tri[a]) + k] += c[k] / 6.0;
-      }
+              gv[k] += c[k] / 6.0;
+          }
+        }
+      });
       for (std::size_t v = 0; v < np; ++v)
         if (Class[v] == Surface)
           G[Patch[v]] += Norm(&g[3 * v]);

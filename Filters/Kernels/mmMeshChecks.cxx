@@ -114,7 +114,8 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   // Boxes and covered cell ranges.
   std::vector<float> box(6 * nt);
   std::vector<std::int32_t> range(6 * nt);
-  for (std::size_t t = 0; t < nt; ++t)
+  ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int, std::int64_t t0, std::int64_t t1) {
+  for (std::size_t t = static_cast<std::size_t>(t0); t < static_cast<std::size_t>(t1); ++t)
   {
     for (int a = 0; a < 3; ++a)
     {
@@ -131,6 +132,7 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
       range[6 * t + 3 + a] = static_cast<int>((static_cast<float>(bh) - lo[a]) * inv);
     }
   }
+  });
   auto forCells = [&](std::size_t t, auto&& f) {
     const std::int32_t* r = &range[6 * t];
     for (int z = r[2]; z <= r[5]; ++z)
@@ -411,6 +413,7 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
   }
   std::vector<std::pair<std::int64_t, std::int64_t>> link;
   std::vector<std::int64_t> lv;
+  std::vector<std::int32_t> lp, deg; // reused: no allocation per vertex
   for (std::size_t v = 0; v < np; ++v)
   {
     if (off[v] == off[v + 1])
@@ -429,7 +432,8 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
     const std::size_t nlv = static_cast<std::size_t>(std::unique(lv.begin(), lv.end()) - lv.begin());
     lv.resize(nlv);
     // Union-find over link vertices; one component and degrees <= 2.
-    std::vector<std::int32_t> lp(nlv), deg(nlv, 0);
+    lp.resize(nlv);
+    deg.assign(nlv, 0);
     for (std::size_t q = 0; q < nlv; ++q)
       lp[q] = static_cast<std::int32_t>(q);
     auto lf = [&](std::int32_t x) {
