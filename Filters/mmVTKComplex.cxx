@@ -310,6 +310,29 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
   };
   std::unordered_map<Key, std::int32_t, KeyHash> byCoord;
   mapping.PointToVertex.resize(mapping.Blocks.size());
+  // Global ids in a compact range (the partition's: 0 .. vertices - 1) use a dense table
+  // instead of the hash map.
+  long long gidMin = 0, gidMax = -1, totalPoints = 0;
+  if (haveGlobalIds)
+  {
+    bool first = true;
+    for (vtkPolyData* pd : mapping.Blocks)
+    {
+      vtkDataArray* gid = pd->GetPointData()->GetGlobalIds();
+      totalPoints += pd->GetNumberOfPoints();
+      if (!gid || gid->GetNumberOfTuples() == 0)
+        continue;
+      const double* r = gid->GetRange(0);
+      if (first || r[0] < gidMin)
+        gidMin = static_cast<long long>(r[0]);
+      if (first || r[1] > gidMax)
+        gidMax = static_cast<long long>(r[1]);
+      first = false;
+    }
+  }
+  std::vector<std::int32_t> dense;
+  if (haveGlobalIds && gidMax >= gidMin && gidMax - gidMin < 4 * totalPoints + 1024)
+    dense.assign(static_cast<std::size_t>(gidMax - gidMin + 1), -1);
   for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
   {
     vtkPolyData* pd = mapping.Blocks[b];
@@ -322,7 +345,23 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       Key k;
       pd->GetPoint(q, k.X);
       std::int32_t id;
-      if (gid)
+      if (gid && !dense.empty())
+      {
+        const double g = gid->GetComponent(q, 0);
+        if (!(g >= static_cast<double>(gidMin) && g <= static_cast<double>(gidMax)))
+        {
+          error = "the global ids must be finite numbers";
+          return false;
+        }
+        std::int32_t& slot = dense[static_cast<std::size_t>(static_cast<long long>(g) - gidMin)];
+        if (slot < 0)
+        {
+          slot = static_cast<std::int32_t>(points.size() / 3);
+          points.insert(points.end(), k.X, k.X + 3);
+        }
+        id = slot;
+      }
+      else if (gid)
       {
         auto r = byId.emplace(static_cast<long long>(gid->GetComponent(q, 0)),
           static_cast<std::int32_t>(points.size() / 3));
