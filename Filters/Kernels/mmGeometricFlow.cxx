@@ -299,19 +299,12 @@ struct Flow
     for (std::uint32_t round = 1;; ++round)
     {
       const std::uint32_t stamp = ++Stamp;
-      // Triangles around the vertices changed last round (all triangles when most moved).
+      // Triangles around the vertices changed last round (all triangles with a moved vertex,
+      // scanned in parallel without a list, when most moved).
       check.clear();
-      if (round == 1 && changed.size() * 4 > np)
-      {
-        const std::size_t nt = C.NumberOfTriangles();
-        for (std::size_t t = 0; t < nt; ++t)
-        {
-          const std::int32_t* tri = &C.Triangles[3 * t];
-          if (moved[tri[0]] | moved[tri[1]] | moved[tri[2]])
-            check.push_back(static_cast<std::int32_t>(t));
-        }
+      const bool scanAll = round == 1 && changed.size() * 4 > np;
+      if (scanAll)
         changed.clear();
-      }
       for (const std::int32_t v : changed)
         for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
         {
@@ -323,15 +316,33 @@ struct Flow
           }
         }
       ++Rounds;
-      Checked += static_cast<std::int64_t>(check.size());
-      const int chunks = ParallelChunks(static_cast<std::int64_t>(check.size()), 20000);
+      const std::int64_t nCheck =
+        scanAll ? static_cast<std::int64_t>(C.NumberOfTriangles()) : static_cast<std::int64_t>(check.size());
+      const int chunks = ParallelChunks(nCheck, 20000);
       std::vector<std::vector<std::int32_t>> found(chunks);
-      ParallelFor(static_cast<std::int64_t>(check.size()), 20000,
-        [&](int chunk, std::int64_t b, std::int64_t e) {
-          for (std::int64_t q = b; q < e; ++q)
-            if (badTriangle(check[q]))
-              found[chunk].push_back(check[q]);
-        });
+      std::vector<std::int64_t> checkedByChunk(chunks, 0);
+      ParallelFor(nCheck, 20000, [&](int chunk, std::int64_t b, std::int64_t e) {
+        std::int64_t n = 0;
+        for (std::int64_t q = b; q < e; ++q)
+        {
+          std::int32_t t;
+          if (scanAll)
+          {
+            t = static_cast<std::int32_t>(q);
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(q)];
+            if (!(moved[tri[0]] | moved[tri[1]] | moved[tri[2]]))
+              continue;
+          }
+          else
+            t = check[q];
+          ++n;
+          if (badTriangle(t))
+            found[chunk].push_back(t);
+        }
+        checkedByChunk[chunk] = n;
+      });
+      for (const std::int64_t n : checkedByChunk)
+        Checked += n;
       bad.clear();
       for (const auto& f : found)
         for (const std::int32_t t : f)
@@ -382,6 +393,15 @@ struct Flow
     }
     MovedList.clear();
     return maxMove;
+  }
+
+  // Free the surface step's work arrays (about 130 bytes per vertex-triangle entry and vertex)
+  // before the end phase, so the intersection search reuses their memory instead of new pages.
+  void ReleaseStepArrays()
+  {
+    for (std::vector<double>* w : { &WorkCot, &WorkH, &WorkArea, &WorkNormal, &WorkTangent })
+      std::vector<double>().swap(*w);
+    std::vector<std::uint8_t>().swap(WorkActive);
   }
 
   // Junction curves first: propose the 0.2/0.6/0.2 averages and expose them (in C.Points) to
@@ -833,6 +853,7 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   // patches along their normals and can make crossings, so the repair must see its result.
   // Only when the repair moved vertices (which changes volumes) is the pair run again.
   ReportProgress(progress, 0.92);
+  f.ReleaseStepArrays();
   if (p.PreserveVolume)
     f.CorrectVolumes(30);
   if (p.PreventIntersections)

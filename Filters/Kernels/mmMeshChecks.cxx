@@ -34,28 +34,32 @@ bool SegmentCrossesTriangle(const double* p, const double* q, const double* a, c
 
 // Separating planes: SegmentCrossesTriangle needs an edge's ends on opposite sides of the
 // other triangle's plane, beyond eps. When every vertex of u lies within eps / 2 of one closed
-// side of t's plane (plane: unnormalised normal n_t, the same scale as Orient, and the index
-// of t's first vertex a_t, the distances taken as n_t . (x - a_t)), no edge of u can cross t; likewise with t and u swapped. Half the tolerance
-// covers the rounding difference between the two formulas, so this only rejects pairs the full
-// test would reject, at the cost of 6 dot products instead of up to 30 orientations.
-bool SeparatedByPlanes(const std::vector<double>& P, const double* planes, const std::int32_t* t,
-  const std::int32_t* u, std::int32_t tIndex, std::int32_t uIndex, double eps)
+// side of t's plane (n_t . (x - a_t), n_t = (b_t - a_t) x (c_t - a_t) unnormalised: the scale of
+// Orient), no edge of u can cross t; likewise with t and u swapped. Half the tolerance covers
+// the rounding difference between the two formulas, so this only rejects pairs the full test
+// would reject, at the cost of 2 cross and 6 dot products instead of up to 30 orientations.
+bool SeparatedByPlanes(const std::vector<double>& P, const std::int32_t* t, const std::int32_t* u,
+  double eps)
 {
-  auto oneSide = [&](const double* plane, const std::int32_t* tri) {
-    const double* a = &P[3 * static_cast<std::size_t>(static_cast<std::int32_t>(plane[3]))];
+  auto oneSide = [&](const std::int32_t* plane, const std::int32_t* tri) {
+    const double* a = &P[3 * static_cast<std::size_t>(plane[0])];
+    const double* b = &P[3 * static_cast<std::size_t>(plane[1])];
+    const double* c = &P[3 * static_cast<std::size_t>(plane[2])];
+    const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+    const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+    const double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+      e1[0] * e2[1] - e1[1] * e2[0] };
     double lo = 1e300, hi = -1e300;
     for (int k = 0; k < 3; ++k)
     {
       const double* x = &P[3 * static_cast<std::size_t>(tri[k])];
-      const double s =
-        plane[0] * (x[0] - a[0]) + plane[1] * (x[1] - a[1]) + plane[2] * (x[2] - a[2]);
+      const double s = n[0] * (x[0] - a[0]) + n[1] * (x[1] - a[1]) + n[2] * (x[2] - a[2]);
       lo = std::min(lo, s);
       hi = std::max(hi, s);
     }
     return lo >= -0.5 * eps || hi <= 0.5 * eps;
   };
-  return oneSide(&planes[4 * static_cast<std::size_t>(tIndex)], u) &&
-    oneSide(&planes[4 * static_cast<std::size_t>(uIndex)], t);
+  return oneSide(t, u) && oneSide(u, t);
 }
 
 bool TrianglesIntersect(
@@ -105,60 +109,41 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
       lo[a] = std::min(lo[a], points[3 * v + a]);
   const double inv = 1.0 / cellSize;
   const double eps = 1e-9 * edgeLength * edgeLength * edgeLength;
-  auto cellOf = [&](const float* p) {
-    return (static_cast<std::uint64_t>(static_cast<int>((p[2] - lo[2]) * inv)) * 2097143u +
-             static_cast<std::uint64_t>(static_cast<int>((p[1] - lo[1]) * inv))) *
-      2097143u +
-      static_cast<std::uint64_t>(static_cast<int>((p[0] - lo[0]) * inv));
-  };
-  // Boxes and covered cell ranges.
+  // Boxes in float; the cells below are computed from these same floats.
   std::vector<float> box(6 * nt);
-  std::vector<std::int32_t> range(6 * nt);
   ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int, std::int64_t t0, std::int64_t t1) {
-  for (std::size_t t = static_cast<std::size_t>(t0); t < static_cast<std::size_t>(t1); ++t)
-  {
+    for (std::size_t t = static_cast<std::size_t>(t0); t < static_cast<std::size_t>(t1); ++t)
+      for (int a = 0; a < 3; ++a)
+      {
+        double bl = 1e300, bh = -1e300;
+        for (int k = 0; k < 3; ++k)
+        {
+          const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
+          bl = std::min(bl, x);
+          bh = std::max(bh, x);
+        }
+        box[6 * t + a] = static_cast<float>(bl);
+        box[6 * t + 3 + a] = static_cast<float>(bh);
+      }
+  });
+  // Cell ranges, computed from the boxes when needed (not stored: memory is page faults).
+  auto cellRange = [&](std::size_t t, std::int32_t r[6]) {
+    const float* bx = &box[6 * t];
     for (int a = 0; a < 3; ++a)
     {
-      double bl = 1e300, bh = -1e300;
-      for (int k = 0; k < 3; ++k)
-      {
-        const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
-        bl = std::min(bl, x);
-        bh = std::max(bh, x);
-      }
-      box[6 * t + a] = static_cast<float>(bl);
-      box[6 * t + 3 + a] = static_cast<float>(bh);
-      range[6 * t + a] = static_cast<int>((static_cast<float>(bl) - lo[a]) * inv);
-      range[6 * t + 3 + a] = static_cast<int>((static_cast<float>(bh) - lo[a]) * inv);
+      r[a] = static_cast<int>((bx[a] - lo[a]) * inv);
+      r[3 + a] = static_cast<int>((bx[3 + a] - lo[a]) * inv);
     }
-  }
-  });
+  };
   auto forCells = [&](std::size_t t, auto&& f) {
-    const std::int32_t* r = &range[6 * t];
+    std::int32_t r[6];
+    cellRange(t, r);
     for (int z = r[2]; z <= r[5]; ++z)
       for (int y = r[1]; y <= r[4]; ++y)
         for (int x = r[0]; x <= r[3]; ++x)
           f((static_cast<std::uint64_t>(z) * 2097143u + static_cast<std::uint64_t>(y)) * 2097143u +
             static_cast<std::uint64_t>(x));
   };
-  // Planes for the separating-plane rejection: unnormalised normal n = (b - a) x (c - a), the
-  // way Orient scales, and the index of a.
-  std::vector<double> planes(4 * nt);
-  ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int, std::int64_t t0, std::int64_t t1) {
-    for (std::int64_t t = t0; t < t1; ++t)
-    {
-      const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
-      const double* b = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
-      const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
-      const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-      const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-      double* n = &planes[4 * static_cast<std::size_t>(t)];
-      n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-      n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-      n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-      n[3] = static_cast<double>(triangles[3 * t]); // exact: indices are below 2^31
-    }
-  });
   // Restricting to pairs with a selected triangle: only cells those triangles cover.
   std::vector<std::uint64_t> wanted;
   if (only)
@@ -179,7 +164,7 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   for (std::size_t t = 0; t < nt; ++t)
     forCells(t, [&](std::uint64_t c) { total += keep(c); });
   int bits = 4;
-  while ((std::size_t(1) << bits) < 2 * total)
+  while ((std::size_t(1) << bits) < total)
     ++bits;
   const std::size_t M = std::size_t(1) << bits;
   auto bucket = [&](std::uint64_t c) {
@@ -207,46 +192,86 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
         }
       });
   }
+  // Per bucket: the entries' triangles, boxes and low cell corners gathered into a small local
+  // array, grouped by cell, then every pair of a cell tested on that local copy (one random
+  // access per entry instead of per pair).
+  struct Local
+  {
+    std::uint64_t Cell;
+    std::int32_t T;
+    std::int32_t V[3];
+    float Box[6];
+    std::int32_t Lo[3];
+  };
   const int chunks = ParallelChunks(static_cast<std::int64_t>(M), 4096);
   std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> found(chunks);
   ParallelFor(static_cast<std::int64_t>(M), 4096, [&](int chunk, std::int64_t b0, std::int64_t b1) {
     auto& out = found[chunk];
+    std::vector<Local> local;
     for (std::int64_t b = b0; b < b1; ++b)
     {
       const std::uint32_t s = start[b], e = start[b + 1];
+      if (e - s < 2)
+        continue;
+      local.resize(e - s);
       for (std::uint32_t i = s; i < e; ++i)
       {
-        const std::int32_t t = triOfEntry[i];
-        const float* bt = &box[6 * static_cast<std::size_t>(t)];
-        for (std::uint32_t j = i + 1; j < e; ++j)
+        Local& l = local[i - s];
+        const std::size_t t = static_cast<std::size_t>(triOfEntry[i]);
+        l.Cell = cellOfEntry[i];
+        l.T = triOfEntry[i];
+        std::copy_n(&triangles[3 * t], 3, l.V);
+        std::copy_n(&box[6 * t], 6, l.Box);
+        std::int32_t r[6];
+        cellRange(t, r);
+        std::copy_n(r, 3, l.Lo);
+      }
+      // Entries were filled in ascending triangle order: a stable sort by cell keeps it.
+      std::stable_sort(local.begin(), local.end(),
+        [](const Local& x, const Local& y) { return x.Cell < y.Cell; });
+      const std::size_t k = local.size();
+      for (std::size_t g = 0; g < k;)
+      {
+        std::size_t h = g + 1;
+        while (h < k && local[h].Cell == local[g].Cell)
+          ++h;
+        for (std::size_t i = g; i < h; ++i)
         {
-          if (cellOfEntry[j] != cellOfEntry[i])
-            continue; // another cell in the same bucket
-          const std::int32_t u = triOfEntry[j];
-          if (only && !(*only)[t] && !(*only)[u])
-            continue;
-          const float* bu = &box[6 * static_cast<std::size_t>(u)];
-          bool overlap = true;
-          float ilo[3];
-          for (int a = 0; a < 3 && overlap; ++a)
+          const Local& lt = local[i];
+          const std::int32_t t = lt.T;
+          const float* bt = lt.Box;
+          for (std::size_t j = i + 1; j < h; ++j)
           {
-            overlap = bt[a] <= bu[3 + a] && bu[a] <= bt[3 + a];
-            ilo[a] = std::max(bt[a], bu[a]);
+            const Local& lu = local[j];
+            const std::int32_t u = lu.T;
+            if (only && !(*only)[t] && !(*only)[u])
+              continue;
+            const float* bu = lu.Box;
+            if (bt[0] > bu[3] || bu[0] > bt[3] || bt[1] > bu[4] || bu[1] > bt[4] ||
+              bt[2] > bu[5] || bu[2] > bt[5])
+              continue;
+            // Test each pair once: in the cell holding the low corner of the boxes' overlap,
+            // whose coordinates are the larger of the two low cell corners.
+            const std::uint64_t lowCell =
+              (static_cast<std::uint64_t>(std::max(lt.Lo[2], lu.Lo[2])) * 2097143u +
+                static_cast<std::uint64_t>(std::max(lt.Lo[1], lu.Lo[1]))) *
+                2097143u +
+              static_cast<std::uint64_t>(std::max(lt.Lo[0], lu.Lo[0]));
+            if (lowCell != lt.Cell)
+              continue;
+            const std::int32_t* tt = lt.V;
+            const std::int32_t* uu = lu.V;
+            const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
+              (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
+              (tt[2] == uu[1]) + (tt[2] == uu[2]);
+            if (shared >= 2)
+              continue; // edge neighbours: the fold-over test's business
+            if (!SeparatedByPlanes(points, tt, uu, eps) &&
+              TrianglesIntersect(points, tt, uu, eps))
+              out.emplace_back(std::min(t, u), std::max(t, u));
           }
-          // Test each pair once: in the cell holding the low corner of the boxes' overlap.
-          if (!overlap || cellOf(ilo) != cellOfEntry[i])
-            continue;
-          const std::int32_t* tt = &triangles[3 * static_cast<std::size_t>(t)];
-          const std::int32_t* uu = &triangles[3 * static_cast<std::size_t>(u)];
-          const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
-            (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
-            (tt[2] == uu[1]) + (tt[2] == uu[2]);
-          if (shared >= 2)
-            continue; // edge neighbours: the fold-over test's business
-          if (!SeparatedByPlanes(points, planes.data(), tt, uu, t, u, eps) &&
-            TrianglesIntersect(points, tt, uu, eps))
-            out.emplace_back(std::min(t, u), std::max(t, u));
         }
+        g = h;
       }
     }
   });

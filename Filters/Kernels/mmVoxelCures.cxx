@@ -845,7 +845,17 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
     return result;
   }
   const std::size_t n = d.Size();
-  const std::vector<std::int32_t> input(ids, ids + n);
+  // The input labels, kept to count the voxels relabelled: in 1 or 2 bytes per voxel when the
+  // labels fit (every new page costs), else in 4.
+  std::vector<std::uint8_t> input8;
+  std::vector<std::uint16_t> input16;
+  std::vector<std::int32_t> input32;
+  if (numLabels <= 256)
+    input8.assign(ids, ids + n);
+  else if (numLabels <= 65536)
+    input16.assign(ids, ids + n);
+  else
+    input32.assign(ids, ids + n);
   // MM_CURE_TIMING=1 prints the time of each phase to stderr (for benchmarks).
   const bool timing = std::getenv("MM_CURE_TIMING") != nullptr;
   auto clock0 = std::chrono::steady_clock::now();
@@ -914,7 +924,12 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
       std::to_string(p.MaximumIterations) + " iterations";
   }
   for (std::size_t v = 0; v < n; ++v)
-    result.VoxelsRelabelled += ids[v] != input[v] ? 1 : 0;
+  {
+    const std::int32_t before = !input8.empty() ? input8[v]
+      : !input16.empty()                      ? input16[v]
+                                              : input32[v];
+    result.VoxelsRelabelled += ids[v] != before ? 1 : 0;
+  }
   result.FinalRegions = CountRegions(ids, d, numLabels).Regions;
   lap("final count", static_cast<int>(result.Iterations.size()));
   if (p.CureNonManifold && !result.Iterations.empty())
