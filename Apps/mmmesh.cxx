@@ -414,6 +414,7 @@ int Run(int argc, char* argv[])
   vtkNew<vtkMultiMaterialPartition> partition;
   partition->SetInputData(labels);
   partition->SetBackgroundLabel(background);
+  partition->GenerateInterfacePatchesOff(); // port 1 is not written: save its time and memory
   watch(partition, "partition (shared interfaces)");
   partition->Update();
   endBar();

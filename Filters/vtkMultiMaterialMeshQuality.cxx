@@ -2,6 +2,7 @@
 #include "vtkMultiMaterialMeshQuality.h"
 
 #include "Kernels/mmMeshChecks.h"
+#include "Kernels/mmParallel.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -10,6 +11,7 @@
 #include "vtkDataObjectTreeIterator.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkIdList.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMultiBlockDataSet.h"
@@ -23,6 +25,8 @@
 
 #include <cmath>
 #include <set>
+#include <string>
+#include <vector>
 #include <sstream>
 
 vtkStandardNewMacro(vtkMultiMaterialMeshQuality);
@@ -71,61 +75,95 @@ int vtkMultiMaterialMeshQuality::RequestData(
   }
   output->AddColumn(shares);
 
-  vtkSmartPointer<vtkDataObjectTreeIterator> it;
-  it.TakeReference(input->NewTreeIterator());
-  it->VisitOnlyLeavesOn();
-  int leaf = 0;
-  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem(), ++leaf)
+  // The leaves in order (names from the tree), then every block's figures in parallel (each
+  // task reads one block only), then the rows in order.
+  std::vector<vtkPolyData*> blocks;
+  std::vector<std::string> blockNames;
   {
-    vtkPolyData* pd = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
-    if (!pd)
+    vtkSmartPointer<vtkDataObjectTreeIterator> it;
+    it.TakeReference(input->NewTreeIterator());
+    it->VisitOnlyLeavesOn();
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
     {
-      vtkErrorMacro("Every block must be a vtkPolyData.");
-      output->Initialize();
-      return 0;
-    }
-    std::vector<double> pts(3 * static_cast<std::size_t>(pd->GetNumberOfPoints()));
-    for (vtkIdType q = 0; q < pd->GetNumberOfPoints(); ++q)
-      pd->GetPoint(q, &pts[3 * q]);
-    std::vector<std::int64_t> tris;
-    std::vector<std::int32_t> tris32;
-    vtkIdType npts;
-    const vtkIdType* ids;
-    vtkCellArray* polys = pd->GetPolys();
-    bool triangles = true;
-    for (polys->InitTraversal(); polys->GetNextCell(npts, ids);)
-    {
-      if (npts != 3)
+      vtkPolyData* pd = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
+      if (!pd)
       {
-        triangles = false;
-        continue;
+        vtkErrorMacro("Every block must be a vtkPolyData.");
+        output->Initialize();
+        return 0;
       }
-      for (int a = 0; a < 3; ++a)
-      {
-        tris.push_back(ids[a]);
-        tris32.push_back(static_cast<std::int32_t>(ids[a]));
-      }
+      const char* blockName = it->GetCurrentMetaData()->Get(vtkCompositeDataSet::NAME());
+      blocks.push_back(pd);
+      blockNames.push_back(blockName ? blockName : std::to_string(blocks.size() - 1));
     }
-    if (!triangles)
+  }
+  struct Figures
+  {
+    mm::MeshTopology Topology;
+    mm::QualitySummary Quality;
+    double Volume = 0, Area = 0;
+    bool OnlyTriangles = true;
+    std::set<long long> Others;
+  };
+  std::vector<Figures> figures(blocks.size());
+  mm::ParallelFor(static_cast<std::int64_t>(blocks.size()), 1,
+    [&](int, std::int64_t b0, std::int64_t b1) {
+      for (std::int64_t b = b0; b < b1; ++b)
+      {
+        vtkPolyData* pd = blocks[b];
+        Figures& f = figures[b];
+        std::vector<double> pts(3 * static_cast<std::size_t>(pd->GetNumberOfPoints()));
+        for (vtkIdType q = 0; q < pd->GetNumberOfPoints(); ++q)
+          pd->GetPoint(q, &pts[3 * q]);
+        std::vector<std::int64_t> tris;
+        std::vector<std::int32_t> tris32;
+        vtkCellArray* polys = pd->GetPolys();
+        vtkNew<vtkIdList> cell;
+        for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
+        {
+          polys->GetCellAtId(c, cell);
+          if (cell->GetNumberOfIds() != 3)
+          {
+            f.OnlyTriangles = false;
+            continue;
+          }
+          for (int a = 0; a < 3; ++a)
+          {
+            tris.push_back(cell->GetId(a));
+            tris32.push_back(static_cast<std::int32_t>(cell->GetId(a)));
+          }
+        }
+        f.Topology = mm::AnalyzeTopology(pts.size() / 3, tris);
+        f.Quality = mm::SummarizeQuality(pts, tris32);
+        for (std::size_t t = 0; t < tris.size() / 3; ++t)
+        {
+          const double* a = &pts[3 * tris[3 * t]];
+          const double* bb = &pts[3 * tris[3 * t + 1]];
+          const double* c = &pts[3 * tris[3 * t + 2]];
+          f.Volume += (a[0] * (bb[1] * c[2] - bb[2] * c[1]) - a[1] * (bb[0] * c[2] - bb[2] * c[0]) +
+                        a[2] * (bb[0] * c[1] - bb[1] * c[0])) / 6.0;
+          const double u[3] = { bb[0] - a[0], bb[1] - a[1], bb[2] - a[2] };
+          const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+          const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+            u[0] * w[1] - u[1] * w[0] };
+          f.Area += 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+        }
+        if (vtkDataArray* bl = pd->GetCellData()->GetArray("BoundaryLabels"))
+          if (bl->GetNumberOfComponents() == 2)
+            for (vtkIdType t = 0; t < bl->GetNumberOfTuples(); ++t)
+              f.Others.insert(static_cast<long long>(bl->GetComponent(t, 1)));
+      }
+    });
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    vtkPolyData* pd = blocks[b];
+    const Figures& f = figures[b];
+    const mm::MeshTopology& topo = f.Topology;
+    const mm::QualitySummary& q = f.Quality;
+    const int leaf = static_cast<int>(b);
+    if (!f.OnlyTriangles)
       vtkWarningMacro("Block " << leaf << " has non-triangle polygons; they are not counted.");
-    const mm::MeshTopology topo = mm::AnalyzeTopology(pts.size() / 3, tris);
-    const mm::QualitySummary q = mm::SummarizeQuality(pts, tris32);
-    double volume = 0, area = 0;
-    for (std::size_t t = 0; t < tris.size() / 3; ++t)
-    {
-      const double* a = &pts[3 * tris[3 * t]];
-      const double* b = &pts[3 * tris[3 * t + 1]];
-      const double* c = &pts[3 * tris[3 * t + 2]];
-      volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                  a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
-      const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-      const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-      const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-        u[0] * w[1] - u[1] * w[0] };
-      area += 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    }
-    const char* blockName = it->GetCurrentMetaData()->Get(vtkCompositeDataSet::NAME());
-    name->InsertNextValue(blockName ? blockName : std::to_string(leaf));
+    name->InsertNextValue(blockNames[b]);
     vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
     vtkDataArray* vv = pd->GetFieldData()->GetArray("VoxelVolume");
     const double voxelVolume = vv && vv->GetNumberOfTuples() ? vv->GetComponent(0, 0) : 0.0;
@@ -134,19 +172,14 @@ int vtkMultiMaterialMeshQuality::RequestData(
       topo.NonManifoldVertices, topo.MisorientedEdges, topo.Components, topo.Genus };
     for (std::size_t c = 0; c < ints.size(); ++c)
       ints[c]->InsertNextValue(iv[c]);
-    const double dv[] = { volume, voxelVolume,
-      voxelVolume > 0 ? (volume - voxelVolume) / voxelVolume : 0.0, area, q.MinimumAngle,
+    const double dv[] = { f.Volume, voxelVolume,
+      voxelVolume > 0 ? (f.Volume - voxelVolume) / voxelVolume : 0.0, f.Area, q.MinimumAngle,
       q.MedianMinimumAngle, q.ShareBelow25, q.MeanRadiusRatio };
     for (std::size_t c = 0; c < dbls.size(); ++c)
       dbls[c]->InsertNextValue(dv[c]);
-    std::set<long long> others;
-    if (vtkDataArray* bl = pd->GetCellData()->GetArray("BoundaryLabels"))
-      if (bl->GetNumberOfComponents() == 2)
-        for (vtkIdType t = 0; t < bl->GetNumberOfTuples(); ++t)
-          others.insert(static_cast<long long>(bl->GetComponent(t, 1)));
     std::ostringstream s;
-    for (auto o = others.begin(); o != others.end(); ++o)
-      s << (o == others.begin() ? "" : " ") << *o;
+    for (auto o = f.Others.begin(); o != f.Others.end(); ++o)
+      s << (o == f.Others.begin() ? "" : " ") << *o;
     shares->InsertNextValue(s.str());
   }
   return 1;
