@@ -65,8 +65,8 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkCot, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset, WorkGradient,
-    WorkCross;
+  std::vector<double> WorkTriangle, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset,
+    WorkGradient, WorkCross;
   std::vector<std::uint8_t> WorkActive;
   std::vector<std::int32_t> WorkCheck, WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
@@ -395,11 +395,11 @@ struct Flow
     return maxMove;
   }
 
-  // Free the surface step's work arrays (about 130 bytes per vertex-triangle entry and vertex)
+  // Free the surface step's work arrays (about 60 bytes per triangle and 70 per vertex)
   // before the end phase, so the intersection search reuses their memory instead of new pages.
   void ReleaseStepArrays()
   {
-    for (std::vector<double>* w : { &WorkCot, &WorkH, &WorkArea, &WorkNormal, &WorkTangent })
+    for (std::vector<double>* w : { &WorkTriangle, &WorkH, &WorkArea, &WorkNormal, &WorkTangent })
       std::vector<double>().swap(*w);
     std::vector<std::uint8_t>().swap(WorkActive);
   }
@@ -452,12 +452,44 @@ struct Flow
     std::vector<double>& area = WorkArea;
     std::vector<double>& normal = WorkNormal;
     std::vector<double>& tang = WorkTangent;
-    std::vector<double>& cot = WorkCot; // per vertex-triangle entry: cot at j, cot at k
-    cot.resize(2 * VT.Triangles.size());
     Hc.assign(np, 0.0);
     area.assign(np, 0.0);
     normal.assign(3 * np, 0.0);
     tang.assign(3 * np, 0.0);
+    // Pass 0, per triangle (a, b, c): n = (b - a) x (c - a), |n| (twice the area) and the
+    // cotangents at a, b, c (clamped to [0, 5]), computed once instead of once per corner.
+    const std::size_t nt = C.NumberOfTriangles();
+    std::vector<double>& tri7 = WorkTriangle; // n[3], |n|, cot[3]
+    tri7.resize(7 * nt);
+    ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
+      for (std::int64_t t = t0; t < t1; ++t)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+        const double* xa = X(tri[0]);
+        const double* xb = X(tri[1]);
+        const double* xc = X(tri[2]);
+        double ab[3], ac[3], bc[3], n[3];
+        Sub(xb, xa, ab);
+        Sub(xc, xa, ac);
+        Sub(xc, xb, bc);
+        Cross(ab, ac, n);
+        const double a2 = Norm(n);
+        double* o = &tri7[7 * static_cast<std::size_t>(t)];
+        o[0] = n[0];
+        o[1] = n[1];
+        o[2] = n[2];
+        o[3] = a2;
+        if (a2 <= 0)
+        {
+          o[4] = o[5] = o[6] = 0;
+          continue;
+        }
+        auto clampCot = [](double x) { return std::min(5.0, std::max(0.0, x)); };
+        o[4] = clampCot(Dot(ab, ac) / a2);  // at a: (b - a) . (c - a)
+        o[5] = clampCot(-Dot(ab, bc) / a2); // at b: (a - b) . (c - b)
+        o[6] = clampCot(Dot(ac, bc) / a2);  // at c: (a - c) . (b - c)
+      }
+    });
     // Pass 1: area, normal, mean curvature (cotangent Laplacian of the position), centroid.
     ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
     for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
@@ -468,31 +500,23 @@ struct Flow
       const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
       for (std::int64_t q = b; q < e; ++q)
       {
-        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
+        const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+        const std::int32_t* tri = &C.Triangles[3 * t];
         const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
         const double* xi = X(tri[s]);
         const double* xj = X(tri[(s + 1) % 3]);
         const double* xk = X(tri[(s + 2) % 3]);
-        double eij[3], eik[3], ejk[3], c[3];
+        const double* o = &tri7[7 * t];
+        double eij[3], eik[3];
         Sub(xj, xi, eij);
         Sub(xk, xi, eik);
-        Sub(xk, xj, ejk);
-        Cross(eij, eik, c);
-        const double a2 = Norm(c);
         for (int k = 0; k < 3; ++k)
         {
-          n[k] += 0.5 * c[k];
+          n[k] += 0.5 * o[k];
           cen[k] += 0.5 * (xj[k] + xk[k]);
         }
-        A += 0.5 * a2;
-        cot[2 * q] = cot[2 * q + 1] = 0;
-        if (a2 <= 0)
-          continue;
-        // cot at j: vectors xi-xj and xk-xj; cot at k: xi-xk and xj-xk.
-        const double cotJ = std::min(5.0, std::max(0.0, -Dot(eij, ejk) / a2));
-        const double cotK = std::min(5.0, std::max(0.0, Dot(eik, ejk) / a2));
-        cot[2 * q] = cotJ;
-        cot[2 * q + 1] = cotK;
+        A += 0.5 * o[3];
+        const double cotJ = o[4 + (s + 1) % 3], cotK = o[4 + (s + 2) % 3];
         for (int k = 0; k < 3; ++k)
           K[k] += 0.5 * cotK * eij[k] + 0.5 * cotJ * eik[k];
       }
@@ -531,7 +555,8 @@ struct Flow
         const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
         const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
         const std::int32_t j = tri[(s + 1) % 3], k = tri[(s + 2) % 3];
-        const double cotJ = cot[2 * q], cotK = cot[2 * q + 1];
+        const double* o = &tri7[7 * static_cast<std::size_t>(VT.Triangles[q])];
+        const double cotJ = o[4 + (s + 1) % 3], cotK = o[4 + (s + 2) % 3];
         const double hj = Class[j] == Surface ? Hc[j] : Hc[v];
         const double hk = Class[k] == Surface ? Hc[k] : Hc[v];
         lap += 0.5 * cotK * (hj - Hc[v]) + 0.5 * cotJ * (hk - Hc[v]);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmInterfaceComplex.h"
 
+#include "mmParallel.h"
+
 #include <algorithm>
 #include <array>
 
@@ -162,19 +164,36 @@ void GroupByMaterial(const InterfaceComplex& c, MaterialTriangles& out)
 
 std::vector<double> MaterialVolumes(const InterfaceComplex& c)
 {
-  std::vector<double> vol(static_cast<std::size_t>(c.NumberOfLabels) + 1, 0.0);
+  const std::size_t nl = static_cast<std::size_t>(c.NumberOfLabels) + 1;
   const std::size_t nt = c.NumberOfTriangles();
-  for (std::size_t t = 0; t < nt; ++t)
-  {
-    const double* a = &c.Points[3 * c.Triangles[3 * t]];
-    const double* b = &c.Points[3 * c.Triangles[3 * t + 1]];
-    const double* e = &c.Points[3 * c.Triangles[3 * t + 2]];
-    const double det = a[0] * (b[1] * e[2] - b[2] * e[1]) - a[1] * (b[0] * e[2] - b[2] * e[0]) +
-      a[2] * (b[0] * e[1] - b[1] * e[0]);
-    // Outward for Inner (normal points away from it), inward for Outer.
-    vol[c.Inner[t] + 1] += det / 6.0;
-    vol[c.Outer[t] + 1] -= det / 6.0;
-  }
+  // Partial sums over a fixed number of triangle blocks (a function of the triangle count
+  // only), added in block order: the same sums for every thread count.
+  const std::int64_t blocks =
+    std::max<std::int64_t>(1, std::min<std::int64_t>(64, static_cast<std::int64_t>(nt / 32768)));
+  std::vector<double> partial(static_cast<std::size_t>(blocks) * nl, 0.0);
+  ParallelFor(blocks, 1, [&](int, std::int64_t b0, std::int64_t b1) {
+    for (std::int64_t b = b0; b < b1; ++b)
+    {
+      double* vol = &partial[static_cast<std::size_t>(b) * nl];
+      const std::size_t t0 = nt * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
+      const std::size_t t1 = nt * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(blocks);
+      for (std::size_t t = t0; t < t1; ++t)
+      {
+        const double* a = &c.Points[3 * c.Triangles[3 * t]];
+        const double* bb = &c.Points[3 * c.Triangles[3 * t + 1]];
+        const double* e = &c.Points[3 * c.Triangles[3 * t + 2]];
+        const double det = a[0] * (bb[1] * e[2] - bb[2] * e[1]) -
+          a[1] * (bb[0] * e[2] - bb[2] * e[0]) + a[2] * (bb[0] * e[1] - bb[1] * e[0]);
+        // Outward for Inner (normal points away from it), inward for Outer.
+        vol[c.Inner[t] + 1] += det / 6.0;
+        vol[c.Outer[t] + 1] -= det / 6.0;
+      }
+    }
+  });
+  std::vector<double> vol(nl, 0.0);
+  for (std::int64_t b = 0; b < blocks; ++b)
+    for (std::size_t l = 0; l < nl; ++l)
+      vol[l] += partial[static_cast<std::size_t>(b) * nl + l];
   return vol;
 }
 
