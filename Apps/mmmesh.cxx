@@ -5,6 +5,8 @@
 
 #include "Kernels/mmParallel.h"
 
+#include "mmNiftiCheck.h"
+
 #include "vtkCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkConstrainedGeometricFlow.h"
@@ -292,6 +294,10 @@ int Run(int argc, char* argv[])
   vtkSmartPointer<vtkAlgorithm> reader;
   if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz"))
   {
+    // VTK's NIfTI reader crashes on some corrupt headers: check the header first.
+    const std::string why = mmCheckNiftiHeader(input);
+    if (!why.empty())
+      return Fail(2, "cannot read '" + input + "': " + why);
     auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
     r->SetFileName(input.c_str());
     reader = r;

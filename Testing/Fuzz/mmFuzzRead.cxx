@@ -11,6 +11,8 @@
 // -> vtkConstrainedGeometricFlow -> vtkMultiMaterialMeshQuality, and vtkMultiMaterialMesh.
 // Errors are expected (bad input); crashes, sanitizer reports, leaks of the project's own
 // objects and hangs are findings.
+#include "mmNiftiCheck.h"
+
 #include "vtkCellData.h"
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkDataArray.h"
@@ -145,7 +147,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       vtkNew<vtkNIFTIImageReader> reader;
       reader->SetFileName(file.c_str());
-      if (SmallEnough(reader))
+      // mmmesh's header check first (VTK's reader crashes on some corrupt headers).
+      if (mmCheckNiftiHeader(file).empty() && SmallEnough(reader))
       {
         reader->Update();
         if (vtkImageData* image = reader->GetOutput())

@@ -90,6 +90,25 @@ fi
 "$MM" --quiet --no-smooth --no-cure --write-labels "$W/s.nii" "$W/s.vti" "$W/s1.vtm" || fail "write .nii"
 head -c $(($(stat -c %s "$W/s.nii") - 100)) "$W/s.nii" > "$W/t.nii"
 expect2 "$W/t.nii" "$W/o.vtm"
+# Corrupt NIfTI headers (VTK's reader crashes on some; libFuzzer found the first one): each is
+# refused with one line, as .nii and as .nii.gz. patch NAME OFFSET BYTES(printf escapes)
+patch() {
+  cp "$W/s.nii" "$W/$1.nii"
+  printf "$3" | dd of="$W/$1.nii" bs=1 seek="$2" conv=notrunc status=none
+}
+patch nomagic-badtype 344 '\0\0\0\0' && printf '\x61\x74' |
+  dd of="$W/nomagic-badtype.nii" bs=1 seek=70 conv=notrunc status=none
+patch badtype 70 '\x61\x74'
+patch badbitpix 72 '\x07\x00'
+patch nodims 40 '\0\0'
+patch zeroaxis 42 '\0\0'
+patch badoffset 108 '\0\0\0\0'
+patch badsize 0 '\x01\x02\x03\x04'
+for c in nomagic-badtype badtype badbitpix nodims zeroaxis badoffset badsize; do
+  expect2 "$W/$c.nii" "$W/o.vtm"
+  gzip -c "$W/$c.nii" > "$W/$c.nii.gz"
+  expect2 "$W/$c.nii.gz" "$W/o.vtm"
+done
 
 # Corrupt .vti: truncated, base64 data damaged, header of the data block damaged, garbage.
 vsize=$(stat -c %s "$W/s.vti")
