@@ -98,18 +98,29 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double edgeLength,
   const std::vector<std::uint8_t>* only)
 {
-  const double cellSize = 2 * edgeLength;
   std::vector<std::pair<std::int32_t, std::int32_t>> result;
   const std::size_t nt = triangles.size() / 3;
-  if (nt < 2 || !(edgeLength > 0))
+  if (nt < 2 || !(edgeLength > 0) || !std::isfinite(edgeLength))
     return result;
-  double lo[3] = { 1e300, 1e300, 1e300 };
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
   for (std::size_t v = 0; v < points.size() / 3; ++v)
     for (int a = 0; a < 3; ++a)
+    {
       lo[a] = std::min(lo[a], points[3 * v + a]);
-  const double inv = 1.0 / cellSize;
+      hi[a] = std::max(hi[a], points[3 * v + a]);
+    }
+  // Cells of 2 edge lengths, but at most 2^20 per axis (the cell ids below hold 21 bits per
+  // axis, and cell coordinates must fit an int) and at most about 16 cells per triangle in all
+  // (long thin triangles on very anisotropic grids would otherwise cover billions).
+  double cellSize = 2 * edgeLength;
+  for (int a = 0; a < 3; ++a)
+    cellSize = std::max(cellSize, (hi[a] - lo[a]) / 1048576.0);
   const double eps = 1e-9 * edgeLength * edgeLength * edgeLength;
-  // Boxes in float; the cells below are computed from these same floats.
+  // Boxes in float, clamped to the float range (monotone, so overlaps are kept); the cells
+  // below are computed from these same floats.
+  auto toFloat = [](double x) {
+    return static_cast<float>(std::max(-3.0e38, std::min(3.0e38, x)));
+  };
   std::vector<float> box(6 * nt);
   ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int, std::int64_t t0, std::int64_t t1) {
     for (std::size_t t = static_cast<std::size_t>(t0); t < static_cast<std::size_t>(t1); ++t)
@@ -122,10 +133,26 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
           bl = std::min(bl, x);
           bh = std::max(bh, x);
         }
-        box[6 * t + a] = static_cast<float>(bl);
-        box[6 * t + 3 + a] = static_cast<float>(bh);
+        box[6 * t + a] = toFloat(bl);
+        box[6 * t + 3 + a] = toFloat(bh);
       }
   });
+  for (int round = 0; round < 64; ++round)
+  {
+    long double covered = 0;
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      long double c = 1;
+      for (int a = 0; a < 3; ++a)
+        c *= std::floor((box[6 * t + 3 + a] - lo[a]) / cellSize) -
+          std::floor(std::max(0.0, box[6 * t + a] - lo[a]) / cellSize) + 1;
+      covered += c;
+    }
+    if (covered <= 16.0L * nt + 1024)
+      break;
+    cellSize *= 2;
+  }
+  const double inv = 1.0 / cellSize;
   // Cell ranges, computed from the boxes when needed (not stored: memory is page faults).
   auto cellRange = [&](std::size_t t, std::int32_t r[6]) {
     const float* bx = &box[6 * t];

@@ -677,6 +677,39 @@ TEST(BadInput, AnisotropicSpacing)
   }
 }
 
+// CORRECT: extreme anisotropy. libFuzzer found spacing (1, 1.8e28, 1.7e25) in a NIfTI header:
+// the flow's intersection search sized its grid by the edge length alone and asked for 64 GB.
+// The chain must give closed manifold meshes with kept volumes and report no intersection.
+// (The test-side intersection and motion checks are sized for sane spacings: their grid of
+// cubic cells of the voxel size would need 1e11 cells per triangle here.)
+TEST(BadInput, ExtremeAnisotropicSpacing)
+{
+  ImageGeometry g;
+  g.Spacing[0] = 1;
+  g.Spacing[1] = 1.7718e28;
+  g.Spacing[2] = 1.7260e25;
+  vtkSmartPointer<vtkImageData> image = Image<vtkIntArray>(Blobs(10, 10, 10, 12), Identity(5), g);
+  vtkNew<ErrorObserver> o;
+  vtkNew<vtkNonManifoldCure> n;
+  n->SetInputData(image);
+  vtkNew<vtkMultiMaterialPartition> p;
+  p->SetInputConnection(n->GetOutputPort());
+  vtkNew<vtkConstrainedGeometricFlow> f;
+  f->SetInputConnection(p->GetOutputPort(0));
+  for (vtkAlgorithm* a : { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p),
+         static_cast<vtkAlgorithm*>(f) })
+    Watch(a, o);
+  f->Update();
+  EXPECT_EQ(o->Errors, 0) << o->ErrorText;
+  EXPECT_EQ(o->Warnings, 0) << o->WarningText;
+  const mmtest::ExpectedMaterials e = mmtest::ExpectedFromLabels(
+    LabelArray(n->GetOutput(), false), mmtest::VoxelVolumeOf(g), "0");
+  EXPECT_EQ(mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9), std::vector<std::string>());
+  EXPECT_EQ(mmtest::CheckMaterials(f->GetOutput(), e, 0.005), std::vector<std::string>());
+  EXPECT_GT(f->GetOutput()->GetNumberOfBlocks(), 1u);
+  EXPECT_EQ(f->GetNumberOfRemainingIntersections(), 0);
+}
+
 // CORRECT: a rotated direction matrix (0.7 rad about (1, 2, 3)) and a mirrored one (det -1),
 // with anisotropic spacing: closed outward meshes, exact volumes.
 TEST(BadInput, RotatedDirection)
