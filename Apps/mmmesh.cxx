@@ -52,6 +52,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
@@ -59,6 +60,51 @@
 
 namespace
 {
+
+#if defined(__SANITIZE_ADDRESS__)
+#define MM_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MM_ASAN 1
+#endif
+#endif
+
+/// Lowers the soft address-space limit to what is mapped now plus `budget` bytes, for the
+/// lifetime of the object (never raises it; nothing under AddressSanitizer).
+struct AddressSpaceCap
+{
+  struct rlimit Saved;
+  bool Active = false;
+  explicit AddressSpaceCap(double budget)
+  {
+#ifndef MM_ASAN
+    long pages = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r"))
+    {
+      if (std::fscanf(f, "%ld", &pages) != 1)
+        pages = 0;
+      std::fclose(f);
+    }
+    if (pages <= 0 || getrlimit(RLIMIT_AS, &this->Saved) != 0)
+      return;
+    const double want = static_cast<double>(pages) * static_cast<double>(sysconf(_SC_PAGESIZE)) + budget;
+    if (this->Saved.rlim_cur != RLIM_INFINITY && want >= static_cast<double>(this->Saved.rlim_cur))
+      return;
+    struct rlimit capped = this->Saved;
+    capped.rlim_cur = static_cast<rlim_t>(std::min(want, 1.8e19));
+    this->Active = setrlimit(RLIMIT_AS, &capped) == 0;
+#else
+    (void)budget;
+#endif
+  }
+  ~AddressSpaceCap()
+  {
+    if (this->Active)
+      setrlimit(RLIMIT_AS, &this->Saved);
+  }
+  AddressSpaceCap(const AddressSpaceCap&) = delete;
+  AddressSpaceCap& operator=(const AddressSpaceCap&) = delete;
+};
 const char* Usage =
   "usage: mmmesh [options] INPUT OUTPUT\n"
   "  INPUT   label volume: .nii .nii.gz .mha .mhd .vti .nrrd (integral labels)\n"
@@ -334,6 +380,7 @@ int Run(int argc, char* argv[])
   reader->AddObserver(vtkCommand::ErrorEvent, readErrors);
   reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, readErrors);
   // The header first: refuse extents no volume of labels can have before allocating them.
+  long long headerPoints = 0;
   reader->UpdateInformation();
   if (!readErrors->Message.empty())
     return Fail(2, "cannot read '" + input + "': " + readErrors->Message);
@@ -345,12 +392,29 @@ int Run(int argc, char* argv[])
     long double points = 1;
     for (int a = 0; a < 3; ++a)
       points *= std::max<long double>(0, static_cast<long double>(we[2 * a + 1]) - we[2 * a] + 1);
+    headerPoints = static_cast<long long>(std::min<long double>(points, 9e18L));
     if (points > 2147483647.0L)
       return Fail(2, "cannot read '" + input + "': its header claims " +
           std::to_string(static_cast<long long>(std::min<long double>(points, 9e18L))) +
           " voxels (more than 2^31-1); the file is corrupt or too large");
   }
-  reader->Update();
+  {
+    // A corrupt file can make VTK's readers ask for far more memory than the extent in its
+    // header needs (libFuzzer: a 1 KB .vti whose compression header claims 10 GB, which took a
+    // minute of page faults before failing). During the read, the address space is capped at
+    // what is mapped now plus 2 GB or 64 bytes per point of that extent, whichever is more, so
+    // such a request fails at once. Not under AddressSanitizer (it maps its own shadow memory).
+    AddressSpaceCap cap(2.0e9 + 64.0 * static_cast<double>(headerPoints));
+    try
+    {
+      reader->Update();
+    }
+    catch (const std::bad_alloc&)
+    {
+      return Fail(2, "cannot read '" + input + "': it asks for more memory than its extent " +
+          "needs (a corrupt file?)");
+    }
+  }
   vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
   if (!readErrors->Message.empty())
     return Fail(2, "cannot read '" + input + "': " + readErrors->Message);

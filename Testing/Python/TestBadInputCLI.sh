@@ -110,6 +110,34 @@ for c in nomagic-badtype badtype badbitpix nodims zeroaxis badoffset badsize; do
   expect2 "$W/$c.nii.gz" "$W/o.vtm"
 done
 
+# A 1 KB .vti whose compression header claims about 10 GB (libFuzzer): VTK's reader asks for
+# it; mmmesh caps the address space while reading, so this fails at once with one line. Run
+# without the test's own 4 GB limit (that cap is what is tested), with a 60 s timeout.
+cat > "$W/claims10gb.vti" <<'EOF'
+<?xml version="1.0"?>
+<VTKFile type="ImageData" version="0.1" byte_order="LittleEndian" header_type="UInt32" compressor="vtkZLibDataCompressor">
+  <ImageData WholeExtent="0 5 0 5 0 5" Origin="0 0 0" Spacing="1 1 1" Direction="1 0 0 0 1 0 0 0 1">
+  <Piece Extent="0 5 0 5 0 5">
+    <PointData Scalars="labels">
+      <DataArray type="UInt16" Name="labels" format="binary" RangeMin="0" RangeMax="3">
+        AQAAm2mRHU5uaexJ2yP7O5zU8jBe/Bw5Sc1u4bDhf26lGre0myqxxuMj+uQ6gHNrgEB
+      </DataArray>
+    </PointData>
+    <CellData>
+    </CellData>
+  </Piece>
+  </ImageData>
+</VTKFile>
+EOF
+if ! ldd "$MM" 2> /dev/null | grep -q libasan; then
+  timeout 60 "$MM" "$W/claims10gb.vti" "$W/o.vtm" > "$W/out" 2> "$W/err"; rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l < "$W/err")" -eq 1 ]; then
+    echo "ok (exit 2): $(cat "$W/err")"
+  else
+    fail "claims10gb.vti: exit $rc (124: timeout) :: $(cat "$W/err")"
+  fi
+fi
+
 # Corrupt .vti: truncated, base64 data damaged, header of the data block damaged, garbage.
 vsize=$(stat -c %s "$W/s.vti")
 head -c $((vsize / 2)) "$W/s.vti" > "$W/trunc.vti"
