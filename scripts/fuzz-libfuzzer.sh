@@ -71,9 +71,12 @@ seed 64 "$T/a2.vti" # cell labels
 echo "fuzz-libfuzzer: $(ls "$F/seeds" | wc -l) seeds, $(ls "$F/corpus" | wc -l) corpus inputs, $RUN_SECONDS s"
 before=$(ls "$F/artifacts" | wc -l)
 set +e
-ASAN_OPTIONS=allocator_may_return_null=1 "$BUILD_DIR/bin/mmFuzzRead" "$F/corpus" "$F/seeds" \
+# Allocations above 2 GB throw std::bad_alloc (mmmesh caps its address space while reading the
+# same way); the target refuses an input whose reading throws, and any other throw is a finding.
+ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=2048 "$BUILD_DIR/bin/mmFuzzRead" \
+  "$F/corpus" "$F/seeds" \
   -max_total_time="$RUN_SECONDS" -max_len=65536 -timeout=30 -rss_limit_mb=4096 \
-  -malloc_limit_mb=2048 -dict=Testing/Fuzz/vti.dict -artifact_prefix="$F/artifacts/" \
+  -malloc_limit_mb=4096 -dict=Testing/Fuzz/vti.dict -artifact_prefix="$F/artifacts/" \
   -print_final_stats=1 2> "$F/last-run.log"
 rc=$?
 set -e

@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <unistd.h>
 
@@ -123,43 +124,46 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
   const int minRegion = 1 + ((mode >> 2) & 15);
   const bool cells = (mode & 64) != 0;
-  try
-  {
-    if ((mode & 1) == 0)
+  // Reading may fail for want of memory on a corrupt file (ASAN_OPTIONS max_allocation_size_mb,
+  // set by scripts/fuzz-libfuzzer.sh, stands for mmmesh's address-space cap while reading): that
+  // input is refused, as mmmesh refuses it. An exception out of the pipeline is a finding.
+  auto readOrRefuse = [](vtkAlgorithm* reader) {
+    try
     {
-      vtkNew<vtkXMLImageDataReader> reader;
-      reader->ReadFromInputStringOn();
-      reader->SetInputString(bytes);
-      if (!SmallEnough(reader))
-        return 0;
       reader->Update();
+      return true;
+    }
+    catch (const std::bad_alloc&)
+    {
+      return false;
+    }
+  };
+  if ((mode & 1) == 0)
+  {
+    vtkNew<vtkXMLImageDataReader> reader;
+    reader->ReadFromInputStringOn();
+    reader->SetInputString(bytes);
+    if (SmallEnough(reader) && readOrRefuse(reader))
       if (vtkImageData* image = reader->GetOutput())
         Pipeline(image, minRegion, cells);
-    }
-    else
-    {
-      const std::string file = "/tmp/mmFuzzRead-" + std::to_string(getpid()) +
-        ((mode & 2) ? ".nii.gz" : ".nii");
-      if (FILE* f = std::fopen(file.c_str(), "wb"))
-      {
-        std::fwrite(bytes.data(), 1, bytes.size(), f);
-        std::fclose(f);
-      }
-      vtkNew<vtkNIFTIImageReader> reader;
-      reader->SetFileName(file.c_str());
-      // mmmesh's header check first (VTK's reader crashes on some corrupt headers).
-      if (mmCheckNiftiHeader(file).empty() && SmallEnough(reader))
-      {
-        reader->Update();
-        if (vtkImageData* image = reader->GetOutput())
-          Pipeline(image, minRegion, cells);
-      }
-      std::remove(file.c_str());
-    }
   }
-  catch (const std::exception&)
+  else
   {
-    // A reader running out of memory on a corrupt header throws; mmmesh must catch it too.
+    const std::string file = "/tmp/mmFuzzRead-" + std::to_string(getpid()) +
+      ((mode & 2) ? ".nii.gz" : ".nii");
+    if (FILE* f = std::fopen(file.c_str(), "wb"))
+    {
+      std::fwrite(bytes.data(), 1, bytes.size(), f);
+      std::fclose(f);
+    }
+    vtkNew<vtkNIFTIImageReader> reader;
+    reader->SetFileName(file.c_str());
+    // mmmesh's header check first (VTK's reader crashes on some corrupt headers).
+    const bool read = mmCheckNiftiHeader(file).empty() && SmallEnough(reader) && readOrRefuse(reader);
+    std::remove(file.c_str());
+    if (read)
+      if (vtkImageData* image = reader->GetOutput())
+        Pipeline(image, minRegion, cells);
   }
   return 0;
 }
