@@ -570,7 +570,8 @@ struct Flow
     });
     // The volume correction rides along with the flow step (one step control for both).
     std::vector<double>& offset = WorkOffset;
-    const bool correct = P.PreserveVolume && ComputeCorrection(offset);
+    // Pass 0's cross products are the volume gradient's too (same positions, same formula).
+    const bool correct = P.PreserveVolume && ComputeCorrection(offset, tri7.data(), 7);
     for (std::size_t v = 0; v < np; ++v)
     {
       if (!active[v])
@@ -585,7 +586,10 @@ struct Flow
   // Per-material volume correction by normal offsets of the patch interiors: fills `offset`
   // (3 per vertex, surface vertices only) so that every kept material regains its start
   // volume to first order. Returns false when all volumes are already within 1e-10.
-  bool ComputeCorrection(std::vector<double>& offset)
+  // `crosses` (stride doubles apart) holds each triangle's (b - a) x (c - a) at the current
+  // positions when the caller has them; else (nullptr) they are computed here.
+  bool ComputeCorrection(
+    std::vector<double>& offset, const double* crosses = nullptr, std::size_t stride = 3)
   {
     const std::size_t np = C.NumberOfPoints(), nl = V0.size();
     offset.assign(3 * np, 0.0);
@@ -608,19 +612,24 @@ struct Flow
       std::vector<double>& g = WorkGradient;
       g.assign(3 * np, 0.0);
       std::vector<double> G(Patches.size(), 0.0);
-      const std::size_t nt = C.NumberOfTriangles();
-      std::vector<double>& cross = WorkCross;
-      cross.resize(3 * nt);
-      ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
-        for (std::int64_t t = t0; t < t1; ++t)
-        {
-          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-          double e1[3], e2[3];
-          Sub(X(tri[1]), X(tri[0]), e1);
-          Sub(X(tri[2]), X(tri[0]), e2);
-          Cross(e1, e2, &cross[3 * static_cast<std::size_t>(t)]);
-        }
-      });
+      if (!crosses)
+      {
+        const std::size_t nt = C.NumberOfTriangles();
+        std::vector<double>& cross = WorkCross;
+        cross.resize(3 * nt);
+        ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
+          for (std::int64_t t = t0; t < t1; ++t)
+          {
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+            double e1[3], e2[3];
+            Sub(X(tri[1]), X(tri[0]), e1);
+            Sub(X(tri[2]), X(tri[0]), e2);
+            Cross(e1, e2, &cross[3 * static_cast<std::size_t>(t)]);
+          }
+        });
+        crosses = cross.data();
+        stride = 3;
+      }
       ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
         for (std::int64_t v = v0; v < v1; ++v)
         {
@@ -629,7 +638,7 @@ struct Flow
           double* gv = &g[3 * static_cast<std::size_t>(v)];
           for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
           {
-            const double* c = &cross[3 * static_cast<std::size_t>(VT.Triangles[q])];
+            const double* c = &crosses[stride * static_cast<std::size_t>(VT.Triangles[q])];
             for (int k = 0; k < 3; ++k)
               gv[k] += c[k] / 6.0;
           }

@@ -137,23 +137,8 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
         box[6 * t + 3 + a] = toFloat(bh);
       }
   });
-  for (int round = 0; round < 64; ++round)
-  {
-    long double covered = 0;
-    for (std::size_t t = 0; t < nt; ++t)
-    {
-      long double c = 1;
-      for (int a = 0; a < 3; ++a)
-        c *= std::floor((box[6 * t + 3 + a] - lo[a]) / cellSize) -
-          std::floor(std::max(0.0, box[6 * t + a] - lo[a]) / cellSize) + 1;
-      covered += c;
-    }
-    if (covered <= 16.0L * nt + 1024)
-      break;
-    cellSize *= 2;
-  }
-  const double inv = 1.0 / cellSize;
   // Cell ranges, computed from the boxes when needed (not stored: memory is page faults).
+  double inv = 1.0 / cellSize;
   auto cellRange = [&](std::size_t t, std::int32_t r[6]) {
     const float* bx = &box[6 * t];
     for (int a = 0; a < 3; ++a)
@@ -162,6 +147,18 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
       r[3 + a] = static_cast<int>((bx[3 + a] - lo[a]) * inv);
     }
   };
+  for (int round = 0; round < 64; ++round, cellSize *= 2, inv = 1.0 / cellSize)
+  {
+    long double covered = 0;
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      std::int32_t r[6];
+      cellRange(t, r);
+      covered += static_cast<long double>(r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
+    }
+    if (covered <= 16.0L * nt + 1024)
+      break;
+  }
   auto forCells = [&](std::size_t t, auto&& f) {
     std::int32_t r[6];
     cellRange(t, r);
