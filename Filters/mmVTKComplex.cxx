@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmVTKComplex.h"
 
+#include "Kernels/mmParallel.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCompositeDataSet.h"
@@ -17,6 +19,8 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkTypeInt32Array.h"
+#include "vtkTypeInt64Array.h"
 #include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
@@ -221,6 +225,32 @@ void mmComplexToPatches(
   }
 }
 
+namespace
+{
+// A cell array's offsets or connectivity as 64-bit ids: a view of its own storage when that is
+// 64-bit, else a converted copy.
+struct Ids64
+{
+  std::vector<std::int64_t> Copy;
+  const std::int64_t* Data = nullptr;
+  std::int64_t Size = 0;
+  void Set(vtkCellArray* a, bool offsets)
+  {
+    if (a->IsStorage64Bit())
+    {
+      vtkTypeInt64Array* x = offsets ? a->GetOffsetsArray64() : a->GetConnectivityArray64();
+      Data = reinterpret_cast<const std::int64_t*>(x->GetPointer(0));
+      Size = x->GetNumberOfValues();
+      return;
+    }
+    vtkTypeInt32Array* x = offsets ? a->GetOffsetsArray32() : a->GetConnectivityArray32();
+    Copy.assign(x->GetPointer(0), x->GetPointer(0) + x->GetNumberOfValues());
+    Data = Copy.data();
+    Size = static_cast<std::int64_t>(Copy.size());
+  }
+};
+} // namespace
+
 long double mmExactLabelValue(vtkDataArray* a)
 {
   switch (a->GetDataType())
@@ -379,7 +409,11 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       map[q] = id;
     }
   }
+  // Triangles: every block's connectivity checked (triangles only, point ids in range), then
+  // the builder's entries filled in parallel, each block into its own index range.
   mm::ComplexBuilder builder(points.size() / 3);
+  std::vector<std::size_t> firstEntry(mapping.Blocks.size()), count(mapping.Blocks.size());
+  std::vector<Ids64> connectivity(mapping.Blocks.size());
   for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
   {
     vtkPolyData* pd = mapping.Blocks[b];
@@ -388,23 +422,54 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       error = "blocks must hold triangles only (no vertices, lines or strips)";
       return false;
     }
-    const std::int32_t label = static_cast<std::int32_t>(
-      std::lower_bound(sortedValues.begin(), sortedValues.end(), labelValues[b]) -
-      sortedValues.begin());
     vtkCellArray* polys = pd->GetPolys();
-    vtkIdType npts;
-    const vtkIdType* pts;
-    for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+    const vtkIdType nc = polys ? polys->GetNumberOfCells() : 0;
+    Ids64 offsets;
+    if (nc > 0)
     {
+      offsets.Set(polys, true);
+      connectivity[b].Set(polys, false);
+    }
+    for (vtkIdType q = 0; q < nc; ++q)
+    {
+      const std::int64_t npts = offsets.Data[q + 1] - offsets.Data[q];
       if (npts != 3)
       {
         error = "blocks must hold triangles only (found a polygon with " + std::to_string(npts) +
           " points)";
         return false;
       }
-      const auto& map = mapping.PointToVertex[b];
-      builder.AddTriangle(map[pts[0]], map[pts[1]], map[pts[2]], label);
     }
+    const vtkIdType np = static_cast<vtkIdType>(mapping.PointToVertex[b].size());
+    const std::int64_t* ids = connectivity[b].Data;
+    for (vtkIdType q = 0; q < 3 * nc; ++q)
+      if (ids[q] < 0 || ids[q] >= np)
+      {
+        error = "a triangle refers to a point the block does not have";
+        return false;
+      }
+    if (nc > 0 && (offsets.Data[0] != 0 || connectivity[b].Size != 3 * nc))
+    {
+      error = "a block's cell array is inconsistent (offsets and connectivity disagree)";
+      return false;
+    }
+    count[b] = static_cast<std::size_t>(nc);
+    firstEntry[b] = builder.AddTriangles(count[b]);
+  }
+  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
+  {
+    const std::int32_t label = static_cast<std::int32_t>(
+      std::lower_bound(sortedValues.begin(), sortedValues.end(), labelValues[b]) -
+      sortedValues.begin());
+    const auto& map = mapping.PointToVertex[b];
+    const std::int64_t* ids = connectivity[b].Data;
+    const std::size_t first = firstEntry[b];
+    mm::ParallelFor(static_cast<std::int64_t>(count[b]), 20000,
+      [&](int, std::int64_t t0, std::int64_t t1) {
+        for (std::int64_t t = t0; t < t1; ++t)
+          builder.SetTriangle(first + static_cast<std::size_t>(t), map[ids[3 * t]],
+            map[ids[3 * t + 1]], map[ids[3 * t + 2]], label);
+      });
   }
   if (!builder.Finish(points, static_cast<int>(sortedValues.size()), c))
   {

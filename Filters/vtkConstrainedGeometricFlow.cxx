@@ -20,6 +20,9 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 vtkStandardNewMacro(vtkConstrainedGeometricFlow);
 
@@ -60,6 +63,17 @@ int vtkConstrainedGeometricFlow::RequestData(
     vtkErrorMacro("Input and output must be vtkMultiBlockDataSet.");
     return 0;
   }
+  // MM_FLOW_TIMING=1 prints the filter's own phases (conversions, quality) to stderr.
+  const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
+  auto clock0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* what) {
+    if (!timing)
+      return;
+    const auto now = std::chrono::steady_clock::now();
+    std::fprintf(stderr, "flow filter: %s %.3f s\n", what,
+      std::chrono::duration<double>(now - clock0).count());
+    clock0 = now;
+  };
   mm::InterfaceComplex complex;
   mmComplexMapping mapping;
   std::string error;
@@ -68,6 +82,7 @@ int vtkConstrainedGeometricFlow::RequestData(
     vtkErrorMacro(<< error);
     return 0;
   }
+  lap("blocks to complex");
   // Output: same structure; every leaf a shallow copy that will get new points.
   output->CopyStructure(input);
   std::vector<vtkSmartPointer<vtkPolyData>> outBlocks;
@@ -123,10 +138,12 @@ int vtkConstrainedGeometricFlow::RequestData(
   mm::QualitySummary before;
   const std::vector<mm::QualitySummary> blockBefore = mm::SummarizeQualityByLabel(complex.Points,
     complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, before);
+  lap("quality before");
   const mm::FlowResult r = mm::RunGeometricFlow(complex, p, [this](double f) {
     this->UpdateProgress(f);
     return !this->GetAbortExecute();
   });
+  lap("flow kernel");
   if (r.Aborted)
   {
     output->Initialize();
@@ -150,6 +167,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   mm::QualitySummary after;
   const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(complex.Points,
     complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
+  lap("quality after");
   // New points: each block's points from the one complex position of their vertex.
   for (std::size_t b = 0; b < outBlocks.size(); ++b)
   {
@@ -171,6 +189,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   AddQuality(fd, before, "Before");
   AddQuality(fd, after, "After");
   mmAddFlowFigures(fd, r);
+  lap("complex to blocks");
   return 1;
 }
 

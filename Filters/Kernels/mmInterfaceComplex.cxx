@@ -239,9 +239,22 @@ ComplexBuilder::ComplexBuilder(std::size_t numberOfPoints)
 
 void ComplexBuilder::AddTriangle(std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t label)
 {
-  Entry e{ { a, b, c }, { a, b, c }, label, static_cast<std::int32_t>(this->Entries.size()) };
+  this->SetTriangle(this->AddTriangles(1), a, b, c, label);
+}
+
+std::size_t ComplexBuilder::AddTriangles(std::size_t count)
+{
+  const std::size_t first = this->Entries.size();
+  this->Entries.resize(first + count);
+  return first;
+}
+
+void ComplexBuilder::SetTriangle(
+  std::size_t i, std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t label)
+{
+  Entry& e = this->Entries[i];
+  e = Entry{ { a, b, c }, { a, b, c }, label, static_cast<std::int32_t>(i) };
   std::sort(e.Sorted, e.Sorted + 3);
-  this->Entries.push_back(e);
 }
 
 bool ComplexBuilder::Finish(
@@ -250,11 +263,33 @@ bool ComplexBuilder::Finish(
   out.Clear();
   out.Points = points;
   out.NumberOfLabels = numberOfLabels;
-  std::vector<Entry> sorted = this->Entries;
-  std::sort(sorted.begin(), sorted.end(), [](const Entry& x, const Entry& y) {
-    return std::lexicographical_compare(x.Sorted, x.Sorted + 3, y.Sorted, y.Sorted + 3) ||
-      (std::equal(x.Sorted, x.Sorted + 3, y.Sorted) && x.Label < y.Label);
+  // Entries in (sorted vertices, label) order: a counting sort by the smallest vertex, then
+  // each vertex's few entries sorted in place (in parallel). Same order as one full sort.
+  const std::size_t n = this->Entries.size();
+  std::size_t nv = this->NumberOfPoints;
+  for (const Entry& e : this->Entries)
+    nv = std::max(nv, static_cast<std::size_t>(e.Sorted[0]) + 1);
+  std::vector<std::int64_t> start(nv + 1, 0);
+  for (const Entry& e : this->Entries)
+    ++start[static_cast<std::size_t>(e.Sorted[0]) + 1];
+  for (std::size_t v = 0; v < nv; ++v)
+    start[v + 1] += start[v];
+  std::vector<Entry> sorted(n);
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (const Entry& e : this->Entries)
+      sorted[fill[static_cast<std::size_t>(e.Sorted[0])]++] = e;
+  }
+  ParallelFor(static_cast<std::int64_t>(nv), 50000, [&](int, std::int64_t v0, std::int64_t v1) {
+    for (std::int64_t v = v0; v < v1; ++v)
+      std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
+        [](const Entry& x, const Entry& y) {
+          return x.Sorted[1] != y.Sorted[1] ? x.Sorted[1] < y.Sorted[1]
+            : x.Sorted[2] != y.Sorted[2]    ? x.Sorted[2] < y.Sorted[2]
+                                            : x.Label < y.Label;
+        });
   });
+  std::vector<std::int64_t>().swap(start);
   this->InputToComplex.assign(this->Entries.size(), -1);
   bool ok = true;
   for (std::size_t s = 0; s < sorted.size();)

@@ -101,8 +101,14 @@ class ComplexBuilder
 {
 public:
   explicit ComplexBuilder(std::size_t numberOfPoints);
-  /// Add one triangle (complex vertex ids) of material `label`, oriented outward.
+  /// Add one triangle (complex vertex ids in [0, numberOfPoints)) of material `label`,
+  /// oriented outward.
   void AddTriangle(std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t label);
+  /// Make room for `count` more triangles and return the index of the first; fill each with
+  /// SetTriangle (several threads may fill distinct indices at once).
+  std::size_t AddTriangles(std::size_t count);
+  /// Set triangle i (an index from AddTriangles), as AddTriangle would add it.
+  void SetTriangle(std::size_t i, std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t label);
   /// Finish: fills triangles, labels and label counts; `points` are the complex vertex coords.
   /// Returns false if a triangle appears more than twice or twice with the same orientation.
   bool Finish(const std::vector<double>& points, int numberOfLabels, InterfaceComplex& out);

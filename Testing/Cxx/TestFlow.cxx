@@ -277,6 +277,37 @@ TEST(Flow, GenericMultiblockWithoutGlobalIds)
   CheckFlowOutput(c.Partition->GetOutput(0), generic->GetOutput(), 1.0, 0.5, true);
 }
 
+// Blocks whose cell arrays use 32-bit storage (as many VTK filters and readers produce) give
+// the same result, bit for bit, as the partition's 64-bit ones.
+TEST(Flow, ThirtyTwoBitCellArrays)
+{
+  mmdata::LabelVolume v = mmdata::NestedShells(16, 3);
+  auto img = ToImage(v);
+  Chain c(img);
+  c.Flow->Update();
+  vtkNew<vtkMultiBlockDataSet> narrow;
+  narrow->DeepCopy(c.Partition->GetOutput(0));
+  ASSERT_GT(narrow->GetNumberOfBlocks(), 1u);
+  for (unsigned b = 0; b < narrow->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(narrow->GetBlock(b));
+    ASSERT_TRUE(pd->GetPolys()->ConvertTo32BitStorage());
+    ASSERT_FALSE(pd->GetPolys()->IsStorage64Bit());
+  }
+  vtkNew<vtkConstrainedGeometricFlow> f;
+  f->SetInputData(narrow);
+  f->Update();
+  for (unsigned b = 0; b < narrow->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* p0 = vtkPolyData::SafeDownCast(c.Flow->GetOutput()->GetBlock(b));
+    vtkPolyData* p1 = vtkPolyData::SafeDownCast(f->GetOutput()->GetBlock(b));
+    ASSERT_EQ(p0->GetNumberOfPoints(), p1->GetNumberOfPoints());
+    for (vtkIdType p = 0; p < p0->GetNumberOfPoints(); ++p)
+      for (int a = 0; a < 3; ++a)
+        ASSERT_EQ(p0->GetPoint(p)[a], p1->GetPoint(p)[a]);
+  }
+}
+
 TEST(Flow, Capsid60)
 {
   mmdata::LabelVolume v = mmdata::IcosahedralShell60(40);
@@ -307,6 +338,28 @@ TEST(Flow, BadInput)
   f->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
   f->Update();
   EXPECT_GT(errors->Errors, 0);
+  // A triangle naming a point its block does not have (ids 0..2 exist, 7 does not).
+  {
+    vtkNew<vtkMultiBlockDataSet> bad;
+    vtkNew<vtkPolyData> tri;
+    vtkNew<vtkPoints> p3;
+    for (int i = 0; i < 3; ++i)
+      p3->InsertNextPoint(i == 1, i == 2, 0);
+    tri->SetPoints(p3);
+    vtkNew<vtkCellArray> c3;
+    const vtkIdType ids[3] = { 0, 1, 7 };
+    c3->InsertNextCell(3, ids);
+    tri->SetPolys(c3);
+    bad->SetBlock(0, tri);
+    vtkNew<vtkConstrainedGeometricFlow> h;
+    h->SetInputData(bad);
+    vtkNew<mmtest::ErrorObserver> e3;
+    h->AddObserver(vtkCommand::ErrorEvent, e3);
+    h->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, e3);
+    h->Update();
+    EXPECT_GT(e3->Errors, 0);
+    EXPECT_NE(e3->ErrorText.find("point the block does not have"), std::string::npos) << e3->ErrorText;
+  }
   // Empty multiblock: empty output, no error.
   vtkNew<vtkMultiBlockDataSet> empty;
   vtkNew<vtkConstrainedGeometricFlow> g;
