@@ -599,6 +599,7 @@ int Run(int argc, char* argv[])
   quality->SetInputData(meshes);
   quality->Update();
   vtkTable* table = quality->GetOutput();
+  lap("check");
   double total = 0;
   for (const auto& t : times)
     total += t.second;
@@ -681,8 +682,43 @@ int Run(int argc, char* argv[])
   return 0;
 }
 
+// Transparent huge pages for the heap. On virtual machines like the one this was measured on,
+// the first touch of a 4 KB page costs about 16 us (a 100 MB array: 0.4 s) and 2 MB pages make
+// it 10 to 25 times cheaper. Linux in "madvise" mode gives them only to memory that asks, and
+// glibc (2.35 and later) asks for all of its heap with the tunable glibc.malloc.hugetlb=1,
+// which it reads at startup only: so mmmesh runs itself once more with the tunable set.
+// MM_HUGE_PAGES=0 turns this off.
+void UseHugePages(char* argv[])
+{
+#ifndef MM_ASAN
+  const char* opt = std::getenv("MM_HUGE_PAGES");
+  if (opt && std::string(opt) == "0")
+    return;
+  const char* old = std::getenv("GLIBC_TUNABLES");
+  std::string tunables = old ? old : "";
+  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos)
+    return; // set already (by the user, or by the first run)
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  if (!std::getline(mode, line) || line.find("[madvise]") == std::string::npos)
+    return; // "always" needs no request, "never" grants none
+  tunables += (tunables.empty() ? "" : ":") + std::string("glibc.malloc.hugetlb=1");
+  if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0)
+    return;
+  execv("/proc/self/exe", argv);
+  // exec failed: go on with 4 KB pages (and do not hand the tunable to anything else)
+  if (old)
+    setenv("GLIBC_TUNABLES", old, 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
+#else
+  (void)argv;
+#endif
+}
+
 int main(int argc, char* argv[])
 {
+  UseHugePages(argv);
   try
   {
     return Run(argc, argv);
