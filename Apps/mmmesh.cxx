@@ -42,8 +42,12 @@
 #include "vtkXMLImageDataWriter.h"
 #include "vtkXMLMultiBlockDataWriter.h"
 #include "vtkXMLPolyDataWriter.h"
+#include "vtkXMLDataElement.h"
+#include "vtkDataCompressor.h"
+#include "vtkObjectFactory.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -156,6 +160,89 @@ public:
   }
   std::string Message;
 };
+
+// The .vtm writer: VTK's multiblock writer writes the collection file as always, but its
+// pieces (one .vtp per material, the bulk of the time) are only recorded, then WritePieces
+// writes them in parallel, largest first, each with a writer set up as the multiblock writer
+// sets up its own (same settings, so the same bytes).
+class ParallelMultiBlockWriter : public vtkXMLMultiBlockDataWriter
+{
+public:
+  static ParallelMultiBlockWriter* New();
+  vtkTypeMacro(ParallelMultiBlockWriter, vtkXMLMultiBlockDataWriter);
+
+  /// Write the recorded pieces with `threads` threads; returns an error message, or "".
+  std::string WritePieces(int threads)
+  {
+    const std::size_t n = this->Pieces.size();
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+      order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return this->Pieces[a].first->GetNumberOfCells() > this->Pieces[b].first->GetNumberOfCells();
+    });
+    std::vector<std::string> errors(n);
+    std::atomic<std::size_t> next{ 0 };
+    auto work = [&]() {
+      for (std::size_t k; (k = next++) < n;)
+      {
+        const std::size_t i = order[k];
+        vtkNew<vtkXMLPolyDataWriter> w;
+        w->SetFileName(this->Pieces[i].second.c_str());
+        w->SetInputData(this->Pieces[i].first);
+        w->SetByteOrder(this->GetByteOrder());
+        if (vtkDataCompressor* c = this->GetCompressor())
+        {
+          // A compressor of the same kind and level for each thread (the multiblock writer
+          // shares one among its sequential writers).
+          auto own = vtkSmartPointer<vtkDataCompressor>::Take(c->NewInstance());
+          own->SetCompressionLevel(c->GetCompressionLevel());
+          w->SetCompressor(own);
+        }
+        else
+          w->SetCompressor(nullptr);
+        w->SetBlockSize(this->GetBlockSize());
+        w->SetDataMode(this->GetDataMode());
+        w->SetEncodeAppendedData(this->GetEncodeAppendedData());
+        w->SetHeaderType(this->GetHeaderType());
+        w->SetIdType(this->GetIdType());
+        vtkNew<ErrorCatcher> we;
+        w->AddObserver(vtkCommand::ErrorEvent, we);
+        if (!w->Write() || !we->Message.empty())
+          errors[i] = "cannot write '" + this->Pieces[i].second + "'" +
+            (we->Message.empty() ? "" : ": " + we->Message);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t)
+      pool.emplace_back(work);
+    work();
+    for (auto& t : pool)
+      t.join();
+    for (const auto& e : errors)
+      if (!e.empty())
+        return e;
+    return std::string();
+  }
+
+protected:
+  int WriteNonCompositeData(
+    vtkDataObject* dObj, vtkXMLDataElement* element, int& writerIdx, const char* fileName) override
+  {
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(dObj);
+    if (!pd || !fileName)
+      return this->Superclass::WriteNonCompositeData(dObj, element, writerIdx, fileName);
+    ++writerIdx;
+    if (element)
+      element->SetAttribute("file", fileName);
+    this->Pieces.emplace_back(pd, std::string(this->GetFilePath()) + fileName);
+    return 1;
+  }
+
+private:
+  std::vector<std::pair<vtkPolyData*, std::string>> Pieces;
+};
+vtkStandardNewMacro(ParallelMultiBlockWriter);
 
 // Keeps VTK's own messages (readers' parsers, ...) off the terminal; the last error is kept as
 // the reason when no observed filter reported one.
@@ -520,7 +607,7 @@ int Run(int argc, char* argv[])
   }
   else if (toVtm)
   {
-    vtkNew<vtkXMLMultiBlockDataWriter> w;
+    vtkNew<ParallelMultiBlockWriter> w;
     w->SetFileName(output.c_str());
     // LZ4: about 4 times faster to write than zlib level 1 for a few percent more bytes; every
     // VTK reader since 8.0 reads it.
@@ -534,6 +621,9 @@ int Run(int argc, char* argv[])
     w->AddObserver(vtkCommand::ErrorEvent, we);
     if (!w->Write() || !we->Message.empty())
       return Fail(2, "cannot write '" + output + "'" + (we->Message.empty() ? "" : ": " + we->Message));
+    const std::string pieceError = w->WritePieces(threads);
+    if (!pieceError.empty())
+      return Fail(2, pieceError);
   }
   else
   {
