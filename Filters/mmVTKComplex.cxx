@@ -172,14 +172,28 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
   out->Initialize();
   mm::MaterialTriangles groups;
   mm::GroupByMaterial(c, groups);
-  std::vector<std::int32_t> local(c.NumberOfPoints(), -1), stamp(c.NumberOfPoints(), -2);
-  unsigned int block = 0;
+  std::vector<std::int32_t> materials;
   for (std::int32_t l = 0; l < c.NumberOfLabels; ++l)
-  {
+    if (groups.Begin(l) != groups.End(l) && (l != labels.Background || includeBackground))
+      materials.push_back(l);
+  // One mesh per material, built in parallel (largest first), each thread with its own
+  // vertex maps; the blocks are then set in label order.
+  std::vector<std::int32_t> order(materials.begin(), materials.end());
+  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+    return groups.End(a) - groups.Begin(a) > groups.End(b) - groups.Begin(b);
+  });
+  std::vector<vtkSmartPointer<vtkPolyData>> meshes(static_cast<std::size_t>(c.NumberOfLabels));
+  const int workers = mm::ParallelWorkers(static_cast<std::int64_t>(order.size()));
+  std::vector<std::vector<std::int32_t>> local(workers), stamp(workers);
+  mm::ParallelForEach(static_cast<std::int64_t>(order.size()), [&](int w, std::int64_t i) {
+    const std::int32_t l = order[static_cast<std::size_t>(i)];
+    if (stamp[w].empty())
+    {
+      local[w].assign(c.NumberOfPoints(), -1);
+      stamp[w].assign(c.NumberOfPoints(), -2);
+    }
     const std::int64_t b = groups.Begin(l), e = groups.End(l);
-    if (b == e || (l == labels.Background && !includeBackground))
-      continue;
-    auto mesh = MakeMesh(c, groups.Triangles.data() + b, e - b, local, stamp, l, labels, l, true);
+    auto mesh = MakeMesh(c, groups.Triangles.data() + b, e - b, local[w], stamp[w], l, labels, l, true);
     mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
     if (static_cast<std::size_t>(l) < labels.Counts.size())
     {
@@ -188,7 +202,12 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
       vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
       mesh->GetFieldData()->AddArray(vv);
     }
-    out->SetBlock(block, mesh);
+    meshes[static_cast<std::size_t>(l)] = mesh;
+  });
+  unsigned int block = 0;
+  for (const std::int32_t l : materials)
+  {
+    out->SetBlock(block, meshes[static_cast<std::size_t>(l)]);
     out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), Name(labels, l).c_str());
     ++block;
   }

@@ -2,6 +2,7 @@
 #include "vtkMultiMaterialPartition.h"
 
 #include "Kernels/mmVoxelCures.h"
+#include "Kernels/mmTiming.h"
 #include "mmVTKComplex.h"
 #include "mmVTKLabels.h"
 
@@ -47,6 +48,7 @@ int vtkMultiMaterialPartition::RequestData(
   }
   materials->Initialize();
   patches->Initialize();
+  mm::PhaseTimer timer("partition", "MM_PARTITION_TIMING");
   mmLabelField field;
   std::string error;
   if (!mmGetLabelsOfFilter(inputVector, input, field, error))
@@ -54,6 +56,7 @@ int vtkMultiMaterialPartition::RequestData(
     vtkErrorMacro(<< error);
     return 0;
   }
+  timer.Lap("labels");
   if (field.Dims.Empty())
   {
     return 1;
@@ -62,6 +65,7 @@ int vtkMultiMaterialPartition::RequestData(
   const mm::NonManifoldCount nm = mm::CountNonManifold(field.Ids.data(), field.Dims, field.Background);
   this->NumberOfNonManifoldVertices = nm.Vertices;
   this->NumberOfNonManifoldEdges = nm.Edges;
+  timer.Lap("non-manifold count");
   if (nm.Total() > 0)
   {
     vtkWarningMacro(<< "input is not manifold-cured: " << nm.Vertices << " non-manifold vertices and "
@@ -80,12 +84,15 @@ int vtkMultiMaterialPartition::RequestData(
   {
     return 1;
   }
+  timer.Lap("faces (complex)");
   const mmComplexLabels labels = mmComplexLabelsOf(field);
   mmComplexToMaterials(complex, labels, this->IncludeBackground, materials);
   this->UpdateProgress(0.9);
+  timer.Lap("material blocks");
   if (this->GenerateInterfacePatches)
   {
     mmComplexToPatches(complex, labels, patches);
+    timer.Lap("patch blocks");
   }
   for (vtkMultiBlockDataSet* out : { materials, patches })
   {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 
 namespace mm
 {
@@ -37,106 +38,159 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
     return;
   const std::int64_t Lx = d.nx + 1, Ly = d.ny + 1, Lz = d.nz + 1;
   auto lattice = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return (k * Ly + j) * Lx + i; };
+  // A face: its lowest lattice vertex, its normal axis, the labels behind (lower index side)
+  // and in front. Its four corners follow from the base and the axis (see Corners).
   struct Quad
   {
-    std::int64_t V[4];
-    std::int32_t A, B; // A behind (lower index side), B in front
+    std::int64_t Base;
+    std::int32_t A, B;
+    std::int32_t Axis;
   };
-  std::vector<Quad> quads;
-  quads.reserve(d.Size() / 8 + 16);
+  const std::int64_t step[3] = { 1, Lx, Lx * Ly };
+  // Corners in the winding of the +axis normal: x (i,j,k) (i,j+1,k) (i,j+1,k+1) (i,j,k+1);
+  // y (i,j,k) (i,j,k+1) (i+1,j,k+1) (i+1,j,k); z (i,j,k) (i+1,j,k) (i+1,j+1,k) (i,j+1,k).
+  auto corners = [&](const Quad& q, std::int64_t v[4]) {
+    const std::int64_t u = step[(q.Axis + 1) % 3], w = step[(q.Axis + 2) % 3];
+    v[0] = q.Base;
+    v[1] = q.Base + u;
+    v[2] = q.Base + u + w;
+    v[3] = q.Base + w;
+  };
   std::vector<std::int32_t> vertexId(static_cast<std::size_t>(Lx * Ly * Lz), -1);
-  auto emit = [&](std::int64_t v0, std::int64_t v1, std::int64_t v2, std::int64_t v3,
-                std::int32_t a, std::int32_t b) {
-    quads.push_back(Quad{ { v0, v1, v2, v3 }, a, b });
-    vertexId[v0] = vertexId[v1] = vertexId[v2] = vertexId[v3] = 0;
+  // Used lattice vertices are marked with relaxed atomic stores: slabs share their boundary
+  // planes, and every mark writes the same value.
+  auto mark = [&](std::int64_t v) { __atomic_store_n(&vertexId[v], 0, __ATOMIC_RELAXED); };
+  std::atomic<bool> stop{ false };
+  // Progress and abort from the calling thread (chunk 0) only; the other chunks follow `stop`.
+  auto report = [&](int chunk, double fraction) {
+    if (chunk == 0 && !ReportProgress(progress, fraction))
+      stop = true;
+    return !stop.load(std::memory_order_relaxed);
   };
-  // One sweep over the voxel faces of the three axes (the lower face of every voxel, plus the
-  // upper faces on the far border), all labels together.
-  for (int k = 0; k <= d.nz; ++k)
-  {
-    if (!ReportProgress(progress, 0.6 * k / (d.nz + 1)))
-      return;
-    for (int j = 0; j <= d.ny; ++j)
+
+  // 1. Faces, by slabs of k (in parallel): the lower face of every voxel along the three axes,
+  // plus the upper faces on the far border, all labels together. Slab order is k order, so
+  // the concatenated lists are the sequential sweep's.
+  const std::int64_t planes = d.nz + 1;
+  const int slabs = ParallelChunks(planes, 4);
+  std::vector<std::vector<Quad>> quads(static_cast<std::size_t>(slabs));
+  ParallelFor(planes, 4, [&](int chunk, std::int64_t k0, std::int64_t k1) {
+    std::vector<Quad>& q = quads[static_cast<std::size_t>(chunk)];
+    q.reserve(static_cast<std::size_t>(d.Size() / 8 / slabs + 16));
+    for (std::int64_t kk = k0; kk < k1; ++kk)
     {
-      for (int i = 0; i <= d.nx; ++i)
-      {
-        const std::int32_t here = LabelAt(ids, d, i, j, k, background);
-        if (j < d.ny && k < d.nz)
+      if (!report(chunk, 0.6 * static_cast<double>(kk - k0) / static_cast<double>(k1 - k0)))
+        return;
+      const int k = static_cast<int>(kk);
+      for (int j = 0; j <= d.ny; ++j)
+        for (int i = 0; i <= d.nx; ++i)
         {
-          const std::int32_t a = LabelAt(ids, d, i - 1, j, k, background);
-          if (a != here) // normal +x: (i,j,k) (i,j+1,k) (i,j+1,k+1) (i,j,k+1)
-            emit(lattice(i, j, k), lattice(i, j + 1, k), lattice(i, j + 1, k + 1),
-              lattice(i, j, k + 1), a, here);
+          const std::int32_t here = LabelAt(ids, d, i, j, k, background);
+          const std::int64_t base = lattice(i, j, k);
+          const bool inX = i < d.nx, inY = j < d.ny, inZ = k < d.nz;
+          const std::int32_t behind[3] = { inY && inZ ? LabelAt(ids, d, i - 1, j, k, background) : here,
+            inX && inZ ? LabelAt(ids, d, i, j - 1, k, background) : here,
+            inX && inY ? LabelAt(ids, d, i, j, k - 1, background) : here };
+          for (std::int32_t axis = 0; axis < 3; ++axis)
+            if (behind[axis] != here)
+            {
+              const Quad f{ base, behind[axis], here, axis };
+              std::int64_t v[4];
+              corners(f, v);
+              for (const std::int64_t c : v)
+                mark(c);
+              q.push_back(f);
+            }
         }
-        if (i < d.nx && k < d.nz)
-        {
-          const std::int32_t a = LabelAt(ids, d, i, j - 1, k, background);
-          if (a != here) // normal +y: (i,j,k) (i,j,k+1) (i+1,j,k+1) (i+1,j,k)
-            emit(lattice(i, j, k), lattice(i, j, k + 1), lattice(i + 1, j, k + 1),
-              lattice(i + 1, j, k), a, here);
-        }
-        if (i < d.nx && j < d.ny)
-        {
-          const std::int32_t a = LabelAt(ids, d, i, j, k - 1, background);
-          if (a != here) // normal +z: (i,j,k) (i+1,j,k) (i+1,j+1,k) (i,j+1,k)
-            emit(lattice(i, j, k), lattice(i + 1, j, k), lattice(i + 1, j + 1, k),
-              lattice(i, j + 1, k), a, here);
-        }
-      }
     }
-  }
-  // Number the used lattice vertices in lattice order; world coordinates and label counts.
-  std::int32_t next = 0;
-  for (std::int64_t k = 0; k < Lz; ++k)
-  {
-    if (!ReportProgress(progress, 0.6 + 0.3 * k / Lz))
-      return;
-    for (std::int64_t j = 0; j < Ly; ++j)
+  });
+  if (stop)
+    return;
+
+  // 2. Number the used lattice vertices in lattice order: counts per slab of lattice planes,
+  // their prefix sums, then ids, world coordinates and label counts (both in parallel, with
+  // the same slabs).
+  const int vslabs = ParallelChunks(Lz, 4);
+  std::vector<std::int64_t> used(static_cast<std::size_t>(vslabs) + 1, 0);
+  ParallelFor(Lz, 4, [&](int chunk, std::int64_t k0, std::int64_t k1) {
+    std::int64_t n = 0;
+    for (std::int64_t v = lattice(0, 0, k0); v < lattice(0, 0, k1); ++v)
+      n += vertexId[v] >= 0;
+    used[static_cast<std::size_t>(chunk) + 1] = n;
+  });
+  for (int c = 0; c < vslabs; ++c)
+    used[c + 1] += used[c];
+  const std::int64_t nv = used[vslabs];
+  out.Points.resize(3 * static_cast<std::size_t>(nv));
+  out.LabelCount.resize(static_cast<std::size_t>(nv));
+  ParallelFor(Lz, 4, [&](int chunk, std::int64_t k0, std::int64_t k1) {
+    std::int64_t next = used[static_cast<std::size_t>(chunk)];
+    for (std::int64_t k = k0; k < k1; ++k)
     {
-      for (std::int64_t i = 0; i < Lx; ++i)
-      {
-        std::int32_t& id = vertexId[lattice(i, j, k)];
-        if (id < 0)
-          continue;
-        id = next++;
-        for (int r = 0; r < 3; ++r)
+      if (!report(chunk, 0.6 + 0.3 * static_cast<double>(k - k0) / static_cast<double>(k1 - k0)))
+        return;
+      for (std::int64_t j = 0; j < Ly; ++j)
+        for (std::int64_t i = 0; i < Lx; ++i)
         {
-          out.Points.push_back(map.M[r][0] * i + map.M[r][1] * j + map.M[r][2] * k + map.M[r][3]);
+          std::int32_t& id = vertexId[lattice(i, j, k)];
+          if (id < 0)
+            continue;
+          id = static_cast<std::int32_t>(next);
+          for (int r = 0; r < 3; ++r)
+            out.Points[3 * next + r] =
+              map.M[r][0] * i + map.M[r][1] * j + map.M[r][2] * k + map.M[r][3];
+          std::int32_t c[8];
+          GatherCube(ids, d, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k),
+            background, c);
+          std::sort(c, c + 8);
+          out.LabelCount[next] = static_cast<std::uint8_t>(std::unique(c, c + 8) - c);
+          ++next;
         }
-        std::int32_t c[8];
-        GatherCube(ids, d, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k),
-          background, c);
-        std::sort(c, c + 8);
-        out.LabelCount.push_back(static_cast<std::uint8_t>(std::unique(c, c + 8) - c));
-      }
     }
+  });
+  if (stop)
+  {
+    out.Clear();
+    return;
   }
-  // Triangles: fixed diagonal v0-v2; Inner < Outer; mirrored maps flip the winding.
+
+  // 3. Triangles, two per face with the fixed diagonal v0-v2, Inner < Outer; mirrored maps
+  // flip the winding. Each slab writes its own range.
+  std::vector<std::size_t> firstQuad(quads.size() + 1, 0);
+  for (std::size_t c = 0; c < quads.size(); ++c)
+    firstQuad[c + 1] = firstQuad[c] + quads[c].size();
+  const std::size_t nq = firstQuad.back();
+  out.Triangles.resize(6 * nq);
+  out.Inner.resize(2 * nq);
+  out.Outer.resize(2 * nq);
   const bool mirror = map.Determinant() < 0;
-  out.Triangles.reserve(quads.size() * 6);
-  out.Inner.reserve(quads.size() * 2);
-  out.Outer.reserve(quads.size() * 2);
-  for (const Quad& q : quads)
-  {
-    const std::int32_t v[4] = { vertexId[q.V[0]], vertexId[q.V[1]], vertexId[q.V[2]],
-      vertexId[q.V[3]] };
-    const bool flip = (q.A > q.B) != mirror;
-    const std::int32_t inner = std::min(q.A, q.B), outer = std::max(q.A, q.B);
-    const std::int32_t tri[2][3] = { { v[0], v[1], v[2] }, { v[0], v[2], v[3] } };
-    for (const auto& t : tri)
+  ParallelFor(static_cast<std::int64_t>(quads.size()), 1, [&](int, std::int64_t c0, std::int64_t c1) {
+    for (std::int64_t c = c0; c < c1; ++c)
     {
-      if (flip)
+      std::size_t t = 2 * firstQuad[static_cast<std::size_t>(c)];
+      for (const Quad& q : quads[static_cast<std::size_t>(c)])
       {
-        out.Triangles.insert(out.Triangles.end(), { t[0], t[2], t[1] });
+        std::int64_t lv[4];
+        corners(q, lv);
+        const std::int32_t v[4] = { vertexId[lv[0]], vertexId[lv[1]], vertexId[lv[2]],
+          vertexId[lv[3]] };
+        const bool flip = (q.A > q.B) != mirror;
+        const std::int32_t inner = std::min(q.A, q.B), outer = std::max(q.A, q.B);
+        const std::int32_t tri[2][3] = { { v[0], v[1], v[2] }, { v[0], v[2], v[3] } };
+        for (const auto& tr : tri)
+        {
+          std::int32_t* o = &out.Triangles[3 * t];
+          o[0] = tr[0];
+          o[1] = flip ? tr[2] : tr[1];
+          o[2] = flip ? tr[1] : tr[2];
+          out.Inner[t] = inner;
+          out.Outer[t] = outer;
+          ++t;
+        }
       }
-      else
-      {
-        out.Triangles.insert(out.Triangles.end(), { t[0], t[1], t[2] });
-      }
-      out.Inner.push_back(inner);
-      out.Outer.push_back(outer);
+      std::vector<Quad>().swap(quads[static_cast<std::size_t>(c)]);
     }
-  }
+  });
   ReportProgress(progress, 1.0);
 }
 

@@ -11,6 +11,7 @@
 #define mmParallel_h
 
 #include <algorithm> // For std::min
+#include <atomic>    // For std::atomic
 #include <cstdint>   // For int64_t
 #include <thread>    // For std::thread
 #include <vector>    // For std::vector
@@ -39,6 +40,31 @@ int ParallelFor(std::int64_t n, std::int64_t grain, F&& fn)
   for (auto& th : pool)
     th.join();
   return threads;
+}
+/// Call fn(worker, i) for every i in [0, n), handing out the indices one at a time (for a few
+/// tasks of uneven size, such as one per material). Each call must write only its own results;
+/// `worker` in [0, threads) identifies the thread, for per-thread scratch space.
+template <typename F>
+void ParallelForEach(std::int64_t n, F&& fn)
+{
+  const int threads = static_cast<int>(std::max<std::int64_t>(
+    1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
+  std::atomic<std::int64_t> next{ 0 };
+  auto work = [&](int worker) {
+    for (std::int64_t i; (i = next++) < n;)
+      fn(worker, i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool)
+    th.join();
+}
+/// Number of workers ParallelForEach(n, ...) will use.
+inline int ParallelWorkers(std::int64_t n)
+{
+  return static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
 }
 /// Number of chunks ParallelFor(n, grain, ...) will use.
 inline int ParallelChunks(std::int64_t n, std::int64_t grain)
