@@ -63,12 +63,12 @@ struct Flow
   std::vector<double> Pn;
   std::vector<std::uint8_t> Moved;
   std::vector<std::int32_t> MovedList;
-  std::vector<std::uint32_t> TriStamp, VertStamp;
+  std::vector<std::uint32_t> VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
   std::vector<double> WorkTriangle, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset,
     WorkGradient, WorkCross;
   std::vector<std::uint8_t> WorkActive;
-  std::vector<std::int32_t> WorkCheck, WorkBad, WorkChanged;
+  std::vector<std::int32_t> WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
   std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
   double ProposeSeconds = 0, ApplySeconds = 0;
@@ -205,7 +205,6 @@ struct Flow
     R.VoxelSize = H;
     Pn = C.Points;
     Moved.assign(C.NumberOfPoints(), 0);
-    TriStamp.assign(nt, 0);
     VertStamp.assign(C.NumberOfPoints(), 0);
     V0 = MaterialVolumes(C);
     FreeVolume.assign(V0.size(), false);
@@ -237,18 +236,21 @@ struct Flow
     const double minArea2 = 1e-6 * H * H;
     const double maxD = P.MaximumDisplacement * H;
     std::vector<std::int32_t>& changed = WorkChanged;
-    changed.clear();
-    for (const std::int32_t vv : MovedList)
-    {
-      const std::size_t v = static_cast<std::size_t>(vv);
-      double d[3];
-      Sub(&Pn[3 * v], &X0[3 * v], d);
-      const double len = Norm(d);
-      if (len > maxD)
-        for (int a = 0; a < 3; ++a)
-          Pn[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
-      changed.push_back(static_cast<std::int32_t>(v));
-    }
+    // Clamp every proposal to the displacement bound (in parallel: each vertex its own).
+    ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
+      [&](int, std::int64_t i0, std::int64_t i1) {
+        for (std::int64_t i = i0; i < i1; ++i)
+        {
+          const std::size_t v = static_cast<std::size_t>(MovedList[static_cast<std::size_t>(i)]);
+          double d[3];
+          Sub(&Pn[3 * v], &X0[3 * v], d);
+          const double len = Norm(d);
+          if (len > maxD)
+            for (int a = 0; a < 3; ++a)
+              Pn[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
+        }
+      });
+    changed.assign(MovedList.begin(), MovedList.end());
     // sin^2 of the smallest angle (opposite the shortest edge): |n|^2 / (l_b^2 l_c^2), n the
     // edge cross product and l_b, l_c the two longer edges. No square root, no division.
     const double sinGuard = std::sin(P.MinimumAngle * M_PI / 180.0);
@@ -292,54 +294,48 @@ struct Flow
       }
       return false;
     };
-    std::vector<std::uint32_t>& triStamp = TriStamp;
     std::vector<std::uint32_t>& vertStamp = VertStamp;
-    std::vector<std::int32_t>& check = WorkCheck;
     std::vector<std::int32_t>& bad = WorkBad;
     for (std::uint32_t round = 1;; ++round)
     {
       const std::uint32_t stamp = ++Stamp;
-      // Triangles around the vertices changed last round (all triangles with a moved vertex,
-      // scanned in parallel without a list, when most moved).
-      check.clear();
+      // Round 1, when most vertices moved: every triangle with a moved vertex, scanned in
+      // parallel. Else the triangles around the vertices changed last round, in parallel over
+      // those vertices: a triangle with two changed vertices is checked twice (same answer),
+      // which costs less than a sequential pass that would list each triangle once.
       const bool scanAll = round == 1 && changed.size() * 4 > np;
-      if (scanAll)
-        changed.clear();
-      for (const std::int32_t v : changed)
-        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
-        {
-          const std::int32_t t = VT.Triangles[q];
-          if (triStamp[t] != stamp)
-          {
-            triStamp[t] = stamp;
-            check.push_back(t);
-          }
-        }
+      const std::int64_t n = scanAll ? static_cast<std::int64_t>(C.NumberOfTriangles())
+                                     : static_cast<std::int64_t>(changed.size());
       ++Rounds;
-      const std::int64_t nCheck =
-        scanAll ? static_cast<std::int64_t>(C.NumberOfTriangles()) : static_cast<std::int64_t>(check.size());
-      const int chunks = ParallelChunks(nCheck, 20000);
+      const std::int64_t grain = scanAll ? 20000 : 4000;
+      const int chunks = ParallelChunks(n, grain);
       std::vector<std::vector<std::int32_t>> found(chunks);
       std::vector<std::int64_t> checkedByChunk(chunks, 0);
-      ParallelFor(nCheck, 20000, [&](int chunk, std::int64_t b, std::int64_t e) {
-        std::int64_t n = 0;
+      ParallelFor(n, grain, [&](int chunk, std::int64_t b, std::int64_t e) {
+        std::int64_t checked = 0;
         for (std::int64_t q = b; q < e; ++q)
         {
-          std::int32_t t;
           if (scanAll)
           {
-            t = static_cast<std::int32_t>(q);
+            const std::int32_t t = static_cast<std::int32_t>(q);
             const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(q)];
             if (!(moved[tri[0]] | moved[tri[1]] | moved[tri[2]]))
               continue;
+            ++checked;
+            if (badTriangle(t))
+              found[chunk].push_back(t);
+            continue;
           }
-          else
-            t = check[q];
-          ++n;
-          if (badTriangle(t))
-            found[chunk].push_back(t);
+          const std::int32_t v = changed[static_cast<std::size_t>(q)];
+          for (std::int64_t r = VT.Offsets[v]; r < VT.Offsets[v + 1]; ++r)
+          {
+            const std::int32_t t = VT.Triangles[r];
+            ++checked;
+            if (badTriangle(t))
+              found[chunk].push_back(t);
+          }
         }
-        checkedByChunk[chunk] = n;
+        checkedByChunk[chunk] = checked;
       });
       for (const std::int64_t n : checkedByChunk)
         Checked += n;
@@ -376,21 +372,29 @@ struct Flow
       }
       changed.swap(bad);
     }
-    double maxMove = 0;
-    for (const std::int32_t vv : MovedList)
-    {
-      const std::size_t v = static_cast<std::size_t>(vv);
-      if (moved[v])
-      {
-        double d[3];
-        Sub(&Pn[3 * v], &C.Points[3 * v], d);
-        maxMove = std::max(maxMove, Norm(d));
-        for (int a = 0; a < 3; ++a)
-          C.Points[3 * v + a] = Pn[3 * v + a];
-      }
-      moved[v] = 0;
-      std::copy_n(&C.Points[3 * v], 3, &Pn[3 * v]);
-    }
+    // Commit the accepted moves (in parallel; the largest move is a maximum over chunks).
+    const int chunks = ParallelChunks(static_cast<std::int64_t>(MovedList.size()), 20000);
+    std::vector<double> maxByChunk(chunks, 0.0);
+    ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
+      [&](int chunk, std::int64_t i0, std::int64_t i1) {
+        double m = 0;
+        for (std::int64_t i = i0; i < i1; ++i)
+        {
+          const std::size_t v = static_cast<std::size_t>(MovedList[static_cast<std::size_t>(i)]);
+          if (moved[v])
+          {
+            double d[3];
+            Sub(&Pn[3 * v], &C.Points[3 * v], d);
+            m = std::max(m, Norm(d));
+            for (int a = 0; a < 3; ++a)
+              C.Points[3 * v + a] = Pn[3 * v + a];
+          }
+          moved[v] = 0;
+          std::copy_n(&C.Points[3 * v], 3, &Pn[3 * v]);
+        }
+        maxByChunk[chunk] = m;
+      });
+    const double maxMove = *std::max_element(maxByChunk.begin(), maxByChunk.end());
     MovedList.clear();
     return maxMove;
   }

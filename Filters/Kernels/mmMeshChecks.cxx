@@ -32,27 +32,34 @@ bool SegmentCrossesTriangle(const double* p, const double* q, const double* a, c
   return (s1 > eps && s2 > eps && s3 > eps) || (s1 < -eps && s2 < -eps && s3 < -eps);
 }
 
+// A triangle as the pair search keeps it: vertex ids, corner coordinates, the unnormalised
+// normal (b - a) x (c - a), its float box and its cell range (low corner, high corner).
+struct SearchTriangle
+{
+  std::int32_t T;
+  std::int32_t V[3];
+  double X[9];
+  double N[3];
+  float Box[6];
+  std::int32_t Range[6];
+};
+
 // Separating planes: SegmentCrossesTriangle needs an edge's ends on opposite sides of the
 // other triangle's plane, beyond eps. When every vertex of u lies within eps / 2 of one closed
 // side of t's plane (n_t . (x - a_t), n_t = (b_t - a_t) x (c_t - a_t) unnormalised: the scale of
 // Orient), no edge of u can cross t; likewise with t and u swapped. Half the tolerance covers
 // the rounding difference between the two formulas, so this only rejects pairs the full test
-// would reject, at the cost of 2 cross and 6 dot products instead of up to 30 orientations.
-bool SeparatedByPlanes(const std::vector<double>& P, const std::int32_t* t, const std::int32_t* u,
-  double eps)
+// would reject, at the cost of 6 dot products (the normals are kept per triangle) instead of
+// up to 30 orientations.
+bool SeparatedByPlanes(const SearchTriangle& t, const SearchTriangle& u, double eps)
 {
-  auto oneSide = [&](const std::int32_t* plane, const std::int32_t* tri) {
-    const double* a = &P[3 * static_cast<std::size_t>(plane[0])];
-    const double* b = &P[3 * static_cast<std::size_t>(plane[1])];
-    const double* c = &P[3 * static_cast<std::size_t>(plane[2])];
-    const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-    const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-    const double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-      e1[0] * e2[1] - e1[1] * e2[0] };
+  auto oneSide = [&](const SearchTriangle& plane, const SearchTriangle& tri) {
+    const double* a = plane.X;
+    const double* n = plane.N;
     double lo = 1e300, hi = -1e300;
     for (int k = 0; k < 3; ++k)
     {
-      const double* x = &P[3 * static_cast<std::size_t>(tri[k])];
+      const double* x = &tri.X[3 * k];
       const double s = n[0] * (x[0] - a[0]) + n[1] * (x[1] - a[1]) + n[2] * (x[2] - a[2]);
       lo = std::min(lo, s);
       hi = std::max(hi, s);
@@ -62,9 +69,10 @@ bool SeparatedByPlanes(const std::vector<double>& P, const std::int32_t* t, cons
   return oneSide(t, u) && oneSide(u, t);
 }
 
-bool TrianglesIntersect(
-  const std::vector<double>& P, const std::int32_t* t, const std::int32_t* u, double eps)
+bool TrianglesIntersect(const SearchTriangle& tt, const SearchTriangle& uu, double eps)
 {
+  const std::int32_t* t = tt.V;
+  const std::int32_t* u = uu.V;
   int shared = 0, ti = -1, ui = -1;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
@@ -76,18 +84,18 @@ bool TrianglesIntersect(
       }
   if (shared >= 2)
     return false;
-  auto X = [&](std::int32_t v) { return &P[3 * static_cast<std::size_t>(v)]; };
+  auto XT = [&](int k) { return &tt.X[3 * k]; };
+  auto XU = [&](int k) { return &uu.X[3 * k]; };
   if (shared == 1)
   {
     // Only the edges opposite the shared vertex can cross the other triangle.
-    return SegmentCrossesTriangle(
-             X(t[(ti + 1) % 3]), X(t[(ti + 2) % 3]), X(u[0]), X(u[1]), X(u[2]), eps) ||
-      SegmentCrossesTriangle(X(u[(ui + 1) % 3]), X(u[(ui + 2) % 3]), X(t[0]), X(t[1]), X(t[2]), eps);
+    return SegmentCrossesTriangle(XT((ti + 1) % 3), XT((ti + 2) % 3), XU(0), XU(1), XU(2), eps) ||
+      SegmentCrossesTriangle(XU((ui + 1) % 3), XU((ui + 2) % 3), XT(0), XT(1), XT(2), eps);
   }
   for (int e = 0; e < 3; ++e)
   {
-    if (SegmentCrossesTriangle(X(t[e]), X(t[(e + 1) % 3]), X(u[0]), X(u[1]), X(u[2]), eps) ||
-      SegmentCrossesTriangle(X(u[e]), X(u[(e + 1) % 3]), X(t[0]), X(t[1]), X(t[2]), eps))
+    if (SegmentCrossesTriangle(XT(e), XT((e + 1) % 3), XU(0), XU(1), XU(2), eps) ||
+      SegmentCrossesTriangle(XU(e), XU((e + 1) % 3), XT(0), XT(1), XT(2), eps))
       return true;
   }
   return false;
@@ -102,16 +110,33 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   const std::size_t nt = triangles.size() / 3;
   if (nt < 2 || !(edgeLength > 0) || !std::isfinite(edgeLength))
     return result;
+  // Bounding box of the points (per-chunk minima and maxima: the same for any thread count).
   double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
-  for (std::size_t v = 0; v < points.size() / 3; ++v)
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = std::min(lo[a], points[3 * v + a]);
-      hi[a] = std::max(hi[a], points[3 * v + a]);
-    }
-  // Cells of 2 edge lengths, but at most 2^20 per axis (the cell ids below hold 21 bits per
-  // axis, and cell coordinates must fit an int) and at most about 16 cells per triangle in all
-  // (long thin triangles on very anisotropic grids would otherwise cover billions).
+  {
+    const std::int64_t np = static_cast<std::int64_t>(points.size() / 3);
+    const int chunks = ParallelChunks(np, 65536);
+    std::vector<double> range(6 * static_cast<std::size_t>(chunks));
+    ParallelFor(np, 65536, [&](int chunk, std::int64_t v0, std::int64_t v1) {
+      double l[3] = { 1e300, 1e300, 1e300 }, h[3] = { -1e300, -1e300, -1e300 };
+      for (std::int64_t v = v0; v < v1; ++v)
+        for (int a = 0; a < 3; ++a)
+        {
+          l[a] = std::min(l[a], points[3 * static_cast<std::size_t>(v) + a]);
+          h[a] = std::max(h[a], points[3 * static_cast<std::size_t>(v) + a]);
+        }
+      std::copy_n(l, 3, &range[6 * static_cast<std::size_t>(chunk)]);
+      std::copy_n(h, 3, &range[6 * static_cast<std::size_t>(chunk) + 3]);
+    });
+    for (int c = 0; c < chunks; ++c)
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], range[6 * static_cast<std::size_t>(c) + a]);
+        hi[a] = std::max(hi[a], range[6 * static_cast<std::size_t>(c) + 3 + a]);
+      }
+  }
+  // Cells of 2 edge lengths, but at most 2^20 per axis (cell coordinates must fit an int) and
+  // at most about 16 cells per triangle in all (long thin triangles on very anisotropic grids
+  // would otherwise cover billions).
   double cellSize = 2 * edgeLength;
   for (int a = 0; a < 3; ++a)
     cellSize = std::max(cellSize, (hi[a] - lo[a]) / 1048576.0);
@@ -147,156 +172,159 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
       r[3 + a] = static_cast<int>((bx[3 + a] - lo[a]) * inv);
     }
   };
+  // Coarser cells until the triangles cover at most about 16 cells each (integer counts, exact
+  // in long double, so the sum does not depend on the chunks).
   for (int round = 0; round < 64; ++round, cellSize *= 2, inv = 1.0 / cellSize)
   {
+    const int chunks = ParallelChunks(static_cast<std::int64_t>(nt), 65536);
+    std::vector<long double> part(chunks, 0.0L);
+    ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int chunk, std::int64_t t0, std::int64_t t1) {
+      long double covered = 0;
+      for (std::int64_t t = t0; t < t1; ++t)
+      {
+        std::int32_t r[6];
+        cellRange(static_cast<std::size_t>(t), r);
+        covered += static_cast<long double>(r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
+      }
+      part[chunk] = covered;
+    });
     long double covered = 0;
+    for (const long double c : part)
+      covered += c;
+    if (covered <= 16.0L * nt + 1024)
+      break;
+  }
+  // The sweep: cell rows of constant z, each with the triangles whose cell range covers it
+  // (a counting sort of (row, triangle) entries, in ascending triangle order per row). The
+  // rows are independent and handed out to the threads; the pairs are sorted at the end.
+  std::int32_t rows = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    std::int32_t r[6];
+    cellRange(t, r);
+    rows = std::max(rows, r[5] + 1);
+  }
+  std::vector<std::int64_t> rowStart(static_cast<std::size_t>(rows) + 1, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    std::int32_t r[6];
+    cellRange(t, r);
+    for (std::int32_t z = r[2]; z <= r[5]; ++z)
+      ++rowStart[static_cast<std::size_t>(z) + 1];
+  }
+  for (std::int32_t z = 0; z < rows; ++z)
+    rowStart[z + 1] += rowStart[z];
+  std::vector<std::int32_t> rowTriangles(static_cast<std::size_t>(rowStart[rows]));
+  {
+    std::vector<std::int64_t> fill(rowStart.begin(), rowStart.end() - 1);
     for (std::size_t t = 0; t < nt; ++t)
     {
       std::int32_t r[6];
       cellRange(t, r);
-      covered += static_cast<long double>(r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
+      for (std::int32_t z = r[2]; z <= r[5]; ++z)
+        rowTriangles[static_cast<std::size_t>(fill[z]++)] = static_cast<std::int32_t>(t);
     }
-    if (covered <= 16.0L * nt + 1024)
-      break;
   }
-  auto forCells = [&](std::size_t t, auto&& f) {
-    std::int32_t r[6];
-    cellRange(t, r);
-    for (int z = r[2]; z <= r[5]; ++z)
-      for (int y = r[1]; y <= r[4]; ++y)
-        for (int x = r[0]; x <= r[3]; ++x)
-          f((static_cast<std::uint64_t>(z) * 2097143u + static_cast<std::uint64_t>(y)) * 2097143u +
-            static_cast<std::uint64_t>(x));
-  };
-  // Restricting to pairs with a selected triangle: only cells those triangles cover.
-  std::vector<std::uint64_t> wanted;
-  if (only)
+  // Per row: its triangles (ids, coordinates, normals, boxes, cell ranges) gathered once into
+  // a local array, then (cell, triangle) entries sorted by cell, then every pair of a cell
+  // tested on the local copies.
+  using Local = SearchTriangle;
+  struct CellBox
   {
-    for (std::size_t t = 0; t < nt; ++t)
-      if ((*only)[t])
-        forCells(t, [&](std::uint64_t c) { wanted.push_back(c); });
-    std::sort(wanted.begin(), wanted.end());
-    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-    if (wanted.empty())
-      return result;
-  }
-  auto keep = [&](std::uint64_t c) {
-    return !only || std::binary_search(wanted.begin(), wanted.end(), c);
+    float X0, X1, Y0, Y1, Z0, Z1;
+    std::uint32_t Index;
   };
-  // Hash grid as compressed rows (counting sort by hash bucket).
-  std::size_t total = 0;
-  for (std::size_t t = 0; t < nt; ++t)
-    forCells(t, [&](std::uint64_t c) { total += keep(c); });
-  int bits = 4;
-  while ((std::size_t(1) << bits) < total)
-    ++bits;
-  const std::size_t M = std::size_t(1) << bits;
-  auto bucket = [&](std::uint64_t c) {
-    return static_cast<std::size_t>((c * 0x9E3779B97F4A7C15ull) >> (64 - bits));
-  };
-  std::vector<std::uint32_t> start(M + 1, 0);
-  for (std::size_t t = 0; t < nt; ++t)
-    forCells(t, [&](std::uint64_t c) {
-      if (keep(c))
-        ++start[bucket(c) + 1];
-    });
-  for (std::size_t b = 0; b < M; ++b)
-    start[b + 1] += start[b];
-  std::vector<std::uint64_t> cellOfEntry(total);
-  std::vector<std::int32_t> triOfEntry(total);
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t)
-      forCells(t, [&](std::uint64_t c) {
-        if (keep(c))
-        {
-          const std::uint32_t e = fill[bucket(c)]++;
-          cellOfEntry[e] = c;
-          triOfEntry[e] = static_cast<std::int32_t>(t);
-        }
-      });
-  }
-  // Per bucket: the entries' triangles, boxes and low cell corners gathered into a small local
-  // array, grouped by cell, then every pair of a cell tested on that local copy (one random
-  // access per entry instead of per pair).
-  struct Local
-  {
-    std::uint64_t Cell;
-    std::int32_t T;
-    std::int32_t V[3];
-    float Box[6];
-    std::int32_t Lo[3];
-  };
-  const int chunks = ParallelChunks(static_cast<std::int64_t>(M), 4096);
-  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> found(chunks);
-  ParallelFor(static_cast<std::int64_t>(M), 4096, [&](int chunk, std::int64_t b0, std::int64_t b1) {
-    auto& out = found[chunk];
-    std::vector<Local> local;
-    for (std::int64_t b = b0; b < b1; ++b)
+  const int workers = ParallelWorkers(rows);
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> found(workers);
+  std::vector<std::vector<Local>> locals(workers);
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint32_t>>> entries(workers);
+  std::vector<std::vector<CellBox>> cells(workers);
+  ParallelForEach(rows, [&](int w, std::int64_t z) {
+    const std::int64_t s = rowStart[static_cast<std::size_t>(z)];
+    const std::int64_t e = rowStart[static_cast<std::size_t>(z) + 1];
+    if (e - s < 2)
+      return;
+    auto& out = found[w];
+    auto& local = locals[w];
+    auto& ent = entries[w];
+    local.resize(static_cast<std::size_t>(e - s));
+    ent.clear();
+    bool anySelected = !only;
+    for (std::int64_t i = s; i < e; ++i)
     {
-      const std::uint32_t s = start[b], e = start[b + 1];
-      if (e - s < 2)
-        continue;
-      local.resize(e - s);
-      for (std::uint32_t i = s; i < e; ++i)
+      Local& l = local[static_cast<std::size_t>(i - s)];
+      const std::size_t t = static_cast<std::size_t>(rowTriangles[static_cast<std::size_t>(i)]);
+      l.T = static_cast<std::int32_t>(t);
+      std::copy_n(&triangles[3 * t], 3, l.V);
+      std::copy_n(&box[6 * t], 6, l.Box);
+      cellRange(t, l.Range);
+      for (int c = 0; c < 3; ++c)
+        std::copy_n(&points[3 * static_cast<std::size_t>(l.V[c])], 3, &l.X[3 * c]);
+      const double e1[3] = { l.X[3] - l.X[0], l.X[4] - l.X[1], l.X[5] - l.X[2] };
+      const double e2[3] = { l.X[6] - l.X[0], l.X[7] - l.X[1], l.X[8] - l.X[2] };
+      l.N[0] = e1[1] * e2[2] - e1[2] * e2[1];
+      l.N[1] = e1[2] * e2[0] - e1[0] * e2[2];
+      l.N[2] = e1[0] * e2[1] - e1[1] * e2[0];
+      anySelected = anySelected || (*only)[t];
+      for (std::int32_t y = l.Range[1]; y <= l.Range[4]; ++y)
+        for (std::int32_t x = l.Range[0]; x <= l.Range[3]; ++x)
+          ent.emplace_back((static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x),
+            static_cast<std::uint32_t>(i - s));
+    }
+    if (!anySelected)
+      return;
+    std::sort(ent.begin(), ent.end());
+    const std::size_t k = ent.size();
+    for (std::size_t g = 0; g < k;)
+    {
+      std::size_t h = g + 1;
+      while (h < k && ent[h].first == ent[g].first)
+        ++h;
+      const std::int32_t cx = static_cast<std::int32_t>(ent[g].first & 0xffffffffu);
+      const std::int32_t cy = static_cast<std::int32_t>(ent[g].first >> 32);
+      // The cell's boxes in a small contiguous array sorted by their low x: a sweep over x
+      // meets only the pairs whose x ranges overlap.
+      auto& cell = cells[w];
+      cell.clear();
+      for (std::size_t i = g; i < h; ++i)
       {
-        Local& l = local[i - s];
-        const std::size_t t = static_cast<std::size_t>(triOfEntry[i]);
-        l.Cell = cellOfEntry[i];
-        l.T = triOfEntry[i];
-        std::copy_n(&triangles[3 * t], 3, l.V);
-        std::copy_n(&box[6 * t], 6, l.Box);
-        std::int32_t r[6];
-        cellRange(t, r);
-        std::copy_n(r, 3, l.Lo);
+        const Local& l = local[ent[i].second];
+        cell.push_back(CellBox{ l.Box[0], l.Box[3], l.Box[1], l.Box[4], l.Box[2], l.Box[5], ent[i].second });
       }
-      // Entries were filled in ascending triangle order: a stable sort by cell keeps it.
-      std::stable_sort(local.begin(), local.end(),
-        [](const Local& x, const Local& y) { return x.Cell < y.Cell; });
-      const std::size_t k = local.size();
-      for (std::size_t g = 0; g < k;)
+      std::sort(cell.begin(), cell.end(), [](const CellBox& a, const CellBox& b) {
+        return a.X0 != b.X0 ? a.X0 < b.X0 : a.Index < b.Index;
+      });
+      for (std::size_t i = 0; i < cell.size(); ++i)
       {
-        std::size_t h = g + 1;
-        while (h < k && local[h].Cell == local[g].Cell)
-          ++h;
-        for (std::size_t i = g; i < h; ++i)
+        const CellBox& bt = cell[i];
+        const Local& lt = local[bt.Index];
+        const std::int32_t t = lt.T;
+        for (std::size_t j = i + 1; j < cell.size() && cell[j].X0 <= bt.X1; ++j)
         {
-          const Local& lt = local[i];
-          const std::int32_t t = lt.T;
-          const float* bt = lt.Box;
-          for (std::size_t j = i + 1; j < h; ++j)
-          {
-            const Local& lu = local[j];
-            const std::int32_t u = lu.T;
-            if (only && !(*only)[t] && !(*only)[u])
-              continue;
-            const float* bu = lu.Box;
-            if (bt[0] > bu[3] || bu[0] > bt[3] || bt[1] > bu[4] || bu[1] > bt[4] ||
-              bt[2] > bu[5] || bu[2] > bt[5])
-              continue;
-            // Test each pair once: in the cell holding the low corner of the boxes' overlap,
-            // whose coordinates are the larger of the two low cell corners.
-            const std::uint64_t lowCell =
-              (static_cast<std::uint64_t>(std::max(lt.Lo[2], lu.Lo[2])) * 2097143u +
-                static_cast<std::uint64_t>(std::max(lt.Lo[1], lu.Lo[1]))) *
-                2097143u +
-              static_cast<std::uint64_t>(std::max(lt.Lo[0], lu.Lo[0]));
-            if (lowCell != lt.Cell)
-              continue;
-            const std::int32_t* tt = lt.V;
-            const std::int32_t* uu = lu.V;
-            const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
-              (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
-              (tt[2] == uu[1]) + (tt[2] == uu[2]);
-            if (shared >= 2)
-              continue; // edge neighbours: the fold-over test's business
-            if (!SeparatedByPlanes(points, tt, uu, eps) &&
-              TrianglesIntersect(points, tt, uu, eps))
-              out.emplace_back(std::min(t, u), std::max(t, u));
-          }
+          const CellBox& bu = cell[j];
+          if (bt.Y0 > bu.Y1 || bu.Y0 > bt.Y1 || bt.Z0 > bu.Z1 || bu.Z0 > bt.Z1)
+            continue;
+          const Local& lu = local[bu.Index];
+          const std::int32_t u = lu.T;
+          if (only && !(*only)[t] && !(*only)[u])
+            continue;
+          // Test each pair once: in the cell holding the low corner of the boxes' overlap,
+          // whose coordinates are the larger of the two low cell corners.
+          if (std::max(lt.Range[0], lu.Range[0]) != cx || std::max(lt.Range[1], lu.Range[1]) != cy ||
+            std::max(lt.Range[2], lu.Range[2]) != z)
+            continue;
+          const std::int32_t* tt = lt.V;
+          const std::int32_t* uu = lu.V;
+          const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
+            (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
+            (tt[2] == uu[1]) + (tt[2] == uu[2]);
+          if (shared >= 2)
+            continue; // edge neighbours: the fold-over test's business
+          if (!SeparatedByPlanes(lt, lu, eps) && TrianglesIntersect(lt, lu, eps))
+            out.emplace_back(std::min(t, u), std::max(t, u));
         }
-        g = h;
       }
+      g = h;
     }
   });
   for (const auto& f : found)
