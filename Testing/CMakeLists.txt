@@ -34,6 +34,7 @@ mm_add_gtest(TestFlow)
 mm_add_gtest(TestBadInput)
 mm_add_gtest(TestChainFuzz)
 mm_add_gtest(TestDeterminism)
+mm_add_gtest(TestMeshChecks)
 
 # mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).
 set(mm_phantom_vti "${CMAKE_CURRENT_BINARY_DIR}/mmphantom-capsid72-24.vti")

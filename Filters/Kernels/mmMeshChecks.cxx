@@ -334,6 +334,31 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   return result;
 }
 
+bool TrianglesCross(const std::vector<double>& points, const std::int32_t* t, const std::int32_t* u,
+  double edgeLength)
+{
+  SearchTriangle s[2];
+  const std::int32_t* ids[2] = { t, u };
+  for (int k = 0; k < 2; ++k)
+  {
+    SearchTriangle& l = s[k];
+    std::copy_n(ids[k], 3, l.V);
+    for (int c = 0; c < 3; ++c)
+      std::copy_n(&points[3 * static_cast<std::size_t>(l.V[c])], 3, &l.X[3 * c]);
+    const double e1[3] = { l.X[3] - l.X[0], l.X[4] - l.X[1], l.X[5] - l.X[2] };
+    const double e2[3] = { l.X[6] - l.X[0], l.X[7] - l.X[1], l.X[8] - l.X[2] };
+    l.N[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    l.N[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    l.N[2] = e1[0] * e2[1] - e1[1] * e2[0];
+  }
+  int shared = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      shared += t[a] == u[b];
+  const double eps = 1e-9 * edgeLength * edgeLength * edgeLength;
+  return shared < 2 && !SeparatedByPlanes(s[0], s[1], eps) && TrianglesIntersect(s[0], s[1], eps);
+}
+
 double MinimumAngle(const double a[3], const double b[3], const double c[3])
 {
   // The smallest angle is opposite the shortest edge: one atan2 (of |u x w| and u . w, the
@@ -422,29 +447,24 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
 {
   MeshTopology m;
   const std::size_t nt = tris.size() / 3;
-  // Directed edges (a, b, triangle), sorted by undirected key.
-  struct E
+  // Corners by vertex (counting sort): corner 3 t + a holds vertex tris[3 t + a].
+  std::vector<std::int64_t> off(np + 1, 0);
+  for (std::size_t t = 0; t < 3 * nt; ++t)
+    ++off[tris[t] + 1];
+  for (std::size_t v = 0; v < np; ++v)
+    off[v + 1] += off[v];
+  std::vector<std::int64_t> inc(3 * nt);
   {
-    std::int64_t Lo, Hi;
-    std::int32_t T;
-    bool Forward;
-  };
-  std::vector<E> edges;
-  edges.reserve(3 * nt);
-  std::vector<std::uint8_t> used(np, 0);
-  for (std::size_t t = 0; t < nt; ++t)
-    for (int a = 0; a < 3; ++a)
-    {
-      const std::int64_t u = tris[3 * t + a], v = tris[3 * t + (a + 1) % 3];
-      used[u] = 1;
-      edges.push_back(E{ std::min(u, v), std::max(u, v), static_cast<std::int32_t>(t), u < v });
-    }
-  for (const auto u : used)
-    m.Vertices += u;
-  std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) {
-    return x.Lo != y.Lo ? x.Lo < y.Lo : x.Hi < y.Hi;
-  });
-  // Components: union-find over triangles sharing an edge.
+    std::vector<std::int64_t> fill(off.begin(), off.end() - 1);
+    for (std::size_t c = 0; c < 3 * nt; ++c)
+      inc[fill[tris[c]]++] = static_cast<std::int64_t>(c);
+  }
+  for (std::size_t v = 0; v < np; ++v)
+    m.Vertices += off[v] != off[v + 1];
+  // Edges: each directed edge u -> w of a triangle is listed at its lower end min(u, w) (as
+  // the corner's outgoing edge when u <= w, as an incoming edge when the other end is higher),
+  // so every vertex sorts only its own few edges. Components: union-find over triangles
+  // sharing an edge.
   std::vector<std::int32_t> parent(nt);
   for (std::size_t t = 0; t < nt; ++t)
     parent[t] = static_cast<std::int32_t>(t);
@@ -453,41 +473,51 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
       x = parent[x] = parent[parent[x]];
     return x;
   };
-  for (std::size_t s = 0; s < edges.size();)
+  struct E
   {
-    std::size_t e = s + 1;
-    while (e < edges.size() && edges[e].Lo == edges[s].Lo && edges[e].Hi == edges[s].Hi)
-      ++e;
-    ++m.Edges;
-    const std::size_t n = e - s;
-    if (n == 1)
-      ++m.BoundaryEdges;
-    else if (n > 2)
-      ++m.NonManifoldEdges;
-    else if (edges[s].Forward == edges[s + 1].Forward)
-      ++m.MisorientedEdges;
-    for (std::size_t q = s + 1; q < e; ++q)
+    std::int64_t Hi;
+    std::int32_t T;
+    bool Forward;
+  };
+  std::vector<E> edges; // reused per vertex
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    edges.clear();
+    const std::int64_t vi = static_cast<std::int64_t>(v);
+    for (std::int64_t q = off[v]; q < off[v + 1]; ++q)
     {
-      const std::int32_t a = find(edges[s].T), b = find(edges[q].T);
-      if (a != b)
-        parent[std::max(a, b)] = std::min(a, b);
+      const std::int64_t c = inc[q], t = c / 3, a = c % 3;
+      const std::int64_t next = tris[3 * t + (a + 1) % 3], prev = tris[3 * t + (a + 2) % 3];
+      if (vi <= next)
+        edges.push_back(E{ next, static_cast<std::int32_t>(t), vi < next });
+      if (prev > vi)
+        edges.push_back(E{ prev, static_cast<std::int32_t>(t), false });
     }
-    s = e;
+    std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) { return x.Hi < y.Hi; });
+    for (std::size_t s = 0; s < edges.size();)
+    {
+      std::size_t e = s + 1;
+      while (e < edges.size() && edges[e].Hi == edges[s].Hi)
+        ++e;
+      ++m.Edges;
+      const std::size_t n = e - s;
+      if (n == 1)
+        ++m.BoundaryEdges;
+      else if (n > 2)
+        ++m.NonManifoldEdges;
+      else if (edges[s].Forward == edges[s + 1].Forward)
+        ++m.MisorientedEdges;
+      for (std::size_t q = s + 1; q < e; ++q)
+      {
+        const std::int32_t a = find(edges[s].T), b = find(edges[q].T);
+        if (a != b)
+          parent[std::max(a, b)] = std::min(a, b);
+      }
+      s = e;
+    }
   }
   // Non-manifold vertices: the link edges (opposite edges of incident triangles) must form a
   // single cycle (or a single path on a boundary).
-  std::vector<std::int64_t> off(np + 1, 0);
-  for (std::size_t t = 0; t < 3 * nt; ++t)
-    ++off[tris[t] + 1];
-  for (std::size_t v = 0; v < np; ++v)
-    off[v + 1] += off[v];
-  std::vector<std::int32_t> inc(3 * nt);
-  {
-    std::vector<std::int64_t> fill(off.begin(), off.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t)
-      for (int a = 0; a < 3; ++a)
-        inc[fill[tris[3 * t + a]]++] = static_cast<std::int32_t>(t);
-  }
   std::vector<std::pair<std::int64_t, std::int64_t>> link;
   std::vector<std::int64_t> lv;
   std::vector<std::int32_t> lp, deg; // reused: no allocation per vertex
@@ -499,7 +529,7 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
     lv.clear();
     for (std::int64_t q = off[v]; q < off[v + 1]; ++q)
     {
-      const std::int64_t* t = &tris[3 * static_cast<std::size_t>(inc[q])];
+      const std::int64_t* t = &tris[3 * static_cast<std::size_t>(inc[q] / 3)];
       const int s = t[0] == static_cast<std::int64_t>(v) ? 0 : (t[1] == static_cast<std::int64_t>(v) ? 1 : 2);
       link.emplace_back(t[(s + 1) % 3], t[(s + 2) % 3]);
       lv.push_back(t[(s + 1) % 3]);

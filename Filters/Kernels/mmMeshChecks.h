@@ -28,6 +28,14 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   const std::vector<double>& points, const std::vector<std::int32_t>& triangles, double edgeLength,
   const std::vector<std::uint8_t>* onlyTriangles = nullptr);
 
+/**
+ * The pair test of FindIntersectingTriangles alone (no grid): do triangles t and u (3 ids
+ * each into `points`) cross, with the same tolerance for `edgeLength`? Edge neighbours never
+ * count. For testing the search against every pair.
+ */
+bool TrianglesCross(const std::vector<double>& points, const std::int32_t* t, const std::int32_t* u,
+  double edgeLength);
+
 /// Smallest angle of a triangle, in degrees.
 double MinimumAngle(const double a[3], const double b[3], const double c[3]);
 /// Radius ratio 2 r / R of a triangle (1 for equilateral, 0 when degenerate).

@@ -18,6 +18,7 @@
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
 #include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
@@ -25,6 +26,8 @@
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkTable.h"
+#include "vtkVariant.h"
 
 #include <gtest/gtest.h>
 
@@ -306,6 +309,56 @@ TEST(Flow, ThirtyTwoBitCellArrays)
       for (int a = 0; a < 3; ++a)
         ASSERT_EQ(p0->GetPoint(p)[a], p1->GetPoint(p)[a]);
   }
+}
+
+// vtkMultiMaterialMeshQuality on the flow's output: one row per block, every block closed and
+// manifold with its voxel volume; the counts agree with the test-side checker. A polygon that
+// names a missing point is an error, not a crash.
+TEST(Flow, QualityTable)
+{
+  mmdata::LabelVolume v = mmdata::NestedShells(18, 3);
+  auto img = ToImage(v);
+  Chain c(img);
+  vtkNew<vtkMultiMaterialMeshQuality> q;
+  q->SetInputConnection(c.Flow->GetOutputPort());
+  q->Update();
+  vtkTable* t = q->GetOutput();
+  vtkMultiBlockDataSet* out = c.Flow->GetOutput();
+  ASSERT_EQ(t->GetNumberOfRows(), static_cast<vtkIdType>(out->GetNumberOfBlocks()));
+  ASSERT_GE(t->GetNumberOfRows(), 3);
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+  {
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(out->GetBlock(static_cast<unsigned>(r)));
+    EXPECT_EQ(t->GetValueByName(r, "Triangles").ToLongLong(), pd->GetNumberOfPolys());
+    EXPECT_EQ(t->GetValueByName(r, "Closed").ToInt(), 1);
+    EXPECT_EQ(t->GetValueByName(r, "BoundaryEdges").ToLongLong(), 0);
+    EXPECT_EQ(t->GetValueByName(r, "NonManifoldEdges").ToLongLong(), 0);
+    EXPECT_EQ(t->GetValueByName(r, "NonManifoldVertices").ToLongLong(), 0);
+    EXPECT_EQ(t->GetValueByName(r, "MisorientedEdges").ToLongLong(), 0);
+    EXPECT_EQ(t->GetValueByName(r, "Genus").ToLongLong(), 0);
+    EXPECT_LT(std::fabs(t->GetValueByName(r, "RelativeVolumeError").ToDouble()), 1e-9);
+    // Euler: V - E + F = 2 per component of a closed genus-0 surface, E = 3F / 2.
+    const long long V = t->GetValueByName(r, "Vertices").ToLongLong();
+    const long long F = t->GetValueByName(r, "Triangles").ToLongLong();
+    EXPECT_EQ(V - 3 * F / 2 + F, 2 * t->GetValueByName(r, "Components").ToLongLong());
+  }
+  // The innermost ball is one component; a shell is bounded by two spheres.
+  EXPECT_EQ(t->GetValueByName(0, "Components").ToLongLong(), 1);
+  EXPECT_EQ(t->GetValueByName(1, "Components").ToLongLong(), 2);
+
+  vtkNew<vtkMultiBlockDataSet> bad;
+  bad->DeepCopy(out);
+  vtkPolyData* pd = vtkPolyData::SafeDownCast(bad->GetBlock(0));
+  const vtkIdType ids[3] = { 0, 1, pd->GetNumberOfPoints() + 5 };
+  pd->GetPolys()->ReplaceCellAtId(0, 3, ids);
+  vtkNew<vtkMultiMaterialMeshQuality> qb;
+  qb->SetInputData(bad);
+  vtkNew<mmtest::ErrorObserver> errors;
+  qb->AddObserver(vtkCommand::ErrorEvent, errors);
+  qb->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+  qb->Update();
+  EXPECT_GT(errors->Errors, 0);
+  EXPECT_NE(errors->ErrorText.find("does not have"), std::string::npos) << errors->ErrorText;
 }
 
 TEST(Flow, Capsid60)
