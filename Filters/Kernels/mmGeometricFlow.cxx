@@ -66,7 +66,7 @@ struct Flow
   std::vector<std::uint32_t> VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
   std::vector<double> WorkTriangle, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset,
-    WorkGradient, WorkCross;
+    WorkGradient, WorkGradientNorm, WorkCross;
   std::vector<std::uint8_t> WorkActive;
   std::vector<std::int32_t> WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
@@ -456,10 +456,11 @@ struct Flow
     std::vector<double>& area = WorkArea;
     std::vector<double>& normal = WorkNormal;
     std::vector<double>& tang = WorkTangent;
-    Hc.assign(np, 0.0);
-    area.assign(np, 0.0);
-    normal.assign(3 * np, 0.0);
-    tang.assign(3 * np, 0.0);
+    // Sized once; pass 1 writes every entry (zeros where nothing moves), so no clearing pass.
+    Hc.resize(np);
+    area.resize(np);
+    normal.resize(3 * np);
+    tang.resize(3 * np);
     // Pass 0, per triangle (a, b, c): n = (b - a) x (c - a), |n| (twice the area) and the
     // cotangents at a, b, c (clamped to [0, 5]), computed once instead of once per corner.
     const std::size_t nt = C.NumberOfTriangles();
@@ -498,6 +499,9 @@ struct Flow
     ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
     for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
     {
+      Hc[v] = area[v] = 0;
+      std::fill_n(&normal[3 * v], 3, 0.0);
+      std::fill_n(&tang[3 * v], 3, 0.0);
       if (Class[v] != Surface)
         continue;
       double K[3] = { 0, 0, 0 }, n[3] = { 0, 0, 0 }, cen[3] = { 0, 0, 0 }, A = 0;
@@ -546,10 +550,11 @@ struct Flow
     const double maxNormal = 0.25 * H;
     std::vector<double>& delta = normal; // reused: per-vertex displacement after pass 2
     std::vector<std::uint8_t>& active = WorkActive;
-    active.assign(np, 0);
+    active.resize(np);
     ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
     for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
     {
+      active[v] = 0;
       if (Class[v] != Surface || area[v] <= 0)
         continue;
       double lap = 0;
@@ -576,15 +581,19 @@ struct Flow
     std::vector<double>& offset = WorkOffset;
     // Pass 0's cross products are the volume gradient's too (same positions, same formula).
     const bool correct = P.PreserveVolume && ComputeCorrection(offset, tri7.data(), 7);
+    // Proposals in parallel (each vertex its own), then the list of moved vertices in order.
+    ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
+      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+        if (active[v])
+          for (int k = 0; k < 3; ++k)
+            Pn[3 * v + k] = C.Points[3 * v + k] + delta[3 * v + k] + (correct ? offset[3 * v + k] : 0.0);
+    });
     for (std::size_t v = 0; v < np; ++v)
-    {
-      if (!active[v])
-        continue;
-      double q[3];
-      for (int k = 0; k < 3; ++k)
-        q[k] = C.Points[3 * v + k] + delta[3 * v + k] + (correct ? offset[3 * v + k] : 0.0);
-      Propose(static_cast<std::int32_t>(v), q);
-    }
+      if (active[v] && !Moved[v])
+      {
+        Moved[v] = 1;
+        MovedList.push_back(static_cast<std::int32_t>(v));
+      }
   }
 
   // Per-material volume correction by normal offsets of the patch interiors: fills `offset`
@@ -596,7 +605,7 @@ struct Flow
     std::vector<double>& offset, const double* crosses = nullptr, std::size_t stride = 3)
   {
     const std::size_t np = C.NumberOfPoints(), nl = V0.size();
-    offset.assign(3 * np, 0.0);
+    offset.resize(3 * np); // every entry written below when the correction is needed
     {
       const std::vector<double> V = MaterialVolumes(C);
       std::vector<double> err(nl, 0.0);
@@ -614,8 +623,10 @@ struct Flow
       // Per-triangle cross products, then per-vertex sums over the incident triangles in
       // ascending order (both in parallel; the sums are the same for every thread count).
       std::vector<double>& g = WorkGradient;
-      g.assign(3 * np, 0.0);
+      g.resize(3 * np);
       std::vector<double> G(Patches.size(), 0.0);
+      std::vector<double>& gradientNorm = WorkGradientNorm;
+      gradientNorm.resize(np);
       if (!crosses)
       {
         const std::size_t nt = C.NumberOfTriangles();
@@ -637,20 +648,24 @@ struct Flow
       ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
         for (std::int64_t v = v0; v < v1; ++v)
         {
+          double* gv = &g[3 * static_cast<std::size_t>(v)];
+          gv[0] = gv[1] = gv[2] = 0;
+          gradientNorm[static_cast<std::size_t>(v)] = 0;
           if (Class[v] != Surface)
             continue;
-          double* gv = &g[3 * static_cast<std::size_t>(v)];
           for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
           {
             const double* c = &crosses[stride * static_cast<std::size_t>(VT.Triangles[q])];
             for (int k = 0; k < 3; ++k)
               gv[k] += c[k] / 6.0;
           }
+          gradientNorm[static_cast<std::size_t>(v)] = Norm(gv);
         }
       });
+      // Patch weights: sums in vertex order (sequential: the same bits for any thread count).
       for (std::size_t v = 0; v < np; ++v)
         if (Class[v] == Surface)
-          G[Patch[v]] += Norm(&g[3 * v]);
+          G[Patch[v]] += gradientNorm[v];
       // Solve L p = err over the kept labels (free labels grounded at 0) with Jacobi-CG.
       auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
         std::fill(y.begin(), y.end(), 0.0);
@@ -703,18 +718,21 @@ struct Flow
           pdir[l] = z[l] + (rzNew / rz) * pdir[l];
         rz = rzNew;
       }
-      for (std::size_t v = 0; v < np; ++v)
-      {
-        if (Class[v] != Surface)
-          continue;
-        const std::size_t a = Patches[Patch[v]].first + 1, b = Patches[Patch[v]].second + 1;
-        const double s = (FreeVolume[a] ? 0 : x[a]) - (FreeVolume[b] ? 0 : x[b]);
-        const double gl = Norm(&g[3 * v]);
-        if (gl <= 0 || s == 0)
-          continue;
-        for (int k = 0; k < 3; ++k)
-          offset[3 * v + k] = s * g[3 * v + k] / gl;
-      }
+      ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
+        for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+        {
+          std::fill_n(&offset[3 * v], 3, 0.0);
+          if (Class[v] != Surface)
+            continue;
+          const std::size_t a = Patches[Patch[v]].first + 1, b = Patches[Patch[v]].second + 1;
+          const double s = (FreeVolume[a] ? 0 : x[a]) - (FreeVolume[b] ? 0 : x[b]);
+          const double gl = gradientNorm[v];
+          if (gl <= 0 || s == 0)
+            continue;
+          for (int k = 0; k < 3; ++k)
+            offset[3 * v + k] = s * g[3 * v + k] / gl;
+        }
+      });
     }
     return true;
   }
