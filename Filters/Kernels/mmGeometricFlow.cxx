@@ -63,7 +63,7 @@ struct Flow
   std::vector<double> Pn;
   std::vector<std::uint8_t> Moved;
   std::vector<std::int32_t> MovedList;
-  std::vector<std::uint32_t> VertStamp;
+  std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
   std::vector<double> WorkTriangle, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset,
     WorkGradient, WorkGradientNorm, WorkCross;
@@ -205,6 +205,7 @@ struct Flow
     R.VoxelSize = H;
     Pn = C.Points;
     Moved.assign(C.NumberOfPoints(), 0);
+    TriStamp.assign(nt, 0);
     VertStamp.assign(C.NumberOfPoints(), 0);
     V0 = MaterialVolumes(C);
     FreeVolume.assign(V0.size(), false);
@@ -301,8 +302,9 @@ struct Flow
       const std::uint32_t stamp = ++Stamp;
       // Round 1, when most vertices moved: every triangle with a moved vertex, scanned in
       // parallel. Else the triangles around the vertices changed last round, in parallel over
-      // those vertices: a triangle with two changed vertices is checked twice (same answer),
-      // which costs less than a sequential pass that would list each triangle once.
+      // those vertices, each triangle checked once: the first thread to stamp it checks it.
+      // Which thread finds a bad triangle varies, the set of bad triangles does not, and what
+      // follows depends only on that set (each bad vertex is halved or rejected on its own).
       const bool scanAll = round == 1 && changed.size() * 4 > np;
       const std::int64_t n = scanAll ? static_cast<std::int64_t>(C.NumberOfTriangles())
                                      : static_cast<std::int64_t>(changed.size());
@@ -330,6 +332,8 @@ struct Flow
           for (std::int64_t r = VT.Offsets[v]; r < VT.Offsets[v + 1]; ++r)
           {
             const std::int32_t t = VT.Triangles[r];
+            if (__atomic_exchange_n(&TriStamp[t], stamp, __ATOMIC_RELAXED) == stamp)
+              continue; // claimed this round already (by this or another thread)
             ++checked;
             if (badTriangle(t))
               found[chunk].push_back(t);
