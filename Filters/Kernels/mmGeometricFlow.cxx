@@ -357,6 +357,23 @@ struct Flow
           }
       if (bad.empty())
         break;
+      // In vertex order, so that the next round walks the mesh arrays in order: a short list is
+      // sorted, a long one read back from the stamps (a parallel scan).
+      if (bad.size() < 8192)
+        std::sort(bad.begin(), bad.end());
+      else
+      {
+        const int scanChunks = ParallelChunks(static_cast<std::int64_t>(np), 65536);
+        std::vector<std::vector<std::int32_t>> part(scanChunks);
+        ParallelFor(static_cast<std::int64_t>(np), 65536, [&](int chunk, std::int64_t v0, std::int64_t v1) {
+          for (std::int64_t v = v0; v < v1; ++v)
+            if (vertStamp[static_cast<std::size_t>(v)] == stamp)
+              part[chunk].push_back(static_cast<std::int32_t>(v));
+        });
+        bad.clear();
+        for (const auto& q : part)
+          bad.insert(bad.end(), q.begin(), q.end());
+      }
       for (const std::int32_t v : bad)
       {
         double* p = &Pn[3 * static_cast<std::size_t>(v)];
