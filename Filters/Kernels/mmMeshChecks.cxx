@@ -44,6 +44,18 @@ struct SearchTriangle
   std::int32_t Range[6];
 };
 
+// The corner coordinates and the normal of t (its vertex ids V set).
+void SetCorners(const std::vector<double>& points, SearchTriangle& t)
+{
+  for (int c = 0; c < 3; ++c)
+    std::copy_n(&points[3 * static_cast<std::size_t>(t.V[c])], 3, &t.X[3 * c]);
+  const double e1[3] = { t.X[3] - t.X[0], t.X[4] - t.X[1], t.X[5] - t.X[2] };
+  const double e2[3] = { t.X[6] - t.X[0], t.X[7] - t.X[1], t.X[8] - t.X[2] };
+  t.N[0] = e1[1] * e2[2] - e1[2] * e2[1];
+  t.N[1] = e1[2] * e2[0] - e1[0] * e2[2];
+  t.N[2] = e1[0] * e2[1] - e1[1] * e2[0];
+}
+
 // Separating planes: SegmentCrossesTriangle needs an edge's ends on opposite sides of the
 // other triangle's plane, beyond eps. When every vertex of u lies within eps / 2 of one closed
 // side of t's plane (n_t . (x - a_t), n_t = (b_t - a_t) x (c_t - a_t) unnormalised: the scale of
@@ -258,13 +270,7 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
       std::copy_n(&triangles[3 * t], 3, l.V);
       std::copy_n(&box[6 * t], 6, l.Box);
       cellRange(t, l.Range);
-      for (int c = 0; c < 3; ++c)
-        std::copy_n(&points[3 * static_cast<std::size_t>(l.V[c])], 3, &l.X[3 * c]);
-      const double e1[3] = { l.X[3] - l.X[0], l.X[4] - l.X[1], l.X[5] - l.X[2] };
-      const double e2[3] = { l.X[6] - l.X[0], l.X[7] - l.X[1], l.X[8] - l.X[2] };
-      l.N[0] = e1[1] * e2[2] - e1[2] * e2[1];
-      l.N[1] = e1[2] * e2[0] - e1[0] * e2[2];
-      l.N[2] = e1[0] * e2[1] - e1[1] * e2[0];
+      SetCorners(points, l);
       anySelected = anySelected || (*only)[t];
       for (std::int32_t y = l.Range[1]; y <= l.Range[4]; ++y)
         for (std::int32_t x = l.Range[0]; x <= l.Range[3]; ++x)
@@ -341,15 +347,8 @@ bool TrianglesCross(const std::vector<double>& points, const std::int32_t* t, co
   const std::int32_t* ids[2] = { t, u };
   for (int k = 0; k < 2; ++k)
   {
-    SearchTriangle& l = s[k];
-    std::copy_n(ids[k], 3, l.V);
-    for (int c = 0; c < 3; ++c)
-      std::copy_n(&points[3 * static_cast<std::size_t>(l.V[c])], 3, &l.X[3 * c]);
-    const double e1[3] = { l.X[3] - l.X[0], l.X[4] - l.X[1], l.X[5] - l.X[2] };
-    const double e2[3] = { l.X[6] - l.X[0], l.X[7] - l.X[1], l.X[8] - l.X[2] };
-    l.N[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    l.N[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    l.N[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    std::copy_n(ids[k], 3, s[k].V);
+    SetCorners(points, s[k]);
   }
   int shared = 0;
   for (int a = 0; a < 3; ++a)
