@@ -53,8 +53,10 @@ struct UnionFind
 // Build the 6-connected components of equal labels. A fresh voxel joins its -x neighbour's set
 // directly; its -y (-z) union is skipped when the -x, -y and -x-y (-x, -z, -x-z) neighbours all
 // share its label, because the -y (-z) neighbour is then already in the -x neighbour's set. In
-// uniform regions that leaves one cheap union per voxel. The sets (and roots: smallest index)
-// are those of the plain 3-union loop.
+// uniform regions that leaves one cheap union per voxel. The slabs of z planes are labelled in
+// parallel (every union of a slab stays inside it), then joined across the planes between
+// slabs. Roots are the smallest index of their set, so the sets, roots and sizes are those of
+// the sequential loop for any number of slabs.
 void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
 {
   const std::size_t n = d.Size();
@@ -63,33 +65,61 @@ void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
   const std::int64_t sy = d.nx, sz = static_cast<std::int64_t>(d.nx) * d.ny;
   std::int32_t* parent = uf.Parent.data();
   std::int32_t* size = uf.Size.data();
-  std::int64_t v = 0;
-  for (int k = 0; k < d.nz; ++k)
-  {
-    for (int j = 0; j < d.ny; ++j)
-    {
-      for (int i = 0; i < d.nx; ++i, ++v)
+  const int slabs = ParallelChunks(d.nz, 8);
+  std::vector<std::int64_t> firstPlane(static_cast<std::size_t>(slabs), 0);
+  ParallelFor(d.nz, 8, [&](int chunk, std::int64_t k0, std::int64_t k1) {
+    firstPlane[static_cast<std::size_t>(chunk)] = k0;
+    std::int64_t v = k0 * sz;
+    // Find and Unite on the shared arrays; they touch this slab only.
+    auto find = [&](std::int32_t x) {
+      while (parent[x] != x)
       {
-        const std::int32_t l = ids[v];
-        const bool left = i > 0 && ids[v - 1] == l;
-        if (left)
-        {
-          const std::int32_t r = uf.Find(static_cast<std::int32_t>(v - 1));
-          parent[v] = r;
-          size[v] = 1;
-          ++size[r];
-        }
-        else
-        {
-          parent[v] = static_cast<std::int32_t>(v);
-          size[v] = 1;
-        }
-        if (j > 0 && ids[v - sy] == l && !(left && ids[v - sy - 1] == l))
-          uf.Unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
-        if (k > 0 && ids[v - sz] == l && !(left && ids[v - sz - 1] == l))
-          uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
+        parent[x] = parent[parent[x]];
+        x = parent[x];
       }
-    }
+      return x;
+    };
+    auto unite = [&](std::int32_t a, std::int32_t b) {
+      a = find(a);
+      b = find(b);
+      if (a == b)
+        return;
+      if (b < a)
+        std::swap(a, b);
+      parent[b] = a;
+      size[a] += size[b];
+    };
+    for (std::int64_t k = k0; k < k1; ++k)
+      for (int j = 0; j < d.ny; ++j)
+        for (int i = 0; i < d.nx; ++i, ++v)
+        {
+          const std::int32_t l = ids[v];
+          const bool left = i > 0 && ids[v - 1] == l;
+          if (left)
+          {
+            const std::int32_t r = find(static_cast<std::int32_t>(v - 1));
+            parent[v] = r;
+            size[v] = 1;
+            ++size[r];
+          }
+          else
+          {
+            parent[v] = static_cast<std::int32_t>(v);
+            size[v] = 1;
+          }
+          if (j > 0 && ids[v - sy] == l && !(left && ids[v - sy - 1] == l))
+            unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
+          if (k > k0 && ids[v - sz] == l && !(left && ids[v - sz - 1] == l))
+            unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
+        }
+  });
+  // Join the slabs: every voxel of a slab's first plane with its -z neighbour.
+  for (int c = 1; c < slabs; ++c)
+  {
+    const std::int64_t b = firstPlane[static_cast<std::size_t>(c)] * sz;
+    for (std::int64_t v = b; v < b + sz; ++v)
+      if (ids[v - sz] == ids[v])
+        uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
   }
 }
 

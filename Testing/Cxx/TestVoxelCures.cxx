@@ -2,6 +2,7 @@
 // The voxel cure kernels (paper sections 4.1, 4.2) against the test-side voxel-surface checker:
 // every 2x2x2 configuration of 2, 3 and 4 labels in several embeddings, hand-made cases with
 // known answers, and a seeded property test (MM_FUZZ_COUNT volumes, default 3000).
+#include "Kernels/mmParallel.h"
 #include "Kernels/mmVoxelCures.h"
 #include "mmMeshChecker.h"
 #include "mmPhantoms.h"
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <string>
@@ -654,4 +656,54 @@ TEST(VoxelCures, RandomVolumesProperty)
   EXPECT_GT(nonManifold, count / 2);
   std::cout << count << " random volumes (MM_FUZZ_COUNT), " << nonManifold
             << " non-manifold inputs\n";
+}
+
+// The component labelling runs by slabs of z planes, one per thread, joined afterwards:
+// regions that wind through many slabs (noise, blobs, a helix of one label) must come out the
+// same for every thread count, and so must the tiny-region cure built on them.
+TEST(VoxelCures, ComponentsAcrossSlabsForAnyThreadCount)
+{
+  std::vector<mmdata::LabelVolume> volumes = { mmdata::RandomNoise(9, 7, 61, 3, 0.6, 5),
+    mmdata::RandomBlobs(12, 11, 48, 4, 9, 0, 3.0), mmdata::RandomNoise(5, 4, 90, 2, 0.5, 8) };
+  mmdata::LabelVolume helix(11, 11, 64); // one label winding up through every plane
+  for (int k = 0; k < 64; ++k)
+  {
+    const double a = 0.4 * k;
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        helix.At(5 + static_cast<int>(std::lround(3 * std::cos(a))) + di,
+          5 + static_cast<int>(std::lround(3 * std::sin(a))) + dj, k) = 1;
+  }
+  volumes.push_back(helix);
+  const int threadsBefore = mm::GetNumberOfThreads();
+  for (const auto& v : volumes)
+  {
+    const int numLabels = 1 + *std::max_element(v.Labels.begin(), v.Labels.end());
+    mm::SetNumberOfThreads(1);
+    const mm::RegionCount ref = mm::CountRegions(v.Labels.data(), ToDims(v.Dims), numLabels);
+    std::vector<std::int32_t> cured = v.Labels;
+    mm::TinyRegionParameters p;
+    p.MinimumRegionSize = 6;
+    p.Background = 0;
+    const mm::TinyRegionResult r0 = mm::CureTinyRegions(cured.data(), ToDims(v.Dims), numLabels, p);
+    EXPECT_GT(ref.Regions, 1);
+    for (int threads : { 2, 3, 7 })
+    {
+      mm::SetNumberOfThreads(threads);
+      const mm::RegionCount c = mm::CountRegions(v.Labels.data(), ToDims(v.Dims), numLabels);
+      EXPECT_EQ(c.Regions, ref.Regions) << threads << " threads";
+      EXPECT_EQ(c.SmallestSize, ref.SmallestSize);
+      EXPECT_EQ(c.SmallestUnkeptSize, ref.SmallestUnkeptSize);
+      std::vector<std::int32_t> ids = v.Labels;
+      const mm::TinyRegionResult r = mm::CureTinyRegions(ids.data(), ToDims(v.Dims), numLabels, p);
+      EXPECT_EQ(ids, cured) << threads << " threads";
+      EXPECT_EQ(r.VoxelsRelabelled, r0.VoxelsRelabelled);
+      EXPECT_EQ(r.FinalRegions, r0.FinalRegions);
+    }
+  }
+  // The helix is one region, whatever the slabs.
+  mm::SetNumberOfThreads(4);
+  const mm::RegionCount h = mm::CountRegions(helix.Labels.data(), ToDims(helix.Dims), 2);
+  EXPECT_EQ(h.Regions, 2); // the helix and the background around it
+  mm::SetNumberOfThreads(threadsBefore);
 }
