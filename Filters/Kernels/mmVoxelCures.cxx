@@ -70,25 +70,8 @@ void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
   ParallelFor(d.nz, 8, [&](int chunk, std::int64_t k0, std::int64_t k1) {
     firstPlane[static_cast<std::size_t>(chunk)] = k0;
     std::int64_t v = k0 * sz;
-    // Find and Unite on the shared arrays; they touch this slab only.
-    auto find = [&](std::int32_t x) {
-      while (parent[x] != x)
-      {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-      }
-      return x;
-    };
-    auto unite = [&](std::int32_t a, std::int32_t b) {
-      a = find(a);
-      b = find(b);
-      if (a == b)
-        return;
-      if (b < a)
-        std::swap(a, b);
-      parent[b] = a;
-      size[a] += size[b];
-    };
+    // Find and Unite touch the sets of this slab only: the threads share the arrays, not
+    // their elements.
     for (std::int64_t k = k0; k < k1; ++k)
       for (int j = 0; j < d.ny; ++j)
         for (int i = 0; i < d.nx; ++i, ++v)
@@ -97,7 +80,7 @@ void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
           const bool left = i > 0 && ids[v - 1] == l;
           if (left)
           {
-            const std::int32_t r = find(static_cast<std::int32_t>(v - 1));
+            const std::int32_t r = uf.Find(static_cast<std::int32_t>(v - 1));
             parent[v] = r;
             size[v] = 1;
             ++size[r];
@@ -108,9 +91,9 @@ void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
             size[v] = 1;
           }
           if (j > 0 && ids[v - sy] == l && !(left && ids[v - sy - 1] == l))
-            unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
+            uf.Unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
           if (k > k0 && ids[v - sz] == l && !(left && ids[v - sz - 1] == l))
-            unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
+            uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
         }
   });
   // Join the slabs: every voxel of a slab's first plane with its -z neighbour.
