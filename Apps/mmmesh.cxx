@@ -47,7 +47,6 @@
 #include "vtkObjectFactory.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -171,8 +170,8 @@ public:
   static ParallelMultiBlockWriter* New();
   vtkTypeMacro(ParallelMultiBlockWriter, vtkXMLMultiBlockDataWriter);
 
-  /// Write the recorded pieces with `threads` threads; returns an error message, or "".
-  std::string WritePieces(int threads)
+  /// Write the recorded pieces (mm's thread count); returns an error message, or "".
+  std::string WritePieces()
   {
     const std::size_t n = this->Pieces.size();
     std::vector<std::size_t> order(n);
@@ -182,43 +181,33 @@ public:
       return this->Pieces[a].first->GetNumberOfCells() > this->Pieces[b].first->GetNumberOfCells();
     });
     std::vector<std::string> errors(n);
-    std::atomic<std::size_t> next{ 0 };
-    auto work = [&]() {
-      for (std::size_t k; (k = next++) < n;)
+    mm::ParallelForEach(static_cast<std::int64_t>(n), [&](int, std::int64_t k) {
+      const std::size_t i = order[static_cast<std::size_t>(k)];
+      vtkNew<vtkXMLPolyDataWriter> w;
+      w->SetFileName(this->Pieces[i].second.c_str());
+      w->SetInputData(this->Pieces[i].first);
+      w->SetByteOrder(this->GetByteOrder());
+      if (vtkDataCompressor* c = this->GetCompressor())
       {
-        const std::size_t i = order[k];
-        vtkNew<vtkXMLPolyDataWriter> w;
-        w->SetFileName(this->Pieces[i].second.c_str());
-        w->SetInputData(this->Pieces[i].first);
-        w->SetByteOrder(this->GetByteOrder());
-        if (vtkDataCompressor* c = this->GetCompressor())
-        {
-          // A compressor of the same kind and level for each thread (the multiblock writer
-          // shares one among its sequential writers).
-          auto own = vtkSmartPointer<vtkDataCompressor>::Take(c->NewInstance());
-          own->SetCompressionLevel(c->GetCompressionLevel());
-          w->SetCompressor(own);
-        }
-        else
-          w->SetCompressor(nullptr);
-        w->SetBlockSize(this->GetBlockSize());
-        w->SetDataMode(this->GetDataMode());
-        w->SetEncodeAppendedData(this->GetEncodeAppendedData());
-        w->SetHeaderType(this->GetHeaderType());
-        w->SetIdType(this->GetIdType());
-        vtkNew<ErrorCatcher> we;
-        w->AddObserver(vtkCommand::ErrorEvent, we);
-        if (!w->Write() || !we->Message.empty())
-          errors[i] = "cannot write '" + this->Pieces[i].second + "'" +
-            (we->Message.empty() ? "" : ": " + we->Message);
+        // A compressor of the same kind and level for each thread (the multiblock writer
+        // shares one among its sequential writers).
+        auto own = vtkSmartPointer<vtkDataCompressor>::Take(c->NewInstance());
+        own->SetCompressionLevel(c->GetCompressionLevel());
+        w->SetCompressor(own);
       }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t)
-      pool.emplace_back(work);
-    work();
-    for (auto& t : pool)
-      t.join();
+      else
+        w->SetCompressor(nullptr);
+      w->SetBlockSize(this->GetBlockSize());
+      w->SetDataMode(this->GetDataMode());
+      w->SetEncodeAppendedData(this->GetEncodeAppendedData());
+      w->SetHeaderType(this->GetHeaderType());
+      w->SetIdType(this->GetIdType());
+      vtkNew<ErrorCatcher> we;
+      w->AddObserver(vtkCommand::ErrorEvent, we);
+      if (!w->Write() || !we->Message.empty())
+        errors[i] = "cannot write '" + this->Pieces[i].second + "'" +
+          (we->Message.empty() ? "" : ": " + we->Message);
+    });
     for (const auto& e : errors)
       if (!e.empty())
         return e;
@@ -621,7 +610,7 @@ int Run(int argc, char* argv[])
     w->AddObserver(vtkCommand::ErrorEvent, we);
     if (!w->Write() || !we->Message.empty())
       return Fail(2, "cannot write '" + output + "'" + (we->Message.empty() ? "" : ": " + we->Message));
-    const std::string pieceError = w->WritePieces(threads);
+    const std::string pieceError = w->WritePieces();
     if (!pieceError.empty())
       return Fail(2, pieceError);
   }

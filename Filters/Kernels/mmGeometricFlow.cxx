@@ -222,12 +222,17 @@ struct Flow
   // Start a batch of proposals: Pn holds current positions for the vertices to be proposed.
   void Propose(std::int32_t v, const double* p)
   {
+    MarkMoved(v);
+    std::copy_n(p, 3, &Pn[3 * static_cast<std::size_t>(v)]);
+  }
+  // List v among the moved vertices (once), its proposal being in Pn already.
+  void MarkMoved(std::int32_t v)
+  {
     if (!Moved[v])
     {
       Moved[v] = 1;
       MovedList.push_back(v);
     }
-    std::copy_n(p, 3, &Pn[3 * static_cast<std::size_t>(v)]);
   }
 
   double Apply()
@@ -610,11 +615,8 @@ struct Flow
             Pn[3 * v + k] = C.Points[3 * v + k] + delta[3 * v + k] + (correct ? offset[3 * v + k] : 0.0);
     });
     for (std::size_t v = 0; v < np; ++v)
-      if (active[v] && !Moved[v])
-      {
-        Moved[v] = 1;
-        MovedList.push_back(static_cast<std::int32_t>(v));
-      }
+      if (active[v])
+        MarkMoved(static_cast<std::int32_t>(v));
   }
 
   // Per-material volume correction by normal offsets of the patch interiors: fills `offset`
