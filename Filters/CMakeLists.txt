@@ -17,6 +17,7 @@ set(mm_kernel_sources
   "${_mm_dir}/Kernels/mmVoxelCures.cxx"
   "${_mm_dir}/Kernels/mmInterfaceComplex.cxx"
   "${_mm_dir}/Kernels/mmGeometricFlow.cxx"
+  "${_mm_dir}/Kernels/mmImplicitFairing.cxx"
   "${_mm_dir}/Kernels/mmMeshChecks.cxx"
   "${_mm_dir}/Kernels/mmParallel.cxx"
   "${_mm_dir}/mmVTKLabels.cxx"
@@ -28,6 +29,7 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmVoxelCures.h"
   "${_mm_dir}/Kernels/mmInterfaceComplex.h"
   "${_mm_dir}/Kernels/mmGeometricFlow.h"
+  "${_mm_dir}/Kernels/mmImplicitFairing.h"
   "${_mm_dir}/Kernels/mmMeshChecks.h"
   "${_mm_dir}/Kernels/mmParallel.h"
   "${_mm_dir}/Kernels/mmTiming.h")

@@ -24,6 +24,7 @@
 #include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <unordered_map>
@@ -161,6 +162,17 @@ vtkSmartPointer<vtkPolyData> MakeMesh(const mm::InterfaceComplex& c, const std::
     vs->SetName("VoxelSize");
     vs->InsertNextValue(labels.VoxelSize);
     mesh->GetFieldData()->AddArray(vs);
+  }
+  if (labels.HasLattice)
+  {
+    vtkNew<vtkDoubleArray> lat;
+    lat->SetName("LatticeToWorld");
+    lat->SetNumberOfComponents(12);
+    lat->SetNumberOfTuples(1);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c)
+        lat->SetComponent(0, 4 * r + c, labels.Lattice.M[r][c]);
+    mesh->GetFieldData()->AddArray(lat);
   }
   return mesh;
 }
@@ -311,6 +323,7 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
     it.TakeReference(in->NewTreeIterator());
     it->VisitOnlyLeavesOn();
     int leaf = 0;
+    bool latticeSeen = false, latticeConflict = false;
     for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem(), ++leaf)
     {
       vtkPolyData* pd = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
@@ -326,7 +339,29 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       vtkDataArray* vs = pd->GetFieldData()->GetArray("VoxelSize");
       if (vs && vs->GetNumberOfTuples() > 0)
         mapping.VoxelSize = vs->GetComponent(0, 0);
+      vtkDataArray* lat = pd->GetFieldData()->GetArray("LatticeToWorld");
+      if (lat && lat->GetNumberOfTuples() == 1 && lat->GetNumberOfComponents() == 12)
+      {
+        mm::LatticeToWorld m;
+        bool finite = true;
+        for (int r = 0; r < 3; ++r)
+          for (int k = 0; k < 4; ++k)
+          {
+            m.M[r][k] = lat->GetComponent(0, 4 * r + k);
+            finite = finite && std::isfinite(m.M[r][k]);
+          }
+        // The first block's lattice; blocks that disagree (not one voxel grid) drop it.
+        bool same = true;
+        for (int r = 0; r < 3; ++r)
+          same = same && std::equal(m.M[r], m.M[r] + 4, mapping.Lattice.M[r]);
+        if (!finite || (latticeSeen && !same))
+          latticeConflict = true;
+        else if (!latticeSeen)
+          mapping.Lattice = m;
+        latticeSeen = true;
+      }
     }
+    mapping.HasLattice = latticeSeen && !latticeConflict;
   }
   std::vector<long double> sortedValues = labelValues;
   std::sort(sortedValues.begin(), sortedValues.end());

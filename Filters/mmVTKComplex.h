@@ -30,6 +30,8 @@ struct mmComplexLabels
   double VoxelSize = 0;               ///< Stored as field data "VoxelSize" when > 0
   std::vector<std::int64_t> Counts;   ///< Voxels per id: field data "VoxelVolume" of each block
   double VoxelVolume = 0;             ///< Volume of one voxel
+  bool HasLattice = false;            ///< Lattice is stored as field data "LatticeToWorld"
+  mm::LatticeToWorld Lattice;         ///< Voxel corner (i, j, k) -> world (12 values, rows)
 };
 
 /// One block per material present (the background only when includeBackground).
@@ -50,6 +52,8 @@ struct mmComplexMapping
   std::vector<vtkPolyData*> Blocks;
   std::vector<std::vector<std::int32_t>> PointToVertex;
   double VoxelSize = 0; ///< From field data "VoxelSize" when present.
+  bool HasLattice = false; ///< Field data "LatticeToWorld" (12 values) present and the same
+  mm::LatticeToWorld Lattice; ///< in every block that has it.
 };
 
 /**

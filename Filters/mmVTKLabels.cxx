@@ -273,6 +273,8 @@ mmComplexLabels mmComplexLabelsOf(const mmLabelField& field)
   labels.Values = field.Values;
   labels.Background = field.Background;
   labels.VoxelSize = field.VoxelSize;
+  labels.HasLattice = true;
+  labels.Lattice = field.Map;
   labels.Counts = field.Counts;
   labels.VoxelVolume = field.VoxelVolume;
   for (int l = 0; l < field.NumberOfLabels; ++l)

@@ -107,7 +107,9 @@ int vtkConstrainedGeometricFlow::RequestData(
   mm::FlowParameters p;
   p.NumberOfIterations = this->NumberOfIterations;
   p.TimeStep = this->TimeStep;
-  p.TangentialWeight = this->TangentialWeight;
+  p.BandHalfWidth = this->BandHalfWidth;
+  p.HasLattice = mapping.HasLattice;
+  p.Lattice = mapping.Lattice;
   p.CurveSmoothing = this->CurveSmoothing;
   p.PreserveVolume = this->PreserveVolume;
   p.MaximumDisplacement = this->MaximumDisplacement;
@@ -198,7 +200,7 @@ void vtkConstrainedGeometricFlow::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfIterations: " << this->NumberOfIterations << "\n";
   os << indent << "TimeStep: " << this->TimeStep << "\n";
-  os << indent << "TangentialWeight: " << this->TangentialWeight << "\n";
+  os << indent << "BandHalfWidth: " << this->BandHalfWidth << "\n";
   os << indent << "CurveSmoothing: " << this->CurveSmoothing << "\n";
   os << indent << "PreserveVolume: " << this->PreserveVolume << "\n";
   os << indent << "MaximumDisplacement: " << this->MaximumDisplacement << "\n";

@@ -7,18 +7,21 @@
  * output (or of any multiblock of per-material closed triangle meshes, shared vertices being
  * recognised by "GlobalIds" or else by identical coordinates; the vertex classes are then
  * recomputed from the triangles):
- * - vertices where 2 labels meet: surface diffusion flow with tangential regularisation,
- *   dx/dt = (Laplace-Beltrami of H) n + v t, Xu's cotangent discretisation, forward Euler;
- * - vertices on a junction curve (3 labels): the 0.2 / 0.6 / 0.2 average along the curve,
- *   processed before the patch interiors;
+ * - vertices where 2 labels meet: the fourth-order flow (surface diffusion to leading order),
+ *   one backward-Euler step per iteration (a sparse solve with Xu's cotangent operator), so large
+ *   steps are stable and few iterations reach a smooth surface;
+ * - vertices on a junction curve (3 labels): the same implicit step along the curve (whose
+ *   explicit step is the paper's 0.2 / 0.6 / 0.2 average), processed before the patch interiors;
  * - vertices where 4 or more labels meet, and curve vertices without exactly two curve
  *   neighbours: fixed.
  * Every shared vertex moves once, so all blocks holding it get the same new position.
  *
- * Beyond the paper: per-material volume correction (PreserveVolume), step control (moves that
- * flip a triangle against its start normal or collapse it are halved, then rejected; counted in
- * NumberOfRejectedMoves), a displacement bound (MaximumDisplacement, in voxels) and a final
- * self-intersection repair (PreventIntersections).
+ * Constraints: the voxel band (BandHalfWidth: each vertex stays within its box around its
+ * start corner, which keeps every voxel centre inside its own material), fold-over and collapse
+ * (no triangle turns more than ~87 degrees from its start), the quality guard (MinimumAngle;
+ * moves are halved, then rejected, counted in NumberOfRejectedMoves), per-material volumes
+ * (PreserveVolume: within 0.1 % guaranteed, about 1e-8 typical) and no self-intersection
+ * (PreventIntersections), all checked again at the end.
  *
  * Output: the same blocks, connectivity and arrays with new point positions. Each block's field
  * data gets "MinimumAngleBefore/After", "MedianMinimumAngleBefore/After",
@@ -46,27 +49,24 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Forward Euler iterations. Default 16; range [0, 10000].
+  /// Implicit steps. Default 8; range [0, 10000].
   vtkSetClampMacro(NumberOfIterations, int, 0, 10000);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
 
   ///@{
-  /// Time step of the surface diffusion term, in units of h^4. Default 0.02; range [0, 0.05].
-  vtkSetClampMacro(TimeStep, double, 0.0, 0.05);
+  /// tau of each implicit (backward Euler) step of the fourth-order flow, in units of h^4
+  /// (h: voxel size): a wavelength of w voxels is damped by 1 / (1 + tau (2 pi / w)^4) per step,
+  /// so the default removes the voxel staircase in a few steps and leaves shapes of 20 voxels
+  /// and more nearly untouched. Any value is stable. Default 1; range [0, 100].
+  vtkSetClampMacro(TimeStep, double, 0.0, 100.0);
   vtkGetMacro(TimeStep, double);
   ///@}
 
   ///@{
-  /// Tangential regularisation: fraction of the tangential offset to the ring centroid applied
-  /// per iteration. Default 0.5; range [0, 1].
-  vtkSetClampMacro(TangentialWeight, double, 0.0, 1.0);
-  vtkGetMacro(TangentialWeight, double);
-  ///@}
-
-  ///@{
-  /// Fraction of the 0.2/0.6/0.2 junction curve average applied per iteration; 0 keeps the
-  /// curves fixed. Default 1; range [0, 1].
+  /// The junction curves' tau as a fraction of TimeStep (their operator is the curve umbrella,
+  /// whose explicit step of weight 0.4 is the paper's 0.2/0.6/0.2 average); 0 keeps the curves
+  /// fixed. Default 1; range [0, 1].
   vtkSetClampMacro(CurveSmoothing, double, 0.0, 1.0);
   vtkGetMacro(CurveSmoothing, double);
   ///@}
@@ -79,7 +79,17 @@ public:
   ///@}
 
   ///@{
-  /// No vertex ends farther than this from its start, in voxels. Default 0.5; range [0.01, 10].
+  /// The voxel band: every vertex stays in the box of this half-width (in voxels, along the
+  /// lattice axes of field data "LatticeToWorld", else along the world axes) around its start.
+  /// For the partition's output this keeps every triangle inside the voxels of the face it
+  /// came from, so no voxel centre ever crosses a surface: each stays inside its own material.
+  /// Default 0.49; range [0, 0.499]; 0 disables.
+  vtkSetClampMacro(BandHalfWidth, double, 0.0, 0.499);
+  vtkGetMacro(BandHalfWidth, double);
+  ///@}
+
+  ///@{
+  /// No vertex ends farther than this from its start, in voxels. Default 1; range [0.01, 10].
   vtkSetClampMacro(MaximumDisplacement, double, 0.01, 10.0);
   vtkGetMacro(MaximumDisplacement, double);
   ///@}
@@ -126,12 +136,12 @@ protected:
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int NumberOfIterations = 16;
-  double TimeStep = 0.02;
-  double TangentialWeight = 0.5;
+  int NumberOfIterations = 8;
+  double TimeStep = 1.0;
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;
-  double MaximumDisplacement = 0.5;
+  double BandHalfWidth = 0.49;
+  double MaximumDisplacement = 1.0;
   double ConvergenceTolerance = 1e-4;
   bool PreventIntersections = true;
   double MinimumAngle = 25.0;

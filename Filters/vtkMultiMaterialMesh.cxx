@@ -99,6 +99,8 @@ int vtkMultiMaterialMesh::RequestData(
     mm::FlowParameters p;
     p.NumberOfIterations = this->NumberOfIterations;
     p.VoxelSize = field.VoxelSize;
+    p.HasLattice = true;
+    p.Lattice = field.Map;
     p.FreeVolumeLabels.push_back(field.Background);
     flow = mm::RunGeometricFlow(complex, p, stage(0.45, 0.95));
     if (aborted || flow.Aborted)

@@ -69,7 +69,7 @@ protected:
 
   vtkIdType MinimumRegionSize = 64;
   bool Cure = true;
-  int NumberOfIterations = 16;
+  int NumberOfIterations = 8;
   vtkTypeInt64 BackgroundLabel = 0;
   bool IncludeBackground = false;
 

@@ -102,29 +102,29 @@
         <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
         <Documentation>Per-material triangle meshes, e.g. the Multi-Material Partition's Materials output.</Documentation>
       </InputProperty>
-      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="16">
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Forward Euler iterations. Default 16.</Documentation>
+        <Documentation>Implicit (backward Euler) steps of the fourth-order flow. Default 8.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="TimeStep" label="Time Step" command="SetTimeStep" number_of_elements="1" default_values="0.02" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0.0" max="0.05" />
-        <Documentation>Surface diffusion time step in units of h^4 (h: voxel size). Default 0.02.</Documentation>
-      </DoubleVectorProperty>
-      <DoubleVectorProperty name="TangentialWeight" label="Tangential Weight" command="SetTangentialWeight" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0.0" max="1.0" />
-        <Documentation>Tangential regularisation per iteration. Default 0.5.</Documentation>
+      <DoubleVectorProperty name="TimeStep" label="Time Step" command="SetTimeStep" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="100.0" />
+        <Documentation>tau of each implicit step in units of h^4 (h: voxel size): a wavelength of w voxels is damped by 1 / (1 + tau (2 pi / w)^4) per step; any value is stable. Default 1.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CurveSmoothing" label="Curve Smoothing" command="SetCurveSmoothing" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
-        <Documentation>Fraction of the 0.2/0.6/0.2 junction curve average applied per iteration; 0 fixes the curves. Default 1.</Documentation>
+        <Documentation>The junction curves' step as a fraction of Time Step (their operator's explicit step is the paper's 0.2/0.6/0.2 average); 0 fixes the curves. Default 1.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="BandHalfWidth" label="Voxel Band" command="SetBandHalfWidth" number_of_elements="1" default_values="0.49" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="0.499" />
+        <Documentation>Every vertex stays in the box of this half-width (voxels, lattice axes) around its start corner, so every voxel centre stays inside its own material. Default 0.49; 0 disables.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="PreserveVolume" label="Preserve Volume" command="SetPreserveVolume" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool" />
         <Documentation>Keep every material's enclosed volume. Default on.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="MaximumDisplacement" label="Maximum Displacement" command="SetMaximumDisplacement" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
+      <DoubleVectorProperty name="MaximumDisplacement" label="Maximum Displacement" command="SetMaximumDisplacement" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.01" max="10.0" />
-        <Documentation>No vertex ends farther than this from its start, in voxels. Default 0.5.</Documentation>
+        <Documentation>No vertex ends farther than this from its start, in voxels (the voxel band already bounds it by 0.85). Default 1.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ConvergenceTolerance" label="Convergence Tolerance" command="SetConvergenceTolerance" number_of_elements="1" default_values="0.0001" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
@@ -132,7 +132,7 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinimumAngle" label="Minimum Angle" command="SetMinimumAngle" number_of_elements="1" default_values="25" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="40" />
-        <Documentation>Quality guard in degrees: moves that would take a triangle's smallest angle below this (and below its current value) are halved, then rejected. Default 25; 0 disables.</Documentation>
+        <Documentation>Quality guard in degrees: moves that would take a triangle's smallest angle below this (and below its current value) are halved, then rejected, and the end phase pulls back what its repairs broke: no triangle ends below it. Default 25; 0 disables.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="PreventIntersections" label="Prevent Intersections" command="SetPreventIntersections" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool" />
@@ -165,9 +165,9 @@
         <BooleanDomain name="bool" />
         <Documentation>Run the tiny-region and non-manifold cures. Default on.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="16">
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Flow iterations; 0 outputs the voxel-face meshes. Default 16.</Documentation>
+        <Documentation>Flow iterations (implicit steps); 0 outputs the voxel-face meshes. Default 8.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmGeometricFlow.h"
 
+#include "mmImplicitFairing.h"
 #include "mmMeshChecks.h"
 #include "mmParallel.h"
 
@@ -65,9 +66,7 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkTriangle, WorkH, WorkArea, WorkNormal, WorkTangent, WorkOffset,
-    WorkGradient, WorkGradientNorm, WorkCross;
-  std::vector<std::uint8_t> WorkActive;
+  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross;
   std::vector<std::int32_t> WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
   std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
@@ -81,6 +80,118 @@ struct Flow
   }
 
   const double* X(std::int32_t v) const { return &C.Points[3 * static_cast<std::size_t>(v)]; }
+
+  // The voxel band: world = A u + t (u lattice coordinates, A the lattice axes); each vertex
+  // stays in the box |u - u0| <= BandHalfWidth (per lattice axis) around its start u0.
+  double A[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, Ainv[3][3] = {}, T[3] = { 0, 0, 0 };
+  bool Band = false;
+  void SetUpBand()
+  {
+    const double sinGuard = std::sin(P.MinimumAngle * M_PI / 180.0);
+    Sin2Guard = sinGuard * sinGuard;
+    Band = P.BandHalfWidth > 0;
+    if (P.HasLattice)
+      for (int r = 0; r < 3; ++r)
+      {
+        for (int c = 0; c < 3; ++c)
+          A[r][c] = P.Lattice.M[r][c];
+        T[r] = P.Lattice.M[r][3];
+      }
+    else
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          A[r][c] = r == c ? H : 0.0;
+    const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+      A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+      A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    if (!(std::fabs(det) > 0) || !std::isfinite(det))
+    {
+      Band = false;
+      return;
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+      {
+        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        Ainv[r][c] = (A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1]) / det;
+      }
+  }
+  void ToLattice(const double* x, double* u) const
+  {
+    const double d[3] = { x[0] - T[0], x[1] - T[1], x[2] - T[2] };
+    for (int r = 0; r < 3; ++r)
+      u[r] = Ainv[r][0] * d[0] + Ainv[r][1] * d[1] + Ainv[r][2] * d[2];
+  }
+  // Bring proposal p of vertex v (at x now, inside its band) into the band. Dir[v] splits the
+  // move: for a surface vertex its normal (the part to keep), for a curve vertex the curve's
+  // tangent (the part to drop). The other part is shortened first, so that a vertex held by its
+  // box keeps its place across the surface and gives up sliding along it.
+  std::vector<double> Dir;
+  void ClampToBand(std::size_t v, double* p) const
+  {
+    if (!Band)
+      return;
+    double u[3], u0[3];
+    ToLattice(p, u);
+    ToLattice(&X0[3 * v], u0);
+    const double w = P.BandHalfWidth;
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+      inside = inside && u[a] >= u0[a] - w && u[a] <= u0[a] + w;
+    if (inside)
+      return;
+    const double* x = &C.Points[3 * v];
+    const double* n = &Dir[3 * v];
+    double d[3], keep[3], rest[3];
+    Sub(p, x, d);
+    const double dn = Dot(d, n);
+    for (int k = 0; k < 3; ++k)
+    {
+      const double along = dn * n[k];
+      keep[k] = Class[v] == Curve ? d[k] - along : along;
+      rest[k] = d[k] - keep[k];
+    }
+    // Largest s in [0, 1] with ub + s * dl inside the box (ub inside), per lattice axis.
+    auto reach = [&](const double* ub, const double* dWorld) {
+      double dl[3];
+      for (int r = 0; r < 3; ++r)
+        dl[r] = Ainv[r][0] * dWorld[0] + Ainv[r][1] * dWorld[1] + Ainv[r][2] * dWorld[2];
+      double s = 1;
+      for (int a = 0; a < 3; ++a)
+      {
+        if (dl[a] > 0)
+          s = std::min(s, (u0[a] + w - ub[a]) / dl[a]);
+        else if (dl[a] < 0)
+          s = std::min(s, (u0[a] - w - ub[a]) / dl[a]);
+      }
+      return std::max(0.0, s);
+    };
+    double ux[3];
+    ToLattice(x, ux);
+    const double s1 = reach(ux, keep);
+    double q[3];
+    if (s1 < 1)
+      for (int k = 0; k < 3; ++k)
+        q[k] = x[k] + s1 * keep[k];
+    else
+    {
+      double ub[3], kl[3];
+      for (int r = 0; r < 3; ++r)
+        kl[r] = Ainv[r][0] * keep[0] + Ainv[r][1] * keep[1] + Ainv[r][2] * keep[2];
+      for (int a = 0; a < 3; ++a)
+        ub[a] = ux[a] + kl[a];
+      const double s2 = reach(ub, rest);
+      for (int k = 0; k < 3; ++k)
+        q[k] = x[k] + keep[k] + s2 * rest[k];
+    }
+    // Rounding (or a start outside the box): the nearest point of the box.
+    ToLattice(q, u);
+    for (int a = 0; a < 3; ++a)
+      u[a] = std::min(u0[a] + w, std::max(u0[a] - w, u[a]));
+    for (int r = 0; r < 3; ++r)
+      p[r] = A[r][0] * u[0] + A[r][1] * u[1] + A[r][2] * u[2] + T[r];
+  }
+
 
   void Classify()
   {
@@ -235,19 +346,67 @@ struct Flow
     }
   }
 
+  // Product of the squared lengths of a triangle's two longer edges: the smallest angle's sine
+  // squared is |n|^2 / that (n the edge cross product), compared without roots or divisions.
+  static double LongerEdgesProduct(const double* a, const double* b, const double* c)
+  {
+    double e0[3], e1[3], e2[3];
+    Sub(b, a, e0);
+    Sub(c, b, e1);
+    Sub(a, c, e2);
+    const double l0 = Dot(e0, e0), l1 = Dot(e1, e1), l2 = Dot(e2, e2);
+    const double shortest = std::min(l0, std::min(l1, l2));
+    return shortest > 0 ? (l0 * l1 * l2) / shortest : 0.0;
+  }
+  // Triangle t at positions `pts` is bad when it collapsed, flipped (> ~87 degrees) against its
+  // start normal, or has its smallest angle below the guard and below its value at `ref`.
+  bool TriangleBad(const std::vector<double>& pts, const std::vector<double>& ref, std::int32_t t,
+    double slack = 1e-6) const
+  {
+    const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+    auto at = [&](const std::vector<double>& q, int a) { return &q[3 * static_cast<std::size_t>(tri[a])]; };
+    double e1[3], e2[3], n[3];
+    Sub(at(pts, 1), at(pts, 0), e1);
+    Sub(at(pts, 2), at(pts, 0), e2);
+    Cross(e1, e2, n);
+    const double n2 = Dot(n, n);
+    const double d = Dot(n, &N0[3 * static_cast<std::size_t>(t)]);
+    const double minArea2 = 1e-6 * H * H;
+    if (n2 < minArea2 * minArea2 || d < 0 || d * d < 0.0025 * n2)
+      return true;
+    if (!(P.MinimumAngle > 0))
+      return false;
+    const double den = LongerEdgesProduct(at(pts, 0), at(pts, 1), at(pts, 2));
+    if (n2 >= Sin2Guard * den)
+      return false; // smallest angle at or above the guard
+    double f1[3], f2[3], m[3];
+    Sub(at(ref, 1), at(ref, 0), f1);
+    Sub(at(ref, 2), at(ref, 0), f2);
+    Cross(f1, f2, m);
+    const double m2 = Dot(m, m);
+    const double den0 = LongerEdgesProduct(at(ref, 0), at(ref, 1), at(ref, 2));
+    if (m2 >= Sin2Guard * den0)
+      return true; // would cross the guard from above: never
+    // Below the guard at ref already (a generic input's start): bad only if worse than at ref.
+    // A relative slack lets the tiny volume-correction offsets through.
+    return n2 * den0 < m2 * den * (1 - slack);
+  }
+  double Sin2Guard = 0;
+
   double Apply()
   {
     std::vector<std::uint8_t>& moved = Moved;
     const std::size_t np = C.NumberOfPoints();
-    const double minArea2 = 1e-6 * H * H;
     const double maxD = P.MaximumDisplacement * H;
     std::vector<std::int32_t>& changed = WorkChanged;
-    // Clamp every proposal to the displacement bound (in parallel: each vertex its own).
+    // Clamp every proposal to its voxel band (the box around its start corner, in lattice
+    // coordinates) and to the displacement bound, in parallel: each vertex its own.
     ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
       [&](int, std::int64_t i0, std::int64_t i1) {
         for (std::int64_t i = i0; i < i1; ++i)
         {
           const std::size_t v = static_cast<std::size_t>(MovedList[static_cast<std::size_t>(i)]);
+          ClampToBand(v, &Pn[3 * v]);
           double d[3];
           Sub(&Pn[3 * v], &X0[3 * v], d);
           const double len = Norm(d);
@@ -257,49 +416,7 @@ struct Flow
         }
       });
     changed.assign(MovedList.begin(), MovedList.end());
-    // sin^2 of the smallest angle (opposite the shortest edge): |n|^2 / (l_b^2 l_c^2), n the
-    // edge cross product and l_b, l_c the two longer edges. No square root, no division.
-    const double sinGuard = std::sin(P.MinimumAngle * M_PI / 180.0);
-    const double sin2Guard = sinGuard * sinGuard;
-    auto sin2Ratio = [](const double* a, const double* b, const double* c, double n2, double& den) {
-      double e0[3], e1[3], e2[3];
-      Sub(b, a, e0);
-      Sub(c, b, e1);
-      Sub(a, c, e2);
-      const double l0 = Dot(e0, e0), l1 = Dot(e1, e1), l2 = Dot(e2, e2);
-      const double shortest = std::min(l0, std::min(l1, l2));
-      den = shortest > 0 ? (l0 * l1 * l2) / shortest : 0.0; // product of the two longer
-      return n2;
-    };
-    auto pn = [&](std::int32_t v) { return &Pn[3 * static_cast<std::size_t>(v)]; };
-    auto badTriangle = [&](std::int32_t t) {
-      const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-      double e1[3], e2[3], n[3];
-      Sub(pn(tri[1]), pn(tri[0]), e1);
-      Sub(pn(tri[2]), pn(tri[0]), e2);
-      Cross(e1, e2, n);
-      const double n2 = Dot(n, n);
-      const double d = Dot(n, &N0[3 * static_cast<std::size_t>(t)]);
-      if (n2 < minArea2 * minArea2 || d < 0 || d * d < 0.0025 * n2)
-        return true; // collapsed, or flipped (> ~87 degrees) against its start
-      if (P.MinimumAngle > 0)
-      {
-        double den = 0;
-        sin2Ratio(pn(tri[0]), pn(tri[1]), pn(tri[2]), n2, den);
-        if (n2 >= sin2Guard * den)
-          return false; // smallest angle at or above the guard
-        // Below the guard: bad only if worse than now (ratios compared without division).
-        double f1[3], f2[3], m[3], den0 = 0;
-        Sub(X(tri[1]), X(tri[0]), f1);
-        Sub(X(tri[2]), X(tri[0]), f2);
-        Cross(f1, f2, m);
-        const double m2 = Dot(m, m);
-        sin2Ratio(X(tri[0]), X(tri[1]), X(tri[2]), m2, den0);
-        // A relative slack of 1e-6 lets the tiny volume-correction offsets through.
-        return n2 * den0 < m2 * den * (1 - 1e-6);
-      }
-      return false;
-    };
+    auto badTriangle = [&](std::int32_t t) { return TriangleBad(Pn, C.Points, t); };
     std::vector<std::uint32_t>& vertStamp = VertStamp;
     std::vector<std::int32_t>& bad = WorkBad;
     for (std::uint32_t round = 1;; ++round)
@@ -425,198 +542,174 @@ struct Flow
     return maxMove;
   }
 
-  // Free the surface step's work arrays (about 60 bytes per triangle and 70 per vertex)
-  // before the end phase, so the intersection search reuses their memory instead of new pages.
-  void ReleaseStepArrays()
+  // The fairing graphs (built once): junction curves (rows: curve vertices, neighbours: their
+  // two curve neighbours) and patch interiors (rows: surface vertices, neighbours: every vertex
+  // sharing an edge with them; curve and fixed vertices are the patches' fixed boundary).
+  FairingGraph CurveGraph, SurfaceGraph;
+  void BuildGraphs()
   {
-    for (std::vector<double>* w : { &WorkTriangle, &WorkH, &WorkArea, &WorkNormal, &WorkTangent })
-      std::vector<double>().swap(*w);
-    std::vector<std::uint8_t>().swap(WorkActive);
+    const std::size_t np = C.NumberOfPoints();
+    CurveGraph.Rows = CurveVertices;
+    CurveGraph.Offsets.assign(1, 0);
+    for (const std::int32_t v : CurveVertices)
+    {
+      CurveGraph.Neighbours.push_back(CurveA[v]);
+      CurveGraph.Neighbours.push_back(CurveB[v]);
+      CurveGraph.Offsets.push_back(static_cast<std::int64_t>(CurveGraph.Neighbours.size()));
+    }
+    SurfaceGraph.Offsets.assign(1, 0);
+    std::vector<std::int32_t> nbrs;
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (Class[v] != Surface)
+        continue;
+      nbrs.clear();
+      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q]) + a];
+          if (u != static_cast<std::int32_t>(v))
+            nbrs.push_back(u);
+        }
+      std::sort(nbrs.begin(), nbrs.end());
+      nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+      SurfaceGraph.Rows.push_back(static_cast<std::int32_t>(v));
+      SurfaceGraph.Neighbours.insert(SurfaceGraph.Neighbours.end(), nbrs.begin(), nbrs.end());
+      SurfaceGraph.Offsets.push_back(static_cast<std::int64_t>(SurfaceGraph.Neighbours.size()));
+    }
   }
 
-  // Junction curves first: propose the 0.2/0.6/0.2 averages and expose them (in C.Points) to
-  // the patch interiors' step; Step() restores the start positions before the step control.
-  std::vector<double> CurveStart;
-  void CurveStep()
+  // Cotangent weights (clamped to [0, 5], half per triangle) and vertex areas (a third of
+  // each incident triangle's) of the patch interiors at the current positions.
+  std::vector<double> TriangleCot;
+  void UpdateSurfaceWeights()
   {
-    CurveStart.resize(3 * CurveVertices.size());
-    for (std::size_t c = 0; c < CurveVertices.size(); ++c)
-    {
-      const std::int32_t v = CurveVertices[c];
-      const double* a = X(CurveA[v]);
-      const double* b = X(CurveB[v]);
-      const double* x = X(v);
-      double q[3];
-      for (int k = 0; k < 3; ++k)
-        q[k] = x[k] + P.CurveSmoothing * (0.2 * a[k] + 0.2 * b[k] - 0.4 * x[k]);
-      Propose(v, q);
-    }
-    for (std::size_t c = 0; c < CurveVertices.size(); ++c)
-    {
-      double* x = &C.Points[3 * static_cast<std::size_t>(CurveVertices[c])];
-      std::copy_n(x, 3, &CurveStart[3 * c]);
-      std::copy_n(&Pn[3 * static_cast<std::size_t>(CurveVertices[c])], 3, x);
-    }
+    const std::size_t nt = C.NumberOfTriangles();
+    TriangleCot.resize(4 * nt);
+    ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
+      for (std::int64_t t = t0; t < t1; ++t)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+        double ab[3], ac[3], bc[3], n[3];
+        Sub(X(tri[1]), X(tri[0]), ab);
+        Sub(X(tri[2]), X(tri[0]), ac);
+        Sub(X(tri[2]), X(tri[1]), bc);
+        Cross(ab, ac, n);
+        const double a2 = Norm(n);
+        double* o = &TriangleCot[4 * static_cast<std::size_t>(t)];
+        auto clampCot = [](double x) { return std::min(5.0, std::max(0.0, x)); };
+        o[0] = a2 > 0 ? clampCot(Dot(ab, ac) / a2) : 0.0;
+        o[1] = a2 > 0 ? clampCot(-Dot(ab, bc) / a2) : 0.0;
+        o[2] = a2 > 0 ? clampCot(Dot(ac, bc) / a2) : 0.0;
+        o[3] = 0.5 * a2;
+      }
+    });
+    FairingGraph& g = SurfaceGraph;
+    g.Weights.resize(g.Neighbours.size());
+    g.Mass.resize(g.Rows.size());
+    ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 10000, [&](int, std::int64_t r0, std::int64_t r1) {
+      for (std::int64_t r = r0; r < r1; ++r)
+      {
+        const std::int32_t v = g.Rows[static_cast<std::size_t>(r)];
+        const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)], q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
+        std::fill(g.Weights.begin() + q0, g.Weights.begin() + q1, 0.0);
+        double area = 0;
+        auto add = [&](std::int32_t u, double w) {
+          for (std::int64_t q = q0; q < q1; ++q)
+            if (g.Neighbours[static_cast<std::size_t>(q)] == u)
+            {
+              g.Weights[static_cast<std::size_t>(q)] += w;
+              return;
+            }
+        };
+        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        {
+          const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+          const std::int32_t* tri = &C.Triangles[3 * t];
+          const int s = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
+          const int j = (s + 1) % 3, k = (s + 2) % 3;
+          add(tri[j], 0.5 * TriangleCot[4 * t + k]);
+          add(tri[k], 0.5 * TriangleCot[4 * t + j]);
+          area += TriangleCot[4 * t + 3];
+        }
+        g.Mass[static_cast<std::size_t>(r)] = area > 0 ? area / 3.0 : 1e-12 * H * H;
+      }
+    });
   }
 
-  // One iteration: curves, then patch interiors (seeing the new curves), one step control.
+  // Dir (see ClampToBand) at the current positions: surface vertices' area-weighted normals,
+  // curve vertices' tangents (from one curve neighbour to the other).
+  void UpdateDirections()
+  {
+    const std::size_t np = C.NumberOfPoints();
+    Dir.resize(3 * np);
+    ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
+      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+      {
+        double n[3] = { 0, 0, 0 };
+        if (Class[v] == Surface)
+          for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+          {
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
+            double e1[3], e2[3], c[3];
+            Sub(X(tri[1]), X(tri[0]), e1);
+            Sub(X(tri[2]), X(tri[0]), e2);
+            Cross(e1, e2, c);
+            for (int k = 0; k < 3; ++k)
+              n[k] += c[k];
+          }
+        else if (Class[v] == Curve)
+          Sub(X(CurveB[v]), X(CurveA[v]), n);
+        const double len = Norm(n);
+        for (int k = 0; k < 3; ++k)
+          Dir[3 * v + k] = len > 0 ? n[k] / len : 0.0;
+      }
+    });
+  }
+
+  // One iteration: an implicit fairing step of the junction curves, then one of the patch
+  // interiors (seeing the new curves), the volume correction at the new positions, then one
+  // step control (voxel band, fold-over and quality guard) for all of it.
+  std::vector<double> Work;
+  std::int64_t SolverIterations = 0;
+  static constexpr double SolverTolerance = 1e-2; // relative residual of each solve
   double Step()
   {
     const auto t0 = std::chrono::steady_clock::now();
-    CurveStep();
-    SurfaceStep();
-    for (std::size_t c = 0; c < CurveVertices.size(); ++c)
-      std::copy_n(&CurveStart[3 * c], 3, &C.Points[3 * static_cast<std::size_t>(CurveVertices[c])]);
+    std::vector<double>& x = Work;
+    x = C.Points;
+    // The curves' umbrella works in edge lengths (about h), the patches' cotangent operator in
+    // world units: tau h^4 there.
+    const double tau = P.TimeStep;
+    if (P.CurveSmoothing > 0)
+      SolverIterations +=
+        ImplicitFairingStep(CurveGraph, x, P.CurveSmoothing * tau, 100, SolverTolerance).Iterations;
+    UpdateSurfaceWeights();
+    SolverIterations +=
+      ImplicitFairingStep(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance).Iterations;
+    // Proposals: the solves' positions. The volume correction is computed at the proposed
+    // positions (C.Points swapped with them meanwhile) and added to the patch interiors.
+    UpdateDirections();
+    const std::size_t np = C.NumberOfPoints();
+    C.Points.swap(x); // C.Points: proposed, x: current
+    std::vector<double>& offset = WorkOffset;
+    const bool correct = P.PreserveVolume && ComputeCorrection(offset);
+    C.Points.swap(x);
+    ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
+      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+        if (Class[v] != Fixed)
+          for (int k = 0; k < 3; ++k)
+            Pn[3 * v + k] = x[3 * v + k] + (correct && Class[v] == Surface ? offset[3 * v + k] : 0.0);
+    });
+    for (std::size_t v = 0; v < np; ++v)
+      if (Class[v] != Fixed && VT.Offsets[v] != VT.Offsets[v + 1])
+        MarkMoved(static_cast<std::int32_t>(v));
     const auto t1 = std::chrono::steady_clock::now();
     const double m = Apply();
     const auto t2 = std::chrono::steady_clock::now();
     ProposeSeconds += std::chrono::duration<double>(t1 - t0).count();
     ApplySeconds += std::chrono::duration<double>(t2 - t1).count();
     return m;
-  }
-
-  void SurfaceStep()
-  {
-    const std::size_t np = C.NumberOfPoints();
-    std::vector<double>& Hc = WorkH;
-    std::vector<double>& area = WorkArea;
-    std::vector<double>& normal = WorkNormal;
-    std::vector<double>& tang = WorkTangent;
-    // Sized once; pass 1 writes every entry (zeros where nothing moves), so no clearing pass.
-    Hc.resize(np);
-    area.resize(np);
-    normal.resize(3 * np);
-    tang.resize(3 * np);
-    // Pass 0, per triangle (a, b, c): n = (b - a) x (c - a), |n| (twice the area) and the
-    // cotangents at a, b, c (clamped to [0, 5]), computed once instead of once per corner.
-    const std::size_t nt = C.NumberOfTriangles();
-    std::vector<double>& tri7 = WorkTriangle; // n[3], |n|, cot[3]
-    tri7.resize(7 * nt);
-    ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
-      for (std::int64_t t = t0; t < t1; ++t)
-      {
-        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-        const double* xa = X(tri[0]);
-        const double* xb = X(tri[1]);
-        const double* xc = X(tri[2]);
-        double ab[3], ac[3], bc[3], n[3];
-        Sub(xb, xa, ab);
-        Sub(xc, xa, ac);
-        Sub(xc, xb, bc);
-        Cross(ab, ac, n);
-        const double a2 = Norm(n);
-        double* o = &tri7[7 * static_cast<std::size_t>(t)];
-        o[0] = n[0];
-        o[1] = n[1];
-        o[2] = n[2];
-        o[3] = a2;
-        if (a2 <= 0)
-        {
-          o[4] = o[5] = o[6] = 0;
-          continue;
-        }
-        auto clampCot = [](double x) { return std::min(5.0, std::max(0.0, x)); };
-        o[4] = clampCot(Dot(ab, ac) / a2);  // at a: (b - a) . (c - a)
-        o[5] = clampCot(-Dot(ab, bc) / a2); // at b: (a - b) . (c - b)
-        o[6] = clampCot(Dot(ac, bc) / a2);  // at c: (a - c) . (b - c)
-      }
-    });
-    // Pass 1: area, normal, mean curvature (cotangent Laplacian of the position), centroid.
-    ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
-    for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
-    {
-      Hc[v] = area[v] = 0;
-      std::fill_n(&normal[3 * v], 3, 0.0);
-      std::fill_n(&tang[3 * v], 3, 0.0);
-      if (Class[v] != Surface)
-        continue;
-      double K[3] = { 0, 0, 0 }, n[3] = { 0, 0, 0 }, cen[3] = { 0, 0, 0 }, A = 0;
-      const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
-      for (std::int64_t q = b; q < e; ++q)
-      {
-        const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
-        const std::int32_t* tri = &C.Triangles[3 * t];
-        const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
-        const double* xi = X(tri[s]);
-        const double* xj = X(tri[(s + 1) % 3]);
-        const double* xk = X(tri[(s + 2) % 3]);
-        const double* o = &tri7[7 * t];
-        double eij[3], eik[3];
-        Sub(xj, xi, eij);
-        Sub(xk, xi, eik);
-        for (int k = 0; k < 3; ++k)
-        {
-          n[k] += 0.5 * o[k];
-          cen[k] += 0.5 * (xj[k] + xk[k]);
-        }
-        A += 0.5 * o[3];
-        const double cotJ = o[4 + (s + 1) % 3], cotK = o[4 + (s + 2) % 3];
-        for (int k = 0; k < 3; ++k)
-          K[k] += 0.5 * cotK * eij[k] + 0.5 * cotJ * eik[k];
-      }
-      const double nl = Norm(n);
-      if (nl <= 0 || A <= 0)
-        continue;
-      const double Ai = A / 3.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        n[k] /= nl;
-        normal[3 * v + k] = n[k];
-        cen[k] = cen[k] / static_cast<double>(e - b) - X(static_cast<std::int32_t>(v))[k];
-      }
-      area[v] = Ai;
-      Hc[v] = -0.5 * Dot(K, n) / Ai;
-      const double cn = Dot(cen, n);
-      for (int k = 0; k < 3; ++k)
-        tang[3 * v + k] = cen[k] - cn * n[k];
-    }
-    });
-    // Pass 2: Laplace-Beltrami of H (insulating patch boundary), forward Euler step.
-    const double dt = P.TimeStep * H * H * H * H;
-    const double maxNormal = 0.25 * H;
-    std::vector<double>& delta = normal; // reused: per-vertex displacement after pass 2
-    std::vector<std::uint8_t>& active = WorkActive;
-    active.resize(np);
-    ParallelFor(static_cast<std::int64_t>(np), 10000, [&](int, std::int64_t v0, std::int64_t v1) {
-    for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
-    {
-      active[v] = 0;
-      if (Class[v] != Surface || area[v] <= 0)
-        continue;
-      double lap = 0;
-      const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
-      for (std::int64_t q = b; q < e; ++q)
-      {
-        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
-        const int s = tri[0] == static_cast<std::int32_t>(v) ? 0 : (tri[1] == static_cast<std::int32_t>(v) ? 1 : 2);
-        const std::int32_t j = tri[(s + 1) % 3], k = tri[(s + 2) % 3];
-        const double* o = &tri7[7 * static_cast<std::size_t>(VT.Triangles[q])];
-        const double cotJ = o[4 + (s + 1) % 3], cotK = o[4 + (s + 2) % 3];
-        const double hj = Class[j] == Surface ? Hc[j] : Hc[v];
-        const double hk = Class[k] == Surface ? Hc[k] : Hc[v];
-        lap += 0.5 * cotK * (hj - Hc[v]) + 0.5 * cotJ * (hk - Hc[v]);
-      }
-      lap /= area[v];
-      const double step = std::max(-maxNormal, std::min(maxNormal, dt * lap));
-      for (int k = 0; k < 3; ++k)
-        delta[3 * v + k] = step * normal[3 * v + k] + P.TangentialWeight * tang[3 * v + k];
-      active[v] = 1;
-    }
-    });
-    // The volume correction rides along with the flow step (one step control for both).
-    std::vector<double>& offset = WorkOffset;
-    // Pass 0's cross products are the volume gradient's too (same positions, same formula).
-    const bool correct = P.PreserveVolume && ComputeCorrection(offset, tri7.data(), 7);
-    // Proposals in parallel (each vertex its own), then the list of moved vertices in order.
-    ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
-      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
-        if (active[v])
-          for (int k = 0; k < 3; ++k)
-            Pn[3 * v + k] = C.Points[3 * v + k] + delta[3 * v + k] + (correct ? offset[3 * v + k] : 0.0);
-    });
-    for (std::size_t v = 0; v < np; ++v)
-      if (active[v])
-        MarkMoved(static_cast<std::int32_t>(v));
   }
 
   // Per-material volume correction by normal offsets of the patch interiors: fills `offset`
@@ -764,6 +857,7 @@ struct Flow
   // step control holds back leave part of the error to the next pass.
   void CorrectVolumes(int passes)
   {
+    UpdateDirections();
     std::vector<double> offset;
     for (int pass = 0; pass < passes; ++pass)
     {
@@ -846,6 +940,60 @@ struct Flow
     return true;
   }
 
+  // The end phase's quality check: the repairs above move vertices without the step control.
+  // Vertices of triangles that are bad against their start (TriangleBad at X0) are pulled
+  // halfway back to their start, from round 3 on all the way. Returns true when any moved.
+  bool EnforceQuality()
+  {
+    const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
+    bool any = false;
+    std::vector<std::uint8_t> mark(np, 0), check(nt, 1);
+    for (int round = 0; round < 1000; ++round)
+    {
+      const int chunks = ParallelChunks(static_cast<std::int64_t>(nt), 20000);
+      std::vector<std::vector<std::int32_t>> found(chunks);
+      ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int chunk, std::int64_t t0, std::int64_t t1) {
+        for (std::int64_t t = t0; t < t1; ++t)
+          if (check[static_cast<std::size_t>(t)] &&
+            TriangleBad(C.Points, X0, static_cast<std::int32_t>(t), 1e-5))
+            found[chunk].push_back(static_cast<std::int32_t>(t));
+      });
+      std::fill(mark.begin(), mark.end(), 0);
+      bool moved = false;
+      for (const auto& f : found)
+        for (const std::int32_t t : f)
+          for (int a = 0; a < 3; ++a)
+            mark[C.Triangles[3 * static_cast<std::size_t>(t) + a]] = 1;
+      const double keep = round < 2 ? 0.5 : 0.0;
+      for (std::size_t v = 0; v < np; ++v)
+      {
+        if (!mark[v])
+          continue;
+        bool atStart = true;
+        for (int k = 0; k < 3; ++k)
+          atStart = atStart && C.Points[3 * v + k] == X0[3 * v + k];
+        if (atStart)
+        {
+          mark[v] = 0;
+          continue;
+        }
+        moved = true;
+        ++R.AngleRepairs;
+        for (int k = 0; k < 3; ++k)
+          C.Points[3 * v + k] = X0[3 * v + k] + keep * (C.Points[3 * v + k] - X0[3 * v + k]);
+      }
+      if (!moved)
+        break;
+      any = true;
+      // Next round: the triangles around the vertices just pulled back.
+      std::fill(check.begin(), check.end(), 0);
+      for (std::size_t t = 0; t < nt; ++t)
+        for (int a = 0; a < 3; ++a)
+          check[t] = check[t] || mark[C.Triangles[3 * t + a]];
+    }
+    return any;
+  }
+
   // Pull vertices of intersecting triangles back toward their start until none intersect.
   void RepairIntersections()
   {
@@ -893,15 +1041,15 @@ struct Flow
 };
 } // namespace
 
-FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const ProgressFunction& progress)
+FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p0, const ProgressFunction& progress)
 {
+  const FlowParameters& p = p0;
   FlowResult r;
   if (c.NumberOfTriangles() == 0)
     return r;
   // MM_FLOW_TIMING=1 prints the time of each phase to stderr (for benchmarks).
   const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
   auto clock0 = std::chrono::steady_clock::now();
-  double tCurve = 0, tSurface = 0, tVolume = 0;
   auto lap = [&]() {
     const auto now = std::chrono::steady_clock::now();
     const double s = std::chrono::duration<double>(now - clock0).count();
@@ -911,6 +1059,8 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
   Flow f(c, p, r);
   f.Classify();
   f.Start();
+  f.SetUpBand();
+  f.BuildGraphs();
   const double tSetup = lap();
   const int n = std::max(0, p.NumberOfIterations);
   for (int it = 0; it < n; ++it)
@@ -920,42 +1070,52 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p, const 
       r.Aborted = true;
       return r;
     }
-    const double m1 = f.Step();
-    const double m2 = 0;
-    tSurface += lap();
-    tVolume += lap();
+    const double moved = f.Step();
     r.Iterations = it + 1;
-    if (std::max(m1, m2) < p.ConvergenceTolerance * f.H)
+    if (moved < p.ConvergenceTolerance * f.H)
       break;
   }
-  // The volume correction first, then the intersection repair: the correction moves whole
-  // patches along their normals and can make crossings, so the repair must see its result.
-  // Only when the repair moved vertices (which changes volumes) is the pair run again.
+  const double tSteps = lap();
+  r.SolverIterations = f.SolverIterations;
+  // The end phase. The volume correction first (through the step control), then until all hold
+  // at once: no intersecting pair, every kept volume within 0.1 %, no triangle folded or below
+  // its quality bound. Each repair moves vertices toward their start only, and the start
+  // satisfies all three, so this ends (at worst with the offending vertices at their start).
   ReportProgress(progress, 0.92);
-  f.ReleaseStepArrays();
+  std::vector<double>().swap(f.Work);
   if (p.PreserveVolume)
     f.CorrectVolumes(30);
-  if (p.PreventIntersections)
-    f.RepairIntersections();
-  if (p.PreserveVolume)
+  for (int round = 0; round < 20; ++round)
   {
-    if (p.PreventIntersections && r.IntersectionRepairs > 0)
+    bool changed = false;
+    if (p.PreventIntersections)
     {
-      f.CorrectVolumes(30);
+      const std::int64_t before = r.IntersectionRepairs;
       f.RepairIntersections();
+      changed = changed || r.IntersectionRepairs != before;
+      // The correction moves vertices away from their start: only in the first rounds, so
+      // that the later ones only pull back.
+      if (p.PreserveVolume && r.IntersectionRepairs != before && round < 3)
+        f.CorrectVolumes(30);
     }
-    // The guarantee: every kept volume within 0.1 %, blending back where the flow could not.
-    for (int round = 0; round < 3 && f.EnforceVolumeTolerance(1e-3); ++round)
-      if (p.PreventIntersections)
-        f.RepairIntersections();
+    if (p.PreserveVolume)
+      changed = f.EnforceVolumeTolerance(1e-3) || changed;
+    changed = f.EnforceQuality() || changed;
+    if (timing)
+      std::fprintf(stderr, "flow: end round %d: %lld intersection, %d volume, %lld quality repairs\n",
+        round, static_cast<long long>(r.IntersectionRepairs), r.VolumeFallbacks,
+        static_cast<long long>(r.AngleRepairs));
+    if (!changed)
+      break;
   }
   const double tEnd = lap();
   if (timing)
     std::fprintf(stderr,
-      "flow: setup %.3f curve %.3f surface %.3f volume %.3f end %.3f s; step control %lld "
-      "rounds, %lld triangle checks; propose %.3f s, step control %.3f s\n",
-      tSetup, tCurve, tSurface, tVolume, tEnd, static_cast<long long>(f.Rounds),
-      static_cast<long long>(f.Checked), f.ProposeSeconds, f.ApplySeconds);
+      "flow: setup %.3f steps %.3f end %.3f s; %lld solver iterations; step control %lld rounds, "
+      "%lld triangle checks; propose %.3f s, step control %.3f s\n",
+      tSetup, tSteps, tEnd, static_cast<long long>(f.SolverIterations),
+      static_cast<long long>(f.Rounds), static_cast<long long>(f.Checked), f.ProposeSeconds,
+      f.ApplySeconds);
   // Final figures.
   const std::vector<double> V = MaterialVolumes(c);
   for (std::size_t l = 0; l < V.size(); ++l)

@@ -5,20 +5,33 @@
  *
  * Vertex classes (from InterfaceComplex::LabelCount and the junction edges, edges whose incident
  * triangles carry 3 or more labels):
- * - surface vertices (2 labels): surface diffusion flow with tangential regularisation,
- *   dx/dt = (Laplace-Beltrami of H) n + v t, with Xu's cotangent discretisation of the
- *   Laplace-Beltrami operator and of the mean curvature, forward Euler in time; the patch
- *   boundary is insulating (zero flux of H), which keeps the flow volume-preserving per patch;
- * - curve vertices (3 labels, exactly 2 junction neighbours): 0.2 / 0.6 / 0.2 average along the
- *   curve, processed before the surface vertices;
+ * - surface vertices (2 labels): the fourth-order flow dx/dt = -L^2 x (L the cotangent
+ *   Laplace-Beltrami operator, Xu's discretisation, at the current positions; its normal part is
+ *   the paper's surface diffusion, Delta H n, to leading order), one backward-Euler step per
+ *   iteration (mmImplicitFairing.h: a sparse solve, stable for any step), the patch boundary
+ *   (curves and fixed vertices) held at its new position;
+ * - curve vertices (3 labels, exactly 2 junction neighbours): the same implicit step along the
+ *   curve with the curve umbrella ((a + b) / 2 - x; the paper's 0.2 / 0.6 / 0.2 average is its
+ *   explicit step of weight 0.4), processed before the surface vertices;
  * - fixed vertices (4 or more labels, or curve vertices without exactly 2 curve neighbours).
  * Each vertex of the complex moves once, so every material sharing it sees the same position.
  *
+ * Constraints, applied to every move by the step control:
+ * - the voxel band: each vertex stays in the box of half-width BandHalfWidth < 1/2 voxel (along
+ *   the lattice axes) around its start corner. A triangle of the partition lies on one voxel
+ *   face; its corners' boxes span a slab strictly between the two voxel centres beside the face
+ *   and no other, so no triangle ever reaches a voxel centre, at any time: every voxel centre
+ *   stays inside its own material's mesh and outside every other (the winding number cannot
+ *   change while no surface crosses the point). A move that leaves the band is shortened.
+ * - fold-over and collapse: no triangle turns more than ~87 degrees from its start normal;
+ * - quality: no triangle's smallest angle goes below MinimumAngle (or below its start value when
+ *   that is lower); offending moves are halved twice, then rejected (RejectedMoves).
  * Beyond the paper: per-material volume correction (a graph-Laplacian solve over the patches,
- * normal offsets of the patch interiors), step control (a move that flips a triangle's normal
- * against its start or collapses it is halved, then rejected), a displacement bound, and a final
- * self-intersection repair (vertices of intersecting triangles are pulled back toward their
- * start until no pair intersects).
+ * normal offsets of the patch interiors, computed at the proposed positions of each step), and an
+ * end phase that repeats, until all hold at once: self-intersection repair (vertices of
+ * intersecting triangles pulled back toward their start), every kept volume within 0.1 %
+ * (vertices blended back toward their start), and the quality bound (vertices of offending
+ * triangles pulled back). Every repair moves toward the start, which satisfies all three.
  */
 #ifndef mmGeometricFlow_h
 #define mmGeometricFlow_h
@@ -33,16 +46,25 @@ namespace mm
 
 struct FlowParameters
 {
-  int NumberOfIterations = 16;       ///< Forward Euler steps. Range [0, 10000].
-  double TimeStep = 0.02;            ///< In units of h^4 (h: voxel size). Range (0, 0.05].
-  double TangentialWeight = 0.5;     ///< Tangential regularisation per step. Range [0, 1].
-  double CurveSmoothing = 1.0;       ///< Fraction of the 0.2/0.6/0.2 step per iteration. [0, 1].
+  int NumberOfIterations = 8;        ///< Implicit steps. Range [0, 10000].
+  /// tau of each implicit step, in units of h^4 (h: voxel size): a wavelength w (in voxels) is
+  /// damped by 1 / (1 + tau (2 pi / w)^4) per step. Range [0, 100].
+  double TimeStep = 1.0;
+  /// The junction curves' tau as a fraction of TimeStep; 0 keeps the curves fixed. [0, 1].
+  double CurveSmoothing = 1.0;
   bool PreserveVolume = true;        ///< Per-material volume correction.
-  double MaximumDisplacement = 0.5;  ///< Bound on |x - x0|, in voxels. Range (0, 10].
+  /// The voxel band: every vertex stays in the box of this half-width (in voxels, along the
+  /// lattice axes) around its start corner, so no triangle ever reaches a voxel centre.
+  /// Range [0, 0.499]; 0 disables.
+  double BandHalfWidth = 0.49;
+  bool HasLattice = false;           ///< Lattice below is the voxel grid (else boxes along
+  LatticeToWorld Lattice;            ///< the world axes, VoxelSize wide).
+  double MaximumDisplacement = 1.0;  ///< Bound on |x - x0|, in voxels. Range (0, 10].
   double ConvergenceTolerance = 1e-4; ///< Stop when no vertex moved more (in voxels). [0, 1].
   bool PreventIntersections = true;  ///< Final self-intersection repair.
-  /// Quality guard, degrees: a move that would take a triangle's smallest angle below this
-  /// (and below its current value) is halved, then rejected. Range [0, 40]; 0 disables.
+  /// Quality guard, degrees: no triangle's smallest angle ends below this or below its start
+  /// value, whichever is smaller (moves are halved, then rejected; the end phase pulls
+  /// vertices back to their start). Range [0, 40]; 0 disables.
   double MinimumAngle = 25.0;
   double VoxelSize = 0;              ///< h; 0: estimated from the mesh (shortest edges).
   std::vector<std::int32_t> FreeVolumeLabels; ///< Labels whose volume is not kept (background).
@@ -56,6 +78,8 @@ struct FlowResult
   std::int64_t IntersectionRepairs = 0;  ///< Vertices pulled back by the intersection repair.
   std::int64_t RemainingIntersections = 0;
   int VolumeFallbacks = 0; ///< Times vertices were blended back to keep a volume within 0.1 %.
+  std::int64_t AngleRepairs = 0;         ///< Vertices pulled back by the end phase's angle check.
+  std::int64_t SolverIterations = 0;     ///< Conjugate-gradient iterations of all implicit steps.
   double MaximumDisplacement = 0;        ///< Largest |x - x0| at the end, in voxels.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, at the end.
   double VoxelSize = 0;

@@ -74,9 +74,10 @@ std::vector<Mesh> Meshes(vtkMultiBlockDataSet* mb)
   return out;
 }
 
-// Every invariant the flow promises, on one run.
+// Every invariant the flow promises, on one run. `band`: the voxel band's half-width (each
+// vertex within it of its start along every axis, in voxels; the test images are axis-aligned).
 void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, double voxel,
-  double maxDisplacement, bool checkIntersections)
+  double band, bool checkIntersections)
 {
   ASSERT_EQ(before->GetNumberOfBlocks(), after->GetNumberOfBlocks());
   const std::vector<Mesh> m0 = Meshes(before), m1 = Meshes(after);
@@ -95,14 +96,11 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
     vtkDataArray* vv = vtkPolyData::SafeDownCast(after->GetBlock(b))->GetFieldData()->GetArray("VoxelVolume");
     ASSERT_NE(vv, nullptr);
     EXPECT_LT(std::fabs(r.SignedVolume - vv->GetComponent(0, 0)) / vv->GetComponent(0, 0), 0.005);
-    // Displacement bound, no normal flipped against its start.
+    // The voxel band (per axis), no normal flipped against its start.
     for (std::size_t p = 0; p < m1[b].NumberOfPoints(); ++p)
-    {
-      double d2 = 0;
       for (int a = 0; a < 3; ++a)
-        d2 += std::pow(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a], 2);
-      EXPECT_LE(std::sqrt(d2), maxDisplacement * voxel * (1 + 1e-9));
-    }
+        EXPECT_LE(std::fabs(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a]),
+          band * voxel * (1 + 1e-9));
     for (std::size_t t = 0; t < m1[b].NumberOfTriangles(); ++t)
     {
       double n[2][3];
@@ -163,7 +161,7 @@ TEST(Flow, SphereGetsRounderAndKeepsVolume)
   c.Flow->Update();
   vtkMultiBlockDataSet* before = c.Partition->GetOutput(0);
   vtkMultiBlockDataSet* after = c.Flow->GetOutput();
-  CheckFlowOutput(before, after, 1.0, c.Flow->GetMaximumDisplacement(), true);
+  CheckFlowOutput(before, after, 1.0, c.Flow->GetBandHalfWidth(), true);
   // Rounder: the spread of the vertices' distances to the centre drops.
   auto spread = [](vtkPolyData* pd) {
     double ctr[3] = { 0, 0, 0 };
@@ -220,7 +218,7 @@ TEST(Flow, FlatInterfaceStaysFlat)
     }
   }
   EXPECT_GT(checked, 50);
-  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.5, true);
+  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.49, true);
 }
 
 TEST(Flow, JunctionPointsDoNotMove)
@@ -247,7 +245,7 @@ TEST(Flow, JunctionPointsDoNotMove)
       }
   }
   EXPECT_GT(fixedSeen, 0);
-  CheckFlowOutput(before, after, 0.8, 0.5, true);
+  CheckFlowOutput(before, after, 0.8, 0.49, true);
 }
 
 TEST(Flow, GenericMultiblockWithoutGlobalIds)
@@ -277,7 +275,7 @@ TEST(Flow, GenericMultiblockWithoutGlobalIds)
       for (int a = 0; a < 3; ++a)
         EXPECT_NEAR(p0->GetPoint(p)[a], p1->GetPoint(p)[a], 1e-6);
   }
-  CheckFlowOutput(c.Partition->GetOutput(0), generic->GetOutput(), 1.0, 0.5, true);
+  CheckFlowOutput(c.Partition->GetOutput(0), generic->GetOutput(), 1.0, 0.49, true);
 }
 
 // Blocks whose cell arrays use 32-bit storage (as many VTK filters and readers produce) give
@@ -367,7 +365,7 @@ TEST(Flow, Capsid60)
   auto img = ToImage(v);
   Chain c(img);
   c.Flow->Update();
-  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.5, true);
+  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.49, true);
   EXPECT_EQ(c.Flow->GetOutput()->GetNumberOfBlocks(), 60u);
 }
 
@@ -425,16 +423,86 @@ TEST(Flow, BadInput)
   EXPECT_EQ(g->GetOutput()->GetNumberOfBlocks(), 0u);
 }
 
+// Generalised winding number of a closed triangle mesh around q (solid angles, Van Oosterom and
+// Strackee): 1 inside, 0 outside, whatever the mesh's shape.
+double WindingNumber(const Mesh& m, const double* q)
+{
+  double sum = 0;
+  for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+  {
+    double a[3], b[3], c[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      a[k] = m.Points[3 * m.Triangles[3 * t] + k] - q[k];
+      b[k] = m.Points[3 * m.Triangles[3 * t + 1] + k] - q[k];
+      c[k] = m.Points[3 * m.Triangles[3 * t + 2] + k] - q[k];
+    }
+    const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    const double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    const double lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    const double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+      a[2] * (b[0] * c[1] - b[1] * c[0]);
+    const double den = la * lb * lc + (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) * lc +
+      (b[0] * c[0] + b[1] * c[1] + b[2] * c[2]) * la + (c[0] * a[0] + c[1] * a[1] + c[2] * a[2]) * lb;
+    sum += 2 * std::atan2(det, den);
+  }
+  return sum / (4 * M_PI);
+}
+
+// The labels were sampled at voxel centres: after the flow every voxel centre (of the cured
+// labels) is inside its own material's mesh and outside every other's. Checked by winding
+// numbers on phantoms with junction curves and points, spacing 0.8.
+TEST(Flow, VoxelCentresStayInTheirMaterial)
+{
+  for (int which = 0; which < 2; ++which)
+  {
+    SCOPED_TRACE(which ? "blobs" : "sphere");
+    mmdata::LabelVolume v = which ? mmdata::RandomBlobs(16, 16, 16, 4, 11) : mmdata::Sphere(16, 5.3);
+    auto img = ToImage(v, 0.8);
+    Chain c(img);
+    c.Flow->Update();
+    vtkImageData* cured = c.Cure->GetOutput();
+    vtkMultiBlockDataSet* out = c.Flow->GetOutput();
+    const std::vector<Mesh> meshes = Meshes(out);
+    std::vector<long long> labelOfBlock;
+    for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+      labelOfBlock.push_back(static_cast<long long>(vtkPolyData::SafeDownCast(out->GetBlock(b))
+          ->GetFieldData()->GetArray("Label")->GetComponent(0, 0)));
+    vtkDataArray* labels = cured->GetPointData()->GetScalars();
+    long long wrong = 0, tested = 0;
+    double maxMoved = 0;
+    for (vtkIdType p = 0; p < cured->GetNumberOfPoints(); ++p)
+    {
+      double q[3];
+      cured->GetPoint(p, q);
+      const long long own = static_cast<long long>(labels->GetComponent(p, 0));
+      for (std::size_t b = 0; b < meshes.size(); ++b)
+      {
+        const double w = WindingNumber(meshes[b], q);
+        const double expected = labelOfBlock[b] == own ? 1.0 : 0.0;
+        wrong += std::fabs(w - expected) > 0.5;
+        ++tested;
+      }
+    }
+    // The flow did move the surfaces (the check is not of the voxel faces).
+    const std::vector<Mesh> start = Meshes(c.Partition->GetOutput(0));
+    for (std::size_t b = 0; b < meshes.size(); ++b)
+      for (std::size_t i = 0; i < meshes[b].Points.size(); ++i)
+        maxMoved = std::max(maxMoved, std::fabs(meshes[b].Points[i] - start[b].Points[i]));
+    std::cout << tested << " (voxel centre, material) pairs, " << wrong << " wrong; largest move "
+              << maxMoved / 0.8 << " voxel\n";
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(maxMoved, 0.3 * 0.8);
+  }
+}
+
 TEST(Flow, AtlasesKeepEveryInvariant)
 {
   for (const char* name : { "brodmann.nii.gz", "aal.nii.gz" })
   {
     const std::string path = std::string(MM_ATLAS_DIR) + "/" + name;
-    if (!std::ifstream(path))
-    {
-      std::cout << "skip: " << path << " missing\n";
-      continue;
-    }
+    // scripts/setup.sh installs mricron-data: a missing atlas is a failure, not a skip.
+    ASSERT_TRUE(std::ifstream(path).good()) << path << " missing (apt-get install mricron-data)";
     SCOPED_TRACE(name);
     vtkNew<vtkNIFTIImageReader> r;
     r->SetFileName(path.c_str());
@@ -447,11 +515,12 @@ TEST(Flow, AtlasesKeepEveryInvariant)
     flow->SetInputConnection(part->GetOutputPort(0));
     flow->Update();
     EXPECT_EQ(flow->GetNumberOfRemainingIntersections(), 0);
-    EXPECT_LT(flow->GetMaximumRelativeVolumeError(), 0.005);
+    // The README's claims: every kept volume within 0.1 %, no triangle below 25 degrees.
+    EXPECT_LE(flow->GetMaximumRelativeVolumeError(), 1e-3);
     vtkFieldData* fd = flow->GetOutput()->GetFieldData();
-    EXPECT_GE(fd->GetArray("MinimumAngleAfter")->GetComponent(0, 0), 15.0);
-    EXPECT_LT(fd->GetArray("ShareBelow25DegreesAfter")->GetComponent(0, 0), 0.01);
+    EXPECT_GE(fd->GetArray("MinimumAngleAfter")->GetComponent(0, 0), 25.0 - 1e-9);
+    EXPECT_EQ(fd->GetArray("ShareBelow25DegreesAfter")->GetComponent(0, 0), 0.0);
     // The test-side intersection check is quadratic per cell; on the atlases it runs too.
-    CheckFlowOutput(part->GetOutput(0), flow->GetOutput(), 1.0, 0.5, true);
+    CheckFlowOutput(part->GetOutput(0), flow->GetOutput(), 1.0, 0.49, true);
   }
 }

@@ -1,0 +1,276 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "mmImplicitFairing.h"
+
+#include "mmParallel.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace mm
+{
+namespace
+{
+using Vec3 = std::array<double, 3>;
+
+/// Sums over rows by fixed blocks (each block in row order, blocks in order): the same bits for
+/// every thread count.
+constexpr std::int64_t ReductionBlock = 8192;
+
+template <typename F>
+Vec3 BlockSum(std::int64_t n, F&& term)
+{
+  const std::int64_t blocks = (n + ReductionBlock - 1) / ReductionBlock;
+  std::vector<Vec3> partial(static_cast<std::size_t>(blocks), Vec3{ 0, 0, 0 });
+  ParallelFor(blocks, 4, [&](int, std::int64_t b0, std::int64_t b1) {
+    for (std::int64_t b = b0; b < b1; ++b)
+    {
+      Vec3 s{ 0, 0, 0 };
+      const std::int64_t e = std::min(n, (b + 1) * ReductionBlock);
+      for (std::int64_t r = b * ReductionBlock; r < e; ++r)
+        term(r, s);
+      partial[static_cast<std::size_t>(b)] = s;
+    }
+  });
+  Vec3 sum{ 0, 0, 0 };
+  for (const Vec3& s : partial)
+    for (int c = 0; c < 3; ++c)
+      sum[c] += s[c];
+  return sum;
+}
+
+struct System
+{
+  std::int64_t N = 0;
+  std::vector<std::int64_t> Off, TOff; // B's off-diagonal rows and their transpose
+  std::vector<std::int32_t> Col, TCol; // row indices (unknowns only)
+  std::vector<double> W, TW;           // their weights
+  std::vector<double> M, S, InvM, Diag; // mass, sum of the row's weights, 1 / mass, diag of A
+  double Tau = 0;
+  std::vector<double> T; // work: (B x) / d, 3 per row
+
+  // y = A x = M x + tau B^T M^-1 B x (3 columns); (B x)_r = sum_u w_ru x_u - S_r x_r.
+  void Apply(const std::vector<double>& x, std::vector<double>& y)
+  {
+    ParallelFor(N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
+      for (std::int64_t r = r0; r < r1; ++r)
+      {
+        const std::size_t rr = static_cast<std::size_t>(r);
+        double s[3] = { -S[rr] * x[3 * rr], -S[rr] * x[3 * rr + 1], -S[rr] * x[3 * rr + 2] };
+        for (std::int64_t q = Off[rr]; q < Off[rr + 1]; ++q)
+        {
+          const std::size_t c = static_cast<std::size_t>(Col[static_cast<std::size_t>(q)]);
+          const double w = W[static_cast<std::size_t>(q)];
+          s[0] += w * x[3 * c];
+          s[1] += w * x[3 * c + 1];
+          s[2] += w * x[3 * c + 2];
+        }
+        for (int k = 0; k < 3; ++k)
+          T[3 * rr + k] = s[k] * InvM[rr];
+      }
+    });
+    ParallelFor(N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
+      for (std::int64_t r = r0; r < r1; ++r)
+      {
+        const std::size_t rr = static_cast<std::size_t>(r);
+        double s[3] = { -S[rr] * T[3 * rr], -S[rr] * T[3 * rr + 1], -S[rr] * T[3 * rr + 2] };
+        for (std::int64_t q = TOff[rr]; q < TOff[rr + 1]; ++q)
+        {
+          const std::size_t c = static_cast<std::size_t>(TCol[static_cast<std::size_t>(q)]);
+          const double w = TW[static_cast<std::size_t>(q)];
+          s[0] += w * T[3 * c];
+          s[1] += w * T[3 * c + 1];
+          s[2] += w * T[3 * c + 2];
+        }
+        for (int k = 0; k < 3; ++k)
+          y[3 * rr + k] = M[rr] * x[3 * rr + k] + Tau * s[k];
+      }
+    });
+  }
+};
+} // namespace
+
+FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& points, double tau,
+  int maxIterations, double tolerance)
+{
+  FairingResult result;
+  System s;
+  s.N = static_cast<std::int64_t>(g.Rows.size());
+  const std::size_t n = g.Rows.size();
+  if (n == 0 || !(tau > 0))
+    return result;
+  s.Tau = tau;
+  const std::size_t nv = points.size() / 3;
+  std::vector<std::int32_t> rowOf(nv, -1);
+  for (std::size_t r = 0; r < n; ++r)
+    rowOf[static_cast<std::size_t>(g.Rows[r])] = static_cast<std::int32_t>(r);
+  // B's off-diagonal entries (one per unknown neighbour), the fixed neighbours' weighted sums b,
+  // the rows' weight sums S and masses M.
+  const bool weighted = g.Weights.size() == g.Neighbours.size() && g.Mass.size() == n;
+  auto weight = [&](std::int64_t q) { return weighted ? g.Weights[static_cast<std::size_t>(q)] : 1.0; };
+  s.Off.assign(n + 1, 0);
+  s.M.resize(n);
+  s.S.assign(n, 0.0);
+  s.InvM.resize(n);
+  std::vector<double> b(3 * n, 0.0);
+  for (std::size_t r = 0; r < n; ++r)
+  {
+    const std::int64_t q0 = g.Offsets[r], q1 = g.Offsets[r + 1];
+    std::int64_t unknown = 0;
+    for (std::int64_t q = q0; q < q1; ++q)
+    {
+      const std::int32_t u = g.Neighbours[static_cast<std::size_t>(q)];
+      const double w = weight(q);
+      s.S[r] += w;
+      if (rowOf[static_cast<std::size_t>(u)] >= 0)
+        ++unknown;
+      else
+        for (int k = 0; k < 3; ++k)
+          b[3 * r + k] += w * points[3 * static_cast<std::size_t>(u) + k];
+    }
+    s.M[r] = weighted ? g.Mass[r] : static_cast<double>(q1 - q0);
+    if (!(s.M[r] > 0))
+      s.M[r] = 1;
+    s.InvM[r] = 1.0 / s.M[r];
+    s.Off[r + 1] = s.Off[r] + unknown;
+  }
+  s.Col.resize(static_cast<std::size_t>(s.Off[n]));
+  s.W.resize(static_cast<std::size_t>(s.Off[n]));
+  std::vector<std::int64_t> tcount(n + 1, 0);
+  for (std::size_t r = 0; r < n; ++r)
+  {
+    std::int64_t w = s.Off[r];
+    for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
+    {
+      const std::int32_t c = rowOf[static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)])];
+      if (c >= 0)
+      {
+        s.W[static_cast<std::size_t>(w)] = weight(q);
+        s.Col[static_cast<std::size_t>(w++)] = c;
+        ++tcount[static_cast<std::size_t>(c) + 1];
+      }
+    }
+  }
+  // Transpose: for each unknown, the rows that list it (in row order) and their weights.
+  s.TOff.assign(n + 1, 0);
+  for (std::size_t r = 0; r < n; ++r)
+    s.TOff[r + 1] = s.TOff[r] + tcount[r + 1];
+  s.TCol.resize(static_cast<std::size_t>(s.TOff[n]));
+  s.TW.resize(static_cast<std::size_t>(s.TOff[n]));
+  {
+    std::vector<std::int64_t> fill(s.TOff.begin(), s.TOff.end() - 1);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::int64_t q = s.Off[r]; q < s.Off[r + 1]; ++q)
+      {
+        const std::size_t c = static_cast<std::size_t>(s.Col[static_cast<std::size_t>(q)]);
+        s.TW[static_cast<std::size_t>(fill[c])] = s.W[static_cast<std::size_t>(q)];
+        s.TCol[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(r);
+      }
+  }
+  // Jacobi diagonal: A_ss = m_s + tau (S_s^2 / m_s + sum over rows r listing s of w_rs^2 / m_r).
+  s.Diag.resize(n);
+  for (std::size_t r = 0; r < n; ++r)
+  {
+    double t = s.S[r] * s.S[r] * s.InvM[r];
+    for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
+    {
+      const double w = s.TW[static_cast<std::size_t>(q)];
+      t += w * w * s.InvM[static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)])];
+    }
+    s.Diag[r] = s.M[r] + tau * t;
+    if (!(s.Diag[r] > 0))
+      s.Diag[r] = 1;
+  }
+  s.T.resize(3 * n);
+  // Right-hand side M y - tau B^T M^-1 b: with T = M^-1 b, (B^T T)_s = -S_s T_s + sum w_rs T_r.
+  std::vector<double> x(3 * n), rhs(3 * n), tb(3 * n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (int k = 0; k < 3; ++k)
+    {
+      x[3 * r + k] = points[3 * static_cast<std::size_t>(g.Rows[r]) + k];
+      tb[3 * r + k] = b[3 * r + k] * s.InvM[r];
+    }
+  for (std::size_t r = 0; r < n; ++r)
+    for (int k = 0; k < 3; ++k)
+    {
+      double t = -s.S[r] * tb[3 * r + k];
+      for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
+        t += s.TW[static_cast<std::size_t>(q)] *
+          tb[3 * static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)]) + k];
+      rhs[3 * r + k] = s.M[r] * x[3 * r + k] - tau * t;
+    }
+  // Preconditioned conjugate gradients, three columns in lockstep, each with its own scalars.
+  std::vector<double> res(3 * n), z(3 * n), p(3 * n), ap(3 * n);
+  s.Apply(x, ap);
+  for (std::size_t i = 0; i < 3 * n; ++i)
+    res[i] = rhs[i] - ap[i];
+  auto precondition = [&]() {
+    ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
+      for (std::int64_t r = r0; r < r1; ++r)
+        for (int k = 0; k < 3; ++k)
+          z[3 * static_cast<std::size_t>(r) + k] =
+            res[3 * static_cast<std::size_t>(r) + k] / s.Diag[static_cast<std::size_t>(r)];
+    });
+  };
+  auto dot = [&](const std::vector<double>& u, const std::vector<double>& v) {
+    return BlockSum(s.N, [&](std::int64_t r, Vec3& acc) {
+      for (int k = 0; k < 3; ++k)
+        acc[k] += u[3 * static_cast<std::size_t>(r) + k] * v[3 * static_cast<std::size_t>(r) + k];
+    });
+  };
+  precondition();
+  p = z;
+  Vec3 rz = dot(res, z);
+  const Vec3 rr0 = dot(res, res);
+  bool active[3];
+  for (int k = 0; k < 3; ++k)
+    active[k] = rr0[k] > 0;
+  Vec3 rrLast = rr0;
+  int it = 0;
+  for (; it < maxIterations && (active[0] || active[1] || active[2]); ++it)
+  {
+    s.Apply(p, ap);
+    const Vec3 pap = dot(p, ap);
+    double alpha[3] = { 0, 0, 0 };
+    for (int k = 0; k < 3; ++k)
+    {
+      if (active[k] && !(pap[k] > 0))
+        active[k] = false;
+      alpha[k] = active[k] ? rz[k] / pap[k] : 0.0;
+    }
+    ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
+      for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
+      {
+        x[i] += alpha[i % 3] * p[i];
+        res[i] -= alpha[i % 3] * ap[i];
+      }
+    });
+    const Vec3 rr = dot(res, res);
+    rrLast = rr;
+    for (int k = 0; k < 3; ++k)
+      if (active[k] && rr[k] <= tolerance * tolerance * rr0[k])
+        active[k] = false;
+    precondition();
+    const Vec3 rzNew = dot(res, z);
+    double beta[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      beta[k] = active[k] && rz[k] > 0 ? rzNew[k] / rz[k] : 0.0;
+      rz[k] = rzNew[k];
+    }
+    ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
+      for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
+        p[i] = z[i] + beta[i % 3] * p[i];
+    });
+  }
+  result.Iterations = it;
+  for (int k = 0; k < 3; ++k)
+    if (rr0[k] > 0)
+      result.RelativeResidual = std::max(result.RelativeResidual, std::sqrt(rrLast[k] / rr0[k]));
+  for (std::size_t r = 0; r < n; ++r)
+    for (int k = 0; k < 3; ++k)
+      points[3 * static_cast<std::size_t>(g.Rows[r]) + k] = x[3 * r + k];
+  return result;
+}
+
+} // namespace mm
