@@ -49,7 +49,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Implicit steps. Default 8; range [0, 10000].
+  /// Implicit steps. Default 6; range [0, 10000].
   vtkSetClampMacro(NumberOfIterations, int, 0, 10000);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
@@ -136,7 +136,7 @@ protected:
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int NumberOfIterations = 8;
+  int NumberOfIterations = 6;
   double TimeStep = 1.0;
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;

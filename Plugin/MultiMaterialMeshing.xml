@@ -102,9 +102,9 @@
         <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
         <Documentation>Per-material triangle meshes, e.g. the Multi-Material Partition's Materials output.</Documentation>
       </InputProperty>
-      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="6">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Implicit (backward Euler) steps of the fourth-order flow. Default 8.</Documentation>
+        <Documentation>Implicit (backward Euler) steps of the fourth-order flow. Default 6.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="TimeStep" label="Time Step" command="SetTimeStep" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="100.0" />
@@ -165,9 +165,9 @@
         <BooleanDomain name="bool" />
         <Documentation>Run the tiny-region and non-manifold cures. Default on.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="6">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Flow iterations (implicit steps); 0 outputs the voxel-face meshes. Default 8.</Documentation>
+        <Documentation>Flow iterations (implicit steps); 0 outputs the voxel-face meshes. Default 6.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />

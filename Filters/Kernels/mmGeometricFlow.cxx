@@ -672,7 +672,9 @@ struct Flow
   // step control (voxel band, fold-over and quality guard) for all of it.
   std::vector<double> Work;
   std::int64_t SolverIterations = 0;
-  static constexpr double SolverTolerance = 1e-2; // relative residual of each solve
+  // Each solve stops at 3 % of its starting residual: tighter solves change the benchmark's
+  // normal errors by under 0.1 degree and cost 1.6 (1e-2) to 3 (1e-3) times the iterations.
+  static constexpr double SolverTolerance = 3e-2;
   double Step()
   {
     const auto t0 = std::chrono::steady_clock::now();

@@ -46,7 +46,7 @@ namespace mm
 
 struct FlowParameters
 {
-  int NumberOfIterations = 8;        ///< Implicit steps. Range [0, 10000].
+  int NumberOfIterations = 6;        ///< Implicit steps. Range [0, 10000].
   /// tau of each implicit step, in units of h^4 (h: voxel size): a wavelength w (in voxels) is
   /// damped by 1 / (1 + tau (2 pi / w)^4) per step. Range [0, 100].
   double TimeStep = 1.0;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace mm
 {
@@ -200,32 +201,58 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
       rhs[3 * r + k] = s.M[r] * x[3 * r + k] - tau * t;
     }
   // Preconditioned conjugate gradients, three columns in lockstep, each with its own scalars.
+  // They start from y (the current positions) and stop at a residual relative to y's.
   std::vector<double> res(3 * n), z(3 * n), p(3 * n), ap(3 * n);
   s.Apply(x, ap);
-  for (std::size_t i = 0; i < 3 * n; ++i)
-    res[i] = rhs[i] - ap[i];
-  auto precondition = [&]() {
-    ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::int64_t r = r0; r < r1; ++r)
-        for (int k = 0; k < 3; ++k)
-          z[3 * static_cast<std::size_t>(r) + k] =
-            res[3 * static_cast<std::size_t>(r) + k] / s.Diag[static_cast<std::size_t>(r)];
-    });
-  };
+  ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
+    for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
+      res[i] = rhs[i] - ap[i];
+  });
   auto dot = [&](const std::vector<double>& u, const std::vector<double>& v) {
     return BlockSum(s.N, [&](std::int64_t r, Vec3& acc) {
       for (int k = 0; k < 3; ++k)
         acc[k] += u[3 * static_cast<std::size_t>(r) + k] * v[3 * static_cast<std::size_t>(r) + k];
     });
   };
-  precondition();
+  const Vec3 rrY = dot(res, res); // at x = y
+  // z = res / diag and (res . z, res . res), one pass.
+  auto precondition = [&]() {
+    Vec3 sums[2];
+    const std::int64_t blocks = (s.N + ReductionBlock - 1) / ReductionBlock;
+    std::vector<Vec3> part(2 * static_cast<std::size_t>(blocks), Vec3{ 0, 0, 0 });
+    ParallelFor(blocks, 4, [&](int, std::int64_t b0, std::int64_t b1) {
+      for (std::int64_t bl = b0; bl < b1; ++bl)
+      {
+        Vec3 rz{ 0, 0, 0 }, rr{ 0, 0, 0 };
+        const std::int64_t e = std::min(s.N, (bl + 1) * ReductionBlock);
+        for (std::int64_t r = bl * ReductionBlock; r < e; ++r)
+          for (int k = 0; k < 3; ++k)
+          {
+            const std::size_t i = 3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(k);
+            z[i] = res[i] / s.Diag[static_cast<std::size_t>(r)];
+            rz[k] += res[i] * z[i];
+            rr[k] += res[i] * res[i];
+          }
+        part[2 * static_cast<std::size_t>(bl)] = rz;
+        part[2 * static_cast<std::size_t>(bl) + 1] = rr;
+      }
+    });
+    sums[0] = sums[1] = Vec3{ 0, 0, 0 };
+    for (std::size_t bl = 0; bl < static_cast<std::size_t>(blocks); ++bl)
+      for (int k = 0; k < 3; ++k)
+      {
+        sums[0][k] += part[2 * bl][k];
+        sums[1][k] += part[2 * bl + 1][k];
+      }
+    return std::make_pair(sums[0], sums[1]);
+  };
+  auto pr = precondition();
   p = z;
-  Vec3 rz = dot(res, z);
-  const Vec3 rr0 = dot(res, res);
+  Vec3 rz = pr.first;
+  Vec3 rrLast = pr.second;
   bool active[3];
   for (int k = 0; k < 3; ++k)
-    active[k] = rr0[k] > 0;
-  Vec3 rrLast = rr0;
+    active[k] = rrY[k] > 0 && rrLast[k] > tolerance * tolerance * rrY[k];
   int it = 0;
   for (; it < maxIterations && (active[0] || active[1] || active[2]); ++it)
   {
@@ -245,18 +272,15 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
         res[i] -= alpha[i % 3] * ap[i];
       }
     });
-    const Vec3 rr = dot(res, res);
-    rrLast = rr;
-    for (int k = 0; k < 3; ++k)
-      if (active[k] && rr[k] <= tolerance * tolerance * rr0[k])
-        active[k] = false;
-    precondition();
-    const Vec3 rzNew = dot(res, z);
+    pr = precondition();
+    rrLast = pr.second;
     double beta[3];
     for (int k = 0; k < 3; ++k)
     {
-      beta[k] = active[k] && rz[k] > 0 ? rzNew[k] / rz[k] : 0.0;
-      rz[k] = rzNew[k];
+      if (active[k] && rrLast[k] <= tolerance * tolerance * rrY[k])
+        active[k] = false;
+      beta[k] = active[k] && rz[k] > 0 ? pr.first[k] / rz[k] : 0.0;
+      rz[k] = pr.first[k];
     }
     ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
       for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
@@ -265,8 +289,8 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
   }
   result.Iterations = it;
   for (int k = 0; k < 3; ++k)
-    if (rr0[k] > 0)
-      result.RelativeResidual = std::max(result.RelativeResidual, std::sqrt(rrLast[k] / rr0[k]));
+    if (rrY[k] > 0)
+      result.RelativeResidual = std::max(result.RelativeResidual, std::sqrt(rrLast[k] / rrY[k]));
   for (std::size_t r = 0; r < n; ++r)
     for (int k = 0; k < 3; ++k)
       points[3 * static_cast<std::size_t>(g.Rows[r]) + k] = x[3 * r + k];

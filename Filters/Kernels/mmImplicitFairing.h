@@ -50,9 +50,10 @@ struct FairingResult
 };
 
 /**
- * One implicit step: replaces the rows' positions in `points` (3 doubles per vertex id) by the
- * minimiser of E. `tau` >= 0 in units of edge length^4; conjugate gradients stop at
- * `tolerance` (relative residual) or `maxIterations`.
+ * One implicit step: replaces the rows' positions in `points` (3 doubles per vertex id, y) by
+ * the minimiser of E. `tau` >= 0 (units: those of L^-2, e.g. length^4 for cotangent weights and
+ * areas, edges^4 for the umbrella). Conjugate gradients start from y and stop when the residual
+ * is `tolerance` times its start value, or after `maxIterations`.
  */
 FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& points, double tau,
   int maxIterations = 200, double tolerance = 1e-4);
