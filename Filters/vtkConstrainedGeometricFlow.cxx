@@ -107,6 +107,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   mm::FlowParameters p;
   p.NumberOfIterations = this->NumberOfIterations;
   p.TimeStep = this->TimeStep;
+  p.TangentialWeight = this->TangentialWeight;
   p.BandHalfWidth = this->BandHalfWidth;
   p.HasLattice = mapping.HasLattice;
   p.Lattice = mapping.Lattice;
@@ -200,6 +201,7 @@ void vtkConstrainedGeometricFlow::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfIterations: " << this->NumberOfIterations << "\n";
   os << indent << "TimeStep: " << this->TimeStep << "\n";
+  os << indent << "TangentialWeight: " << this->TangentialWeight << "\n";
   os << indent << "BandHalfWidth: " << this->BandHalfWidth << "\n";
   os << indent << "CurveSmoothing: " << this->CurveSmoothing << "\n";
   os << indent << "PreserveVolume: " << this->PreserveVolume << "\n";

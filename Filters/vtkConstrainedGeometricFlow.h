@@ -64,6 +64,14 @@ public:
   ///@}
 
   ///@{
+  /// Tangential regularisation: share of the tangential offset to the ring centroid added to
+  /// each patch vertex's move per step (spreads the vertices along the surface; larger values
+  /// make the band hold more vertices back). Default 0.2; range [0, 1].
+  vtkSetClampMacro(TangentialWeight, double, 0.0, 1.0);
+  vtkGetMacro(TangentialWeight, double);
+  ///@}
+
+  ///@{
   /// The junction curves' tau as a fraction of TimeStep (their operator is the curve umbrella,
   /// whose explicit step of weight 0.4 is the paper's 0.2/0.6/0.2 average); 0 keeps the curves
   /// fixed. Default 1; range [0, 1].
@@ -138,6 +146,7 @@ protected:
 
   int NumberOfIterations = 6;
   double TimeStep = 1.0;
+  double TangentialWeight = 0.2;
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;
   double BandHalfWidth = 0.49;

@@ -110,6 +110,10 @@
         <DoubleRangeDomain name="range" min="0.0" max="100.0" />
         <Documentation>tau of each implicit step in units of h^4 (h: voxel size): a wavelength of w voxels is damped by 1 / (1 + tau (2 pi / w)^4) per step; any value is stable. Default 1.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="TangentialWeight" label="Tangential Weight" command="SetTangentialWeight" number_of_elements="1" default_values="0.2" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.0" max="1.0" />
+        <Documentation>Tangential regularisation: share of the tangential offset to the ring centroid added per step. Default 0.2.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="CurveSmoothing" label="Curve Smoothing" command="SetCurveSmoothing" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
         <Documentation>The junction curves' step as a fraction of Time Step (their operator's explicit step is the paper's 0.2/0.6/0.2 average); 0 fixes the curves. Default 1.</Documentation>

@@ -66,7 +66,7 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross;
+  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross, WorkTangent;
   std::vector<std::int32_t> WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
   std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
@@ -689,10 +689,43 @@ struct Flow
     UpdateSurfaceWeights();
     SolverIterations +=
       ImplicitFairingStep(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance).Iterations;
-    // Proposals: the solves' positions. The volume correction is computed at the proposed
-    // positions (C.Points swapped with them meanwhile) and added to the patch interiors.
+    // Proposals: the solves' positions plus the tangential regularisation (the paper's v t: a
+    // share of the tangential offset to the ring's centroid, at the solved positions, tangential
+    // to the current surface). The volume correction is computed at the proposed positions
+    // (C.Points swapped with them meanwhile) and added to the patch interiors.
     UpdateDirections();
     const std::size_t np = C.NumberOfPoints();
+    if (P.TangentialWeight > 0)
+    {
+      std::vector<double>& t = WorkTangent;
+      t.resize(3 * np);
+      const FairingGraph& g = SurfaceGraph;
+      ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 20000, [&](int, std::int64_t r0, std::int64_t r1) {
+        for (std::int64_t r = r0; r < r1; ++r)
+        {
+          const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
+          const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)], q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
+          double c[3] = { 0, 0, 0 };
+          for (std::int64_t q = q0; q < q1; ++q)
+            for (int k = 0; k < 3; ++k)
+              c[k] += x[3 * static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)]) + k];
+          const double* n = &Dir[3 * v];
+          for (int k = 0; k < 3; ++k)
+            c[k] = c[k] / static_cast<double>(std::max<std::int64_t>(1, q1 - q0)) - x[3 * v + k];
+          const double cn = Dot(c, n);
+          for (int k = 0; k < 3; ++k)
+            t[3 * v + k] = P.TangentialWeight * (c[k] - cn * n[k]);
+        }
+      });
+      ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 20000, [&](int, std::int64_t r0, std::int64_t r1) {
+        for (std::int64_t r = r0; r < r1; ++r)
+        {
+          const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
+          for (int k = 0; k < 3; ++k)
+            x[3 * v + k] += t[3 * v + k];
+        }
+      });
+    }
     C.Points.swap(x); // C.Points: proposed, x: current
     std::vector<double>& offset = WorkOffset;
     const bool correct = P.PreserveVolume && ComputeCorrection(offset);
@@ -1085,6 +1118,7 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p0, const
   // satisfies all three, so this ends (at worst with the offending vertices at their start).
   ReportProgress(progress, 0.92);
   std::vector<double>().swap(f.Work);
+  std::vector<double>().swap(f.WorkTangent);
   if (p.PreserveVolume)
     f.CorrectVolumes(30);
   for (int round = 0; round < 20; ++round)

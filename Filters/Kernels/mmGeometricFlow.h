@@ -9,7 +9,8 @@
  *   Laplace-Beltrami operator, Xu's discretisation, at the current positions; its normal part is
  *   the paper's surface diffusion, Delta H n, to leading order), one backward-Euler step per
  *   iteration (mmImplicitFairing.h: a sparse solve, stable for any step), the patch boundary
- *   (curves and fixed vertices) held at its new position;
+ *   (curves and fixed vertices) held at its new position, plus the paper's tangential
+ *   regularisation (a share of the tangential offset to the ring's centroid);
  * - curve vertices (3 labels, exactly 2 junction neighbours): the same implicit step along the
  *   curve with the curve umbrella ((a + b) / 2 - x; the paper's 0.2 / 0.6 / 0.2 average is its
  *   explicit step of weight 0.4), processed before the surface vertices;
@@ -50,6 +51,9 @@ struct FlowParameters
   /// tau of each implicit step, in units of h^4 (h: voxel size): a wavelength w (in voxels) is
   /// damped by 1 / (1 + tau (2 pi / w)^4) per step. Range [0, 100].
   double TimeStep = 1.0;
+  /// Tangential regularisation: share of the tangential offset to the ring centroid added to
+  /// each patch vertex's move per step. Range [0, 1].
+  double TangentialWeight = 0.2;
   /// The junction curves' tau as a fraction of TimeStep; 0 keeps the curves fixed. [0, 1].
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;        ///< Per-material volume correction.
