@@ -114,7 +114,7 @@ const char* Usage =
   "  OUTPUT  .vtm (one block per material) or a directory (one file per material)\n"
   "options:\n"
   "  --min-region N       tiny-region threshold in voxels (default 64; 1 disables)\n"
-  "  --iterations N       geometric flow iterations (default 6)\n"
+  "  --iterations N       geometric flow iterations (default 8)\n"
   "  --no-smooth          stop after the partition (voxel-face meshes)\n"
   "  --no-cure            skip the tiny-region and non-manifold cures\n"
   "  --background L       background label (default 0)\n"
@@ -320,7 +320,7 @@ int Run(int argc, char* argv[])
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   long long minRegion = 64;
-  int iterations = 6;
+  int iterations = 8;
   bool smooth = true, cure = true, quiet = false;
   long long background = 0;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -49,7 +49,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Implicit steps. Default 6; range [0, 10000].
+  /// Implicit steps. Default 8; range [0, 10000].
   vtkSetClampMacro(NumberOfIterations, int, 0, 10000);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
@@ -58,7 +58,7 @@ public:
   /// tau of each implicit (backward Euler) step of the fourth-order flow, in units of h^4
   /// (h: voxel size): a wavelength of w voxels is damped by 1 / (1 + tau (2 pi / w)^4) per step,
   /// so the default removes the voxel staircase in a few steps and leaves shapes of 20 voxels
-  /// and more nearly untouched. Any value is stable. Default 1; range [0, 100].
+  /// and more nearly untouched. Any value is stable. Default 0.7; range [0, 100].
   vtkSetClampMacro(TimeStep, double, 0.0, 100.0);
   vtkGetMacro(TimeStep, double);
   ///@}
@@ -144,8 +144,8 @@ protected:
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int NumberOfIterations = 6;
-  double TimeStep = 1.0;
+  int NumberOfIterations = 8;
+  double TimeStep = 0.7;
   double TangentialWeight = 0.2;
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;

@@ -43,7 +43,7 @@ public:
 
   ///@{
   /// Flow iterations (see vtkConstrainedGeometricFlow); 0 outputs the voxel-face meshes.
-  /// Default 6; range [0, 10000].
+  /// Default 8; range [0, 10000].
   vtkSetClampMacro(NumberOfIterations, int, 0, 10000);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
@@ -69,7 +69,7 @@ protected:
 
   vtkIdType MinimumRegionSize = 64;
   bool Cure = true;
-  int NumberOfIterations = 6;
+  int NumberOfIterations = 8;
   vtkTypeInt64 BackgroundLabel = 0;
   bool IncludeBackground = false;
 

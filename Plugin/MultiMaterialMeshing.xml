@@ -102,13 +102,13 @@
         <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
         <Documentation>Per-material triangle meshes, e.g. the Multi-Material Partition's Materials output.</Documentation>
       </InputProperty>
-      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="6">
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Implicit (backward Euler) steps of the fourth-order flow. Default 6.</Documentation>
+        <Documentation>Implicit (backward Euler) steps of the fourth-order flow. Default 8.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="TimeStep" label="Time Step" command="SetTimeStep" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
+      <DoubleVectorProperty name="TimeStep" label="Time Step" command="SetTimeStep" number_of_elements="1" default_values="0.7" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="100.0" />
-        <Documentation>tau of each implicit step in units of h^4 (h: voxel size): a wavelength of w voxels is damped by 1 / (1 + tau (2 pi / w)^4) per step; any value is stable. Default 1.</Documentation>
+        <Documentation>tau of each implicit step in units of h^4 (h: voxel size): a wavelength of w voxels is damped by 1 / (1 + tau (2 pi / w)^4) per step; any value is stable. Default 0.7.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TangentialWeight" label="Tangential Weight" command="SetTangentialWeight" number_of_elements="1" default_values="0.2" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
@@ -169,9 +169,9 @@
         <BooleanDomain name="bool" />
         <Documentation>Run the tiny-region and non-manifold cures. Default on.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="6">
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Flow iterations (implicit steps); 0 outputs the voxel-face meshes. Default 6.</Documentation>
+        <Documentation>Flow iterations (implicit steps); 0 outputs the voxel-face meshes. Default 8.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />

@@ -47,10 +47,10 @@ namespace mm
 
 struct FlowParameters
 {
-  int NumberOfIterations = 6;        ///< Implicit steps. Range [0, 10000].
+  int NumberOfIterations = 8;        ///< Implicit steps. Range [0, 10000].
   /// tau of each implicit step, in units of h^4 (h: voxel size): a wavelength w (in voxels) is
   /// damped by 1 / (1 + tau (2 pi / w)^4) per step. Range [0, 100].
-  double TimeStep = 1.0;
+  double TimeStep = 0.7;
   /// Tangential regularisation: share of the tangential offset to the ring centroid added to
   /// each patch vertex's move per step. Range [0, 1].
   double TangentialWeight = 0.2;
