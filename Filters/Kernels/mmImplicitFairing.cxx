@@ -51,7 +51,8 @@ struct System
   std::vector<double> T; // work: (B x) / d, 3 per row
 
   // y = A x = M x + tau B^T M^-1 B x (3 columns); (B x)_r = sum_u w_ru x_u - S_r x_r.
-  void Apply(const std::vector<double>& x, std::vector<double>& y)
+  // Returns x . y per column (by fixed blocks of rows, the same bits for any thread count).
+  Vec3 Apply(const std::vector<double>& x, std::vector<double>& y)
   {
     ParallelFor(N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
       for (std::int64_t r = r0; r < r1; ++r)
@@ -70,21 +71,21 @@ struct System
           T[3 * rr + k] = s[k] * InvM[rr];
       }
     });
-    ParallelFor(N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::int64_t r = r0; r < r1; ++r)
+    return BlockSum(N, [&](std::int64_t r, Vec3& acc) {
+      const std::size_t rr = static_cast<std::size_t>(r);
+      double s[3] = { -S[rr] * T[3 * rr], -S[rr] * T[3 * rr + 1], -S[rr] * T[3 * rr + 2] };
+      for (std::int64_t q = TOff[rr]; q < TOff[rr + 1]; ++q)
       {
-        const std::size_t rr = static_cast<std::size_t>(r);
-        double s[3] = { -S[rr] * T[3 * rr], -S[rr] * T[3 * rr + 1], -S[rr] * T[3 * rr + 2] };
-        for (std::int64_t q = TOff[rr]; q < TOff[rr + 1]; ++q)
-        {
-          const std::size_t c = static_cast<std::size_t>(TCol[static_cast<std::size_t>(q)]);
-          const double w = TW[static_cast<std::size_t>(q)];
-          s[0] += w * T[3 * c];
-          s[1] += w * T[3 * c + 1];
-          s[2] += w * T[3 * c + 2];
-        }
-        for (int k = 0; k < 3; ++k)
-          y[3 * rr + k] = M[rr] * x[3 * rr + k] + Tau * s[k];
+        const std::size_t c = static_cast<std::size_t>(TCol[static_cast<std::size_t>(q)]);
+        const double w = TW[static_cast<std::size_t>(q)];
+        s[0] += w * T[3 * c];
+        s[1] += w * T[3 * c + 1];
+        s[2] += w * T[3 * c + 2];
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        y[3 * rr + k] = M[rr] * x[3 * rr + k] + Tau * s[k];
+        acc[k] += x[3 * rr + k] * y[3 * rr + k];
       }
     });
   }
@@ -208,16 +209,13 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
     for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
       res[i] = rhs[i] - ap[i];
   });
-  auto dot = [&](const std::vector<double>& u, const std::vector<double>& v) {
-    return BlockSum(s.N, [&](std::int64_t r, Vec3& acc) {
-      for (int k = 0; k < 3; ++k)
-        acc[k] += u[3 * static_cast<std::size_t>(r) + k] * v[3 * static_cast<std::size_t>(r) + k];
-    });
-  };
-  const Vec3 rrY = dot(res, res); // at x = y
-  // z = res / diag and (res . z, res . res), one pass.
-  auto precondition = [&]() {
-    Vec3 sums[2];
+  const Vec3 rrY = BlockSum(s.N, [&](std::int64_t r, Vec3& acc) { // at x = y
+    for (int k = 0; k < 3; ++k)
+      acc[k] += res[3 * static_cast<std::size_t>(r) + k] * res[3 * static_cast<std::size_t>(r) + k];
+  });
+  // z = res / diag and (res . z, res . res) per column, one pass; first (alpha != nullptr)
+  // x += alpha p and res -= alpha A p.
+  auto update = [&](const double* alpha) {
     const std::int64_t blocks = (s.N + ReductionBlock - 1) / ReductionBlock;
     std::vector<Vec3> part(2 * static_cast<std::size_t>(blocks), Vec3{ 0, 0, 0 });
     ParallelFor(blocks, 4, [&](int, std::int64_t b0, std::int64_t b1) {
@@ -229,6 +227,11 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
           for (int k = 0; k < 3; ++k)
           {
             const std::size_t i = 3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(k);
+            if (alpha)
+            {
+              x[i] += alpha[k] * p[i];
+              res[i] -= alpha[k] * ap[i];
+            }
             z[i] = res[i] / s.Diag[static_cast<std::size_t>(r)];
             rz[k] += res[i] * z[i];
             rr[k] += res[i] * res[i];
@@ -237,16 +240,16 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
         part[2 * static_cast<std::size_t>(bl) + 1] = rr;
       }
     });
-    sums[0] = sums[1] = Vec3{ 0, 0, 0 };
+    std::pair<Vec3, Vec3> sums{ Vec3{ 0, 0, 0 }, Vec3{ 0, 0, 0 } };
     for (std::size_t bl = 0; bl < static_cast<std::size_t>(blocks); ++bl)
       for (int k = 0; k < 3; ++k)
       {
-        sums[0][k] += part[2 * bl][k];
-        sums[1][k] += part[2 * bl + 1][k];
+        sums.first[k] += part[2 * bl][k];
+        sums.second[k] += part[2 * bl + 1][k];
       }
-    return std::make_pair(sums[0], sums[1]);
+    return sums;
   };
-  auto pr = precondition();
+  auto pr = update(nullptr);
   p = z;
   Vec3 rz = pr.first;
   Vec3 rrLast = pr.second;
@@ -256,8 +259,7 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
   int it = 0;
   for (; it < maxIterations && (active[0] || active[1] || active[2]); ++it)
   {
-    s.Apply(p, ap);
-    const Vec3 pap = dot(p, ap);
+    const Vec3 pap = s.Apply(p, ap);
     double alpha[3] = { 0, 0, 0 };
     for (int k = 0; k < 3; ++k)
     {
@@ -265,14 +267,7 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
         active[k] = false;
       alpha[k] = active[k] ? rz[k] / pap[k] : 0.0;
     }
-    ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
-      {
-        x[i] += alpha[i % 3] * p[i];
-        res[i] -= alpha[i % 3] * ap[i];
-      }
-    });
-    pr = precondition();
+    pr = update(alpha);
     rrLast = pr.second;
     double beta[3];
     for (int k = 0; k < 3; ++k)
