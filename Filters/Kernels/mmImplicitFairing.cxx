@@ -45,7 +45,8 @@ struct System
   std::int64_t N = 0;
   std::vector<std::int64_t> Off, TOff; // B's off-diagonal rows and their transpose
   std::vector<std::int32_t> Col, TCol; // row indices (unknowns only)
-  std::vector<double> W, TW;           // their weights
+  std::vector<float> W, TW;            // their weights (float: half the operator's memory traffic)
+  bool Symmetric = false;              // B^T's rows are B's (the transpose arrays are not kept)
   std::vector<double> M, S, InvM, Diag; // mass, sum of the row's weights, 1 / mass, diag of A
   double Tau = 0;
   std::vector<double> T; // work: (B x) / d, 3 per row
@@ -74,10 +75,13 @@ struct System
     return BlockSum(N, [&](std::int64_t r, Vec3& acc) {
       const std::size_t rr = static_cast<std::size_t>(r);
       double s[3] = { -S[rr] * T[3 * rr], -S[rr] * T[3 * rr + 1], -S[rr] * T[3 * rr + 2] };
-      for (std::int64_t q = TOff[rr]; q < TOff[rr + 1]; ++q)
+      const std::vector<std::int64_t>& off = Symmetric ? Off : TOff;
+      const std::vector<std::int32_t>& col = Symmetric ? Col : TCol;
+      const std::vector<float>& wt = Symmetric ? W : TW;
+      for (std::int64_t q = off[rr]; q < off[rr + 1]; ++q)
       {
-        const std::size_t c = static_cast<std::size_t>(TCol[static_cast<std::size_t>(q)]);
-        const double w = TW[static_cast<std::size_t>(q)];
+        const std::size_t c = static_cast<std::size_t>(col[static_cast<std::size_t>(q)]);
+        const double w = wt[static_cast<std::size_t>(q)];
         s[0] += w * T[3 * c];
         s[1] += w * T[3 * c + 1];
         s[2] += w * T[3 * c + 2];
@@ -109,7 +113,9 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
   // B's off-diagonal entries (one per unknown neighbour), the fixed neighbours' weighted sums b,
   // the rows' weight sums S and masses M.
   const bool weighted = g.Weights.size() == g.Neighbours.size() && g.Mass.size() == n;
-  auto weight = [&](std::int64_t q) { return weighted ? g.Weights[static_cast<std::size_t>(q)] : 1.0; };
+  auto weight = [&](std::int64_t q) {
+    return weighted ? static_cast<double>(static_cast<float>(g.Weights[static_cast<std::size_t>(q)])) : 1.0;
+  };
   s.Off.assign(n + 1, 0);
   s.M.resize(n);
   s.S.assign(n, 0.0);
@@ -147,7 +153,7 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
       const std::int32_t c = rowOf[static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)])];
       if (c >= 0)
       {
-        s.W[static_cast<std::size_t>(w)] = weight(q);
+        s.W[static_cast<std::size_t>(w)] = static_cast<float>(weight(q));
         s.Col[static_cast<std::size_t>(w++)] = c;
         ++tcount[static_cast<std::size_t>(c) + 1];
       }
@@ -169,6 +175,7 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
         s.TCol[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(r);
       }
   }
+  s.Symmetric = s.TOff == s.Off && s.TCol == s.Col && s.TW == s.W;
   // Jacobi diagonal: A_ss = m_s + tau (S_s^2 / m_s + sum over rows r listing s of w_rs^2 / m_r).
   s.Diag.resize(n);
   for (std::size_t r = 0; r < n; ++r)
@@ -201,6 +208,12 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
           tb[3 * static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)]) + k];
       rhs[3 * r + k] = s.M[r] * x[3 * r + k] - tau * t;
     }
+  if (s.Symmetric)
+  {
+    std::vector<std::int64_t>().swap(s.TOff);
+    std::vector<std::int32_t>().swap(s.TCol);
+    std::vector<float>().swap(s.TW);
+  }
   // Preconditioned conjugate gradients, three columns in lockstep, each with its own scalars.
   // They start from y (the current positions) and stop at a residual relative to y's.
   std::vector<double> res(3 * n), z(3 * n), p(3 * n), ap(3 * n);
