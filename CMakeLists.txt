@@ -33,7 +33,7 @@ option(MM_BUILD_FUZZERS "Build the libFuzzer targets of Testing/Fuzz (clang; scr
 find_package(ParaView 5.11 QUIET
   COMPONENTS RemotingCore RemotingServerManager RemotingClientServerStream ProcessXML WrapClientServer)
 set(MM_VTK_COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonMath CommonSystem
-  IOImage IOXML IOGeometry IOPLY IOLegacy FiltersCore FiltersGeneral)
+  IOImage IOXML IOGeometry IOPLY IOLegacy FiltersCore FiltersGeneral jsoncpp)
 if(MM_BUILD_PYTHON)
   list(APPEND MM_VTK_COMPONENTS Python WrappingPythonCore)
 endif()

@@ -21,7 +21,10 @@ set(mm_kernel_sources
   "${_mm_dir}/Kernels/mmParallel.cxx"
   "${_mm_dir}/mmVTKLabels.cxx"
   "${_mm_dir}/mmVTKComplex.cxx"
-  "${_mm_dir}/mmVTKStatistics.cxx")
+  "${_mm_dir}/mmVTKStatistics.cxx"
+  "${_mm_dir}/mmIO.cxx"
+  "${_mm_dir}/mmNiftiCheck.cxx"
+  "${_mm_dir}/mmRunReport.cxx")
 set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmGrid.h"
   "${_mm_dir}/Kernels/mmLabels.h"
@@ -34,6 +37,11 @@ set(mm_kernel_headers
 vtk_module_add_module(MultiMaterial::Filters
   CLASSES ${mm_classes}
   SOURCES ${mm_kernel_sources}
+  # Public, not wrapped: files in and out, the run report (mmmesh, the fuzz target, tests).
+  NOWRAP_HEADERS
+    "${_mm_dir}/mmIO.h"
+    "${_mm_dir}/mmNiftiCheck.h"
+    "${_mm_dir}/mmRunReport.h"
   PRIVATE_HEADERS
     "${_mm_dir}/mmVTKLabels.h"
     "${_mm_dir}/mmVTKComplex.h"
@@ -43,4 +51,6 @@ install(FILES ${mm_kernel_headers}
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/MultiMaterialMeshing/Kernels")
 vtk_module_include(MultiMaterial::Filters PUBLIC
   "$<BUILD_INTERFACE:${_mm_dir}>")
+find_package(ZLIB REQUIRED) # mmNiftiCheck.cxx reads NIfTI headers (.nii and .nii.gz)
+vtk_module_link(MultiMaterial::Filters PRIVATE ZLIB::ZLIB)
 vtk_module_compile_options(MultiMaterial::Filters PRIVATE ${MM_WARNINGS})

@@ -35,6 +35,8 @@ mm_add_gtest(TestBadInput)
 mm_add_gtest(TestChainFuzz)
 mm_add_gtest(TestDeterminism)
 mm_add_gtest(TestMeshChecks)
+mm_add_gtest(TestIO)
+target_link_libraries(TestIO PRIVATE VTK::jsoncpp) # parses the --stats JSON back
 
 # mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).
 set(mm_phantom_vti "${CMAKE_CURRENT_BINARY_DIR}/mmphantom-capsid72-24.vti")

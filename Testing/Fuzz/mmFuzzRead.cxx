@@ -2,42 +2,38 @@
 // libFuzzer target: file reading + the pipeline entry points (scripts/fuzz-libfuzzer.sh).
 // Input: one mode byte, then the bytes of a file.
 //   mode bit 0      0: .vti (vtkXMLImageDataReader, ReadFromInputString), 1: NIfTI (written to a
-//                   temporary file and read by vtkNIFTIImageReader)
+//                   temporary file and read by mmReadLabelVolume's vtkNIFTIImageReader)
 //   mode bit 1      NIfTI file name .nii.gz (else .nii)
 //   mode bits 2..5  MinimumRegionSize - 1 of the cures (1..16)
 //   mode bit 6      labels from the cell scalars (else the point scalars)
-// An image of at most 8192 voxels and 48 per axis (known from UpdateInformation, before any
-// voxel is read) goes through vtkTinyRegionCure, vtkNonManifoldCure -> vtkMultiMaterialPartition
-// -> vtkConstrainedGeometricFlow -> vtkMultiMaterialMeshQuality, and vtkMultiMaterialMesh.
+// The file is read by mmReadLabelVolume, mmmesh's reading (NIfTI header check, extent guard),
+// with limits of 8192 voxels and 48 per axis; an image read goes through vtkTinyRegionCure,
+// vtkNonManifoldCure -> vtkMultiMaterialPartition -> vtkConstrainedGeometricFlow ->
+// vtkMultiMaterialMeshQuality, and vtkMultiMaterialMesh.
 // Errors are expected (bad input); crashes, sanitizer reports, leaks of the project's own
 // objects and hangs are findings.
-#include "mmNiftiCheck.h"
+#include "mmIO.h"
 
 #include "vtkCellData.h"
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
-#include "vtkInformation.h"
 #include "vtkLogger.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
-#include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkObject.h"
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
-#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTinyRegionCure.h"
 #include "vtkXMLImageDataReader.h"
 
 #include <cstdint>
 #include <cstdio>
-#include <exception>
-#include <new>
 #include <string>
 #include <unistd.h>
 
@@ -55,24 +51,13 @@ struct Quiet
   }
 } quiet;
 
-/// Read the information only; true when the whole extent is within the cap.
-bool SmallEnough(vtkAlgorithm* reader)
+/// The limits of the fuzz target: small images only (known from the header).
+mmReadLimits Limits()
 {
-  reader->UpdateInformation();
-  vtkInformation* info = reader->GetOutputInformation(0);
-  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
-    return false;
-  int e[6];
-  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), e);
-  long long n = 1;
-  for (int a = 0; a < 3; ++a)
-  {
-    const long long len = static_cast<long long>(e[2 * a + 1]) - e[2 * a] + 1;
-    if (len < 0 || len > MaxAxis)
-      return false;
-    n *= len;
-  }
-  return n <= MaxVoxels;
+  mmReadLimits limits;
+  limits.MaximumPoints = MaxVoxels;
+  limits.MaximumAxis = MaxAxis;
+  return limits;
 }
 
 void Pipeline(vtkImageData* image, int minRegion, bool cells)
@@ -127,25 +112,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Reading may fail for want of memory on a corrupt file (ASAN_OPTIONS max_allocation_size_mb,
   // set by scripts/fuzz-libfuzzer.sh, stands for mmmesh's address-space cap while reading): that
   // input is refused, as mmmesh refuses it. An exception out of the pipeline is a finding.
-  auto readOrRefuse = [](vtkAlgorithm* reader) {
-    try
-    {
-      reader->Update();
-      return true;
-    }
-    catch (const std::bad_alloc&)
-    {
-      return false;
-    }
-  };
+  std::string error;
+  vtkSmartPointer<vtkImageData> image;
   if ((mode & 1) == 0)
   {
     vtkNew<vtkXMLImageDataReader> reader;
     reader->ReadFromInputStringOn();
     reader->SetInputString(bytes);
-    if (SmallEnough(reader) && readOrRefuse(reader))
-      if (vtkImageData* image = reader->GetOutput())
-        Pipeline(image, minRegion, cells);
+    image = mmReadLabelVolume(reader, "input.vti", error, Limits());
   }
   else
   {
@@ -156,14 +130,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::fwrite(bytes.data(), 1, bytes.size(), f);
       std::fclose(f);
     }
-    vtkNew<vtkNIFTIImageReader> reader;
-    reader->SetFileName(file.c_str());
-    // mmmesh's header check first (VTK's reader crashes on some corrupt headers).
-    const bool read = mmCheckNiftiHeader(file).empty() && SmallEnough(reader) && readOrRefuse(reader);
+    // mmmesh's reading: the header check first (VTK's reader crashes on some corrupt headers).
+    image = mmReadLabelVolume(file, error, Limits());
     std::remove(file.c_str());
-    if (read)
-      if (vtkImageData* image = reader->GetOutput())
-        Pipeline(image, minRegion, cells);
   }
+  if (image)
+    Pipeline(image, minRegion, cells);
   return 0;
 }

@@ -228,15 +228,21 @@ good() { # good ARGS...: exit 0, no stderr
   [ ! -s "$W/err" ] || fail "stderr not empty for: $* :: $(cat "$W/err")"
   echo "ok (exit 0): $*"
 }
-materials() { grep -c '"Name":' "$1"; }
+materials() { /usr/bin/python3 -c 'import json, sys; print(len(json.load(open(sys.argv[1]))["materials"]))' "$1"; }
 
 # One voxel, label 7, anisotropic spacing: one closed block of 12 triangles, volume 3.
 vti one.vti Int32 "0 0 0 0 0 0" "7" "0.5 2 3"
 good --stats "$W/one.json" "$W/one.vti" "$W/one.vtm"
 [ -s "$W/one.vtm" ] || fail "one.vtm missing"
 [ "$(materials "$W/one.json")" -eq 1 ] || fail "one voxel: expected 1 material in one.json"
-grep -q '"Name": "7", "Label": 7, "Triangles": 12, "Vertices": 8, "Closed": 1' "$W/one.json" ||
-  fail "one voxel: block 7 is not a closed 12-triangle box: $(grep '"Name"' "$W/one.json")"
+/usr/bin/python3 - "$W/one.json" <<'EOF' || fail "one voxel: block 7 is not a closed 12-triangle box"
+import json, sys
+m = json.load(open(sys.argv[1]))["materials"][0]
+want = {"Name": "7", "Label": 7, "Triangles": 12, "Vertices": 8, "Closed": 1}
+got = {k: m.get(k) for k in want}
+assert got == want, got
+assert abs(m["Volume"] - 3.0) < 1e-9, m["Volume"]
+EOF
 readback "$W/one.vtm" 1
 good --no-smooth --format stl "$W/one.vti" "$W/onedir"
 [ "$(ls "$W/onedir" | wc -l)" -eq 1 ] && [ -s "$W/onedir/material_7.stl" ] || fail "one voxel: onedir/material_7.stl"
