@@ -2,8 +2,8 @@
 // mmmesh: label volume -> one closed, shared, smoothed triangle mesh per material.
 //   mmmesh [options] INPUT OUTPUT
 // Exit status: 0 success, 2 bad usage or bad input (one-line reason on stderr), 1 failure.
-// Argument parsing only: reading, the pipeline, writing and the report are the library's
-// (mmIO.h, mmRunReport.h).
+// Argument parsing only: reading, the pipeline (vtkMultiMaterialMesh), writing and the report
+// are the library's (mmIO.h, mmRunReport.h).
 
 #include "Kernels/mmParallel.h"
 
@@ -15,7 +15,7 @@
 #include "vtkImageData.h"
 #include "vtkLogger.h"
 #include "vtkMultiBlockDataSet.h"
-#include "vtkMultiMaterialMeshQuality.h"
+#include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialPartition.h"
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
@@ -82,13 +82,27 @@ public:
   void DisplayDebugText(const char*) override {}
 };
 
-// Progress bar on stderr (only when it is a terminal).
+// Progress bar of one stage on stderr (only when it is a terminal).
 class ProgressBar : public vtkCommand
 {
 public:
   static ProgressBar* New() { return new ProgressBar; }
-  void Execute(vtkObject*, unsigned long, void* data) override
+  /// A bar for `stage`, ended by a new line when the stage ends.
+  static vtkSmartPointer<ProgressBar> On(vtkAlgorithm* stage, const char* name)
   {
+    auto bar = vtkSmartPointer<ProgressBar>::New();
+    bar->Stage = name;
+    stage->AddObserver(vtkCommand::ProgressEvent, bar);
+    stage->AddObserver(vtkCommand::EndEvent, bar);
+    return bar;
+  }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    if (event == vtkCommand::EndEvent)
+    {
+      std::fprintf(stderr, "\n");
+      return;
+    }
     const double f = *static_cast<double*>(data);
     const int width = 30, filled = static_cast<int>(f * width);
     std::fprintf(stderr, "\r%-34s [%.*s%*s] %3d%%", this->Stage.c_str(), filled,
@@ -175,33 +189,6 @@ int Parse(int argc, char* argv[], Options& o)
 }
 } // namespace
 
-// The pipeline stages, each observed for errors (and progress on a terminal); fills the report.
-struct Stages
-{
-  vtkNew<vtkNonManifoldCure> Cure;
-  vtkNew<vtkMultiMaterialPartition> Partition;
-  vtkNew<vtkConstrainedGeometricFlow> Flow;
-  vtkNew<vtkMultiMaterialMeshQuality> Quality;
-  vtkNew<mmErrorCatcher> Errors;
-  vtkNew<ProgressBar> Progress;
-  bool Bar = false;
-
-  /// Run `alg`, named `stage` on the progress bar; false when it reported an error.
-  bool Update(vtkAlgorithm* alg, const char* stage)
-  {
-    this->Errors->Watch(alg);
-    if (this->Bar)
-    {
-      alg->AddObserver(vtkCommand::ProgressEvent, this->Progress);
-      this->Progress->Stage = stage;
-    }
-    alg->Update();
-    if (this->Bar)
-      std::fprintf(stderr, "\n");
-    return this->Errors->Message.empty();
-  }
-};
-
 int Run(int argc, char* argv[])
 {
   // Keep freed memory for reuse instead of returning it to the system: the stages allocate
@@ -233,48 +220,42 @@ int Run(int argc, char* argv[])
   if (!image)
     return Fail(2, error);
   lap("read");
-  Stages s;
-  s.Bar = !o.Quiet && isatty(2);
-  vtkSmartPointer<vtkImageData> labels = image;
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  mesh->SetCure(o.Cure);
+  mesh->SetMinimumRegionSize(o.MinRegion);
+  mesh->SetBackgroundLabel(o.Background);
+  mesh->SetSmooth(o.Smooth);
+  mesh->SetNumberOfIterations(o.Iterations);
+  vtkNew<mmErrorCatcher> errors, flowErrors;
+  errors->Watch(mesh);
+  flowErrors->Watch(mesh->GetFlowFilter()); // a failing flow exits 1, bad input 2
+  std::vector<vtkSmartPointer<ProgressBar>> bars;
+  if (!o.Quiet && isatty(2))
+  {
+    bars.push_back(ProgressBar::On(mesh->GetCureFilter(), "cures (tiny regions, non-manifold)"));
+    bars.push_back(ProgressBar::On(mesh->GetPartitionFilter(), "partition (shared interfaces)"));
+    bars.push_back(ProgressBar::On(mesh->GetFlowFilter(), "constrained geometric flow"));
+  }
+  mesh->Update();
+  if (!errors->Message.empty())
+    return Fail(flowErrors->Message.empty() ? 2 : 1, errors->Message);
   if (o.Cure)
-  {
-    s.Cure->SetInputData(image);
-    s.Cure->SetMinimumRegionSize(o.MinRegion);
-    s.Cure->SetBackgroundLabel(o.Background);
-    if (!s.Update(s.Cure, "cures (tiny regions, non-manifold)"))
-      return Fail(2, s.Errors->Message);
-    labels = s.Cure->GetOutput();
-    report.Cure = s.Cure;
-    lap("cure");
-  }
-  if (!o.LabelsFile.empty() && !mmWriteLabelVolume(labels, o.LabelsFile, error))
-    return Fail(2, error);
-  s.Partition->SetInputData(labels);
-  s.Partition->SetBackgroundLabel(o.Background);
-  s.Partition->GenerateInterfacePatchesOff(); // port 1 is not written: save its time and memory
-  if (!s.Update(s.Partition, "partition (shared interfaces)"))
-    return Fail(2, s.Errors->Message);
-  lap("partition");
-  vtkSmartPointer<vtkMultiBlockDataSet> meshes = s.Partition->GetOutput(0);
+    report.Times.emplace_back("cure", mesh->GetCureTime());
+  report.Times.emplace_back("partition", mesh->GetPartitionTime());
   if (o.Smooth)
-  {
-    s.Flow->SetInputData(meshes);
-    s.Flow->SetNumberOfIterations(o.Iterations);
-    s.Flow->SetBackgroundLabel(o.Background);
-    if (!s.Update(s.Flow, "constrained geometric flow"))
-      return Fail(1, s.Errors->Message);
-    meshes = s.Flow->GetOutput();
-    report.Flow = s.Flow;
-    lap("flow");
-  }
-  if (!mmWriteMeshes(meshes, o.Output, o.Format, error))
+    report.Times.emplace_back("flow", mesh->GetFlowTime());
+  report.Cure = o.Cure ? mesh->GetCureFilter() : nullptr;
+  report.Flow = o.Smooth ? mesh->GetFlowFilter() : nullptr;
+  report.Meshes = mesh->GetOutput();
+  report.Quality = mesh->GetQuality();
+  t0 = std::chrono::steady_clock::now();
+  if (!o.LabelsFile.empty() && !mmWriteLabelVolume(mesh->GetCuredLabels(), o.LabelsFile, error))
+    return Fail(2, error);
+  if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, error))
     return Fail(2, error);
   lap("write");
-  s.Quality->SetInputData(meshes);
-  s.Quality->Update();
-  report.Meshes = meshes;
-  report.Quality = s.Quality->GetOutput();
-  lap("check");
+  report.Times.emplace_back("check", mesh->GetQualityTime());
   if (!o.Quiet)
     std::fputs(mmRunReportSummary(report).c_str(), stdout);
   if (!o.StatsFile.empty() && !mmWriteRunReport(report, o.StatsFile, error))

@@ -1,33 +1,128 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkMultiMaterialMesh.h"
 
-#include "Kernels/mmGeometricFlow.h"
-#include "Kernels/mmVoxelCures.h"
-#include "mmVTKComplex.h"
-#include "mmVTKLabels.h"
-#include "mmVTKStatistics.h"
+#include "mmIO.h"
 
-#include "vtkDataArray.h"
+#include "vtkCommand.h"
+#include "vtkConstrainedGeometricFlow.h"
 #include "vtkDataSetAttributes.h"
-#include "vtkDoubleArray.h"
-#include "vtkFieldData.h"
+#include "vtkExecutive.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMultiBlockDataSet.h"
-#include "vtkNew.h"
+#include "vtkMultiMaterialMeshQuality.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkNonManifoldCure.h"
 #include "vtkObjectFactory.h"
 #include "vtkTable.h"
 
+#include <algorithm>
+#include <chrono>
+
 vtkStandardNewMacro(vtkMultiMaterialMesh);
+
+namespace
+{
+/// A stage's progress as a part [Lo, Hi] of the whole filter's; the whole filter's abort flag
+/// passed to the stage.
+class StageProgress : public vtkCommand
+{
+public:
+  static StageProgress* New() { return new StageProgress; }
+  void Execute(vtkObject* caller, unsigned long, void* data) override
+  {
+    const double f = *static_cast<double*>(data);
+    this->Whole->UpdateProgress(this->Lo + (this->Hi - this->Lo) * f);
+    if (this->Whole->GetAbortExecute())
+      static_cast<vtkAlgorithm*>(caller)->SetAbortExecute(1);
+  }
+  vtkAlgorithm* Whole = nullptr;
+  double Lo = 0, Hi = 1;
+};
+} // namespace
 
 vtkMultiMaterialMesh::vtkMultiMaterialMesh()
 {
+  this->SetNumberOfOutputPorts(3);
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+  this->CureFilter->SetMinimumRegionSize(64);
+  this->PartitionFilter->GenerateInterfacePatchesOff(); // not an output here
 }
 
 vtkMultiMaterialMesh::~vtkMultiMaterialMesh() = default;
+
+vtkNonManifoldCure* vtkMultiMaterialMesh::GetCureFilter()
+{
+  return this->CureFilter;
+}
+vtkMultiMaterialPartition* vtkMultiMaterialMesh::GetPartitionFilter()
+{
+  return this->PartitionFilter;
+}
+vtkConstrainedGeometricFlow* vtkMultiMaterialMesh::GetFlowFilter()
+{
+  return this->FlowFilter;
+}
+vtkMultiMaterialMeshQuality* vtkMultiMaterialMesh::GetQualityFilter()
+{
+  return this->QualityFilter;
+}
+
+void vtkMultiMaterialMesh::SetMinimumRegionSize(vtkIdType size)
+{
+  this->CureFilter->SetMinimumRegionSize(size);
+}
+vtkIdType vtkMultiMaterialMesh::GetMinimumRegionSize()
+{
+  return this->CureFilter->GetMinimumRegionSize();
+}
+void vtkMultiMaterialMesh::SetNumberOfIterations(int n)
+{
+  this->FlowFilter->SetNumberOfIterations(n);
+}
+int vtkMultiMaterialMesh::GetNumberOfIterations()
+{
+  return this->FlowFilter->GetNumberOfIterations();
+}
+void vtkMultiMaterialMesh::SetIncludeBackground(bool include)
+{
+  this->PartitionFilter->SetIncludeBackground(include);
+}
+bool vtkMultiMaterialMesh::GetIncludeBackground()
+{
+  return this->PartitionFilter->GetIncludeBackground();
+}
+
+vtkImageData* vtkMultiMaterialMesh::GetCuredLabels()
+{
+  return vtkImageData::SafeDownCast(this->GetOutputDataObject(1));
+}
+vtkTable* vtkMultiMaterialMesh::GetQuality()
+{
+  return vtkTable::SafeDownCast(this->GetOutputDataObject(2));
+}
+
+vtkMTimeType vtkMultiMaterialMesh::StagesMTime()
+{
+  vtkMTimeType t = 0;
+  for (vtkObject* stage : { static_cast<vtkObject*>(this->CureFilter),
+         static_cast<vtkObject*>(this->PartitionFilter),
+         static_cast<vtkObject*>(this->FlowFilter),
+         static_cast<vtkObject*>(this->QualityFilter) })
+    t = std::max(t, stage->GetMTime());
+  return t;
+}
+
+vtkMTimeType vtkMultiMaterialMesh::GetMTime()
+{
+  // RequestData sets the stages' inputs and label selection, which modifies them; only what
+  // changed them since is a change of parameters.
+  const vtkMTimeType stages = this->StagesMTime();
+  const vtkMTimeType own = this->Superclass::GetMTime();
+  return stages > this->StageSetUpTime ? std::max(own, stages) : own;
+}
 
 int vtkMultiMaterialMesh::FillInputPortInformation(int, vtkInformation* info)
 {
@@ -35,87 +130,92 @@ int vtkMultiMaterialMesh::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
+int vtkMultiMaterialMesh::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  const char* types[] = { "vtkMultiBlockDataSet", "vtkImageData", "vtkTable" };
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), types[port]);
+  return 1;
+}
+
+bool vtkMultiMaterialMesh::RunStage(vtkAlgorithm* stage, double lo, double hi, double& seconds)
+{
+  const auto start = std::chrono::steady_clock::now();
+  vtkNew<StageProgress> progress;
+  progress->Whole = this;
+  progress->Lo = lo;
+  progress->Hi = hi;
+  vtkNew<mmErrorCatcher> errors;
+  errors->Watch(stage);
+  const unsigned long progressTag = stage->AddObserver(vtkCommand::ProgressEvent, progress);
+  stage->SetAbortExecute(0);
+  stage->Update();
+  stage->RemoveObserver(progressTag);
+  stage->RemoveObservers(vtkCommand::ErrorEvent, errors);
+  stage->GetExecutive()->RemoveObservers(vtkCommand::ErrorEvent, errors);
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!errors->Message.empty())
+  {
+    vtkErrorMacro(<< errors->Message);
+    return false;
+  }
+  return !this->GetAbortExecute();
+}
+
 int vtkMultiMaterialMesh::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
-  vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector);
-  if (!input || !output)
+  vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector, 0);
+  vtkImageData* labels = vtkImageData::GetData(outputVector, 1);
+  vtkTable* quality = vtkTable::GetData(outputVector, 2);
+  this->CureTime = this->PartitionTime = this->FlowTime = this->QualityTime = 0;
+  if (!input || !output || !labels || !quality)
   {
-    vtkErrorMacro("Input must be vtkImageData; output is vtkMultiBlockDataSet.");
+    vtkErrorMacro("Input must be vtkImageData; outputs are vtkMultiBlockDataSet, vtkImageData "
+                  "and vtkTable.");
     return 0;
   }
   output->Initialize();
-  mmLabelField field;
-  std::string error;
-  if (!mmGetLabelsOfFilter(inputVector, input, field, error))
-  {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  if (field.Dims.Empty())
-  {
-    return 1;
-  }
-  bool aborted = false;
-  auto stage = [this, &aborted](double lo, double hi) {
-    return [this, &aborted, lo, hi](double f) {
-      this->UpdateProgress(lo + (hi - lo) * f);
-      aborted = this->GetAbortExecute() != 0;
-      return !aborted;
-    };
-  };
-  mm::CureResult cure;
+  labels->Initialize();
+  quality->Initialize();
+  // The stages read a copy: their pipelines stay apart from the one this filter is in.
+  vtkNew<vtkImageData> image;
+  image->ShallowCopy(input);
+  vtkInformation* selection = this->GetInputArrayInformation(0);
+  vtkImageData* cured = image;
   if (this->Cure)
   {
-    this->SetProgressText("Cures: tiny regions and non-manifold elements");
-    mm::CureParameters p;
-    p.Tiny.MinimumRegionSize = this->MinimumRegionSize;
-    p.CureTinyRegions = this->MinimumRegionSize > 1;
-    cure = mm::CureLabels(
-      field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels, p, stage(0.0, 0.3));
-    if (aborted || cure.Aborted)
-      return 1;
-    if (!cure.Error.empty())
-    {
-      vtkErrorMacro(<< cure.Error);
-      return 0;
-    }
-    // Labels may have disappeared (KeepLargestRegion keeps them by default): recount.
-    std::fill(field.Counts.begin(), field.Counts.end(), 0);
-    for (const std::int32_t id : field.Ids)
-      ++field.Counts[id];
+    this->CureFilter->SetInputData(image);
+    this->CureFilter->SetInputArrayToProcess(0, selection);
+    this->CureFilter->SetBackgroundLabel(this->BackgroundLabel);
+    if (!this->RunStage(this->CureFilter, 0.0, 0.3, this->CureTime))
+      return this->GetAbortExecute() ? 1 : 0;
+    cured = this->CureFilter->GetOutput();
   }
-  this->SetProgressText("Partition: shared interface complex");
-  mm::InterfaceComplex complex;
-  mm::BuildFromVoxels(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels,
-    field.Map, complex, stage(0.3, 0.45));
-  if (aborted)
-    return 1;
-  mm::FlowResult flow;
-  if (this->NumberOfIterations > 0)
+  labels->ShallowCopy(cured);
+  this->PartitionFilter->SetInputData(cured);
+  this->PartitionFilter->SetInputArrayToProcess(0, selection);
+  this->PartitionFilter->SetBackgroundLabel(this->BackgroundLabel);
+  if (!this->RunStage(this->PartitionFilter, 0.3, 0.45, this->PartitionTime))
+    return this->GetAbortExecute() ? 1 : 0;
+  vtkMultiBlockDataSet* meshes = this->PartitionFilter->GetOutput(0);
+  if (this->Smooth)
   {
-    this->SetProgressText("Constrained geometric flow");
-    mm::FlowParameters p;
-    p.NumberOfIterations = this->NumberOfIterations;
-    p.VoxelSize = field.VoxelSize;
-    p.FreeVolumeLabels.push_back(field.Background);
-    flow = mm::RunGeometricFlow(complex, p, stage(0.45, 0.95));
-    if (aborted || flow.Aborted)
-      return 1;
+    this->FlowFilter->SetInputData(meshes);
+    this->FlowFilter->SetBackgroundLabel(this->BackgroundLabel);
+    if (!this->RunStage(this->FlowFilter, 0.45, 0.95, this->FlowTime))
+      return this->GetAbortExecute() ? 1 : 0;
+    meshes = this->FlowFilter->GetOutput();
   }
-  const mmComplexLabels labels = mmComplexLabelsOf(field);
-  mmComplexToMaterials(complex, labels, this->IncludeBackground, output);
-  if (this->Cure)
+  output->ShallowCopy(meshes);
+  if (this->ComputeQuality)
   {
-    vtkNew<vtkTable> t;
-    mmTinyRegionTable(cure, t);
-    mmAddTableToFieldData(t, "TinyRegion", output->GetFieldData());
-    mmNonManifoldTable(cure, t);
-    mmAddTableToFieldData(t, "NonManifold", output->GetFieldData());
+    this->QualityFilter->SetInputData(meshes);
+    if (!this->RunStage(this->QualityFilter, 0.95, 1.0, this->QualityTime))
+      return this->GetAbortExecute() ? 1 : 0;
+    quality->ShallowCopy(this->QualityFilter->GetOutput());
   }
-  vtkFieldData* fd = output->GetFieldData();
-  mmAddFlowFigures(fd, flow);
+  this->StageSetUpTime = this->StagesMTime();
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -123,9 +223,20 @@ int vtkMultiMaterialMesh::RequestData(
 void vtkMultiMaterialMesh::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "MinimumRegionSize: " << this->MinimumRegionSize << "\n";
   os << indent << "Cure: " << this->Cure << "\n";
-  os << indent << "NumberOfIterations: " << this->NumberOfIterations << "\n";
+  os << indent << "Smooth: " << this->Smooth << "\n";
+  os << indent << "ComputeQuality: " << this->ComputeQuality << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
-  os << indent << "IncludeBackground: " << this->IncludeBackground << "\n";
+  os << indent << "CureTime: " << this->CureTime << "\n";
+  os << indent << "PartitionTime: " << this->PartitionTime << "\n";
+  os << indent << "FlowTime: " << this->FlowTime << "\n";
+  os << indent << "QualityTime: " << this->QualityTime << "\n";
+  os << indent << "CureFilter:\n";
+  this->CureFilter->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "PartitionFilter:\n";
+  this->PartitionFilter->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "FlowFilter:\n";
+  this->FlowFilter->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "QualityFilter:\n";
+  this->QualityFilter->PrintSelf(os, indent.GetNextIndent());
 }

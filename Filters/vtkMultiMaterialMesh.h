@@ -1,25 +1,47 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkMultiMaterialMesh
- * @brief   The whole chain in one filter: label image -> smoothed shared per-material meshes.
+ * @brief   The whole pipeline in one filter: label image -> smoothed shared per-material meshes.
  *
- * Runs, on the label array chosen with SetInputArrayToProcess(0, ...): the tiny-region and
- * non-manifold cures alternated until both hold (vtkTinyRegionCure, vtkNonManifoldCure), the
- * shared interface partition (vtkMultiMaterialPartition) and the constrained geometric flow
- * (vtkConstrainedGeometricFlow), all on one in-memory shared complex. Output: the material
- * multiblock of vtkMultiMaterialPartition with smoothed positions (same blocks, names and
- * arrays); the field data also carries the cure and flow statistics of the stages.
+ * Runs its own stage filters in order, on the label array chosen with
+ * SetInputArrayToProcess(0, ...): vtkNonManifoldCure (alternating with the tiny-region cure,
+ * MinimumRegionSize 64 here), vtkMultiMaterialPartition (without interface patches),
+ * vtkConstrainedGeometricFlow and vtkMultiMaterialMeshQuality. This is the pipeline mmmesh and
+ * the fuzz target run; its output is bit-identical to that of the same stage filters chained by
+ * hand with the same parameters.
  *
- * For a user who wants one click from an atlas to smoothed meshes; the stage filters expose
- * every knob.
+ * Every stage parameter is the stage filter's own, by composition: set it on GetCureFilter(),
+ * GetPartitionFilter(), GetFlowFilter() (e.g. `mesh->GetFlowFilter()->SetTimeStep(0.01)`), so
+ * a parameter added to a stage is available here at once. The filter sets the stages' inputs,
+ * label selection and BackgroundLabel itself; a change to any stage re-executes it. The
+ * setters below are shortcuts to the stages' most used parameters (ParaView's properties).
+ *
+ * Output ports:
+ * - 0: the material multiblock of vtkMultiMaterialPartition with smoothed positions (same
+ *   blocks, names and arrays), field data as vtkConstrainedGeometricFlow's output;
+ * - 1: the cured label image (vtkNonManifoldCure's output: its field data holds the cure
+ *   loops); the input's labels when Cure is off;
+ * - 2: the quality table of vtkMultiMaterialMeshQuality (empty when ComputeQuality is off).
+ *
+ * A stage's error is reported as this filter's error with the stage's message; abort and
+ * progress are passed through (the cures 0-30 %, partition 30-45 %, flow 45-95 %).
  *
  * @sa vtkTinyRegionCure vtkNonManifoldCure vtkMultiMaterialPartition vtkConstrainedGeometricFlow
+ * vtkMultiMaterialMeshQuality
  */
 #ifndef vtkMultiMaterialMesh_h
 #define vtkMultiMaterialMesh_h
 
 #include "MultiMaterialFiltersModule.h" // For export macro
 #include "vtkMultiBlockDataSetAlgorithm.h"
+#include "vtkNew.h" // For vtkNew
+
+class vtkConstrainedGeometricFlow;
+class vtkImageData;
+class vtkMultiMaterialMeshQuality;
+class vtkMultiMaterialPartition;
+class vtkNonManifoldCure;
+class vtkTable;
 
 class MULTIMATERIALFILTERS_EXPORT vtkMultiMaterialMesh : public vtkMultiBlockDataSetAlgorithm
 {
@@ -29,9 +51,11 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Tiny-region threshold in voxels (see vtkTinyRegionCure). Default 64; 1 disables.
-  vtkSetClampMacro(MinimumRegionSize, vtkIdType, 1, VTK_ID_MAX);
-  vtkGetMacro(MinimumRegionSize, vtkIdType);
+  /// The stage filters this filter runs; set their parameters here. Never null.
+  vtkNonManifoldCure* GetCureFilter();
+  vtkMultiMaterialPartition* GetPartitionFilter();
+  vtkConstrainedGeometricFlow* GetFlowFilter();
+  vtkMultiMaterialMeshQuality* GetQualityFilter();
   ///@}
 
   ///@{
@@ -42,40 +66,91 @@ public:
   ///@}
 
   ///@{
-  /// Flow iterations (see vtkConstrainedGeometricFlow); 0 outputs the voxel-face meshes.
-  /// Default 16; range [0, 10000].
-  vtkSetClampMacro(NumberOfIterations, int, 0, 10000);
-  vtkGetMacro(NumberOfIterations, int);
+  /// Run the flow. Default on; off outputs the partition's voxel-face meshes.
+  vtkSetMacro(Smooth, bool);
+  vtkGetMacro(Smooth, bool);
+  vtkBooleanMacro(Smooth, bool);
   ///@}
 
   ///@{
-  /// The background label. Default 0.
+  /// Fill output port 2 with the quality table. Default on.
+  vtkSetMacro(ComputeQuality, bool);
+  vtkGetMacro(ComputeQuality, bool);
+  vtkBooleanMacro(ComputeQuality, bool);
+  ///@}
+
+  ///@{
+  /// The background label of every stage. Default 0.
   vtkSetMacro(BackgroundLabel, vtkTypeInt64);
   vtkGetMacro(BackgroundLabel, vtkTypeInt64);
   ///@}
 
   ///@{
-  /// Output a block for the background too. Default off.
-  vtkSetMacro(IncludeBackground, bool);
-  vtkGetMacro(IncludeBackground, bool);
-  vtkBooleanMacro(IncludeBackground, bool);
+  /// Shortcut: the cure filter's MinimumRegionSize (64 here; 1 disables the tiny-region cure).
+  void SetMinimumRegionSize(vtkIdType size);
+  vtkIdType GetMinimumRegionSize();
   ///@}
+
+  ///@{
+  /// Shortcut: the flow filter's NumberOfIterations. Default 16; range [0, 10000].
+  void SetNumberOfIterations(int n);
+  int GetNumberOfIterations();
+  ///@}
+
+  ///@{
+  /// Shortcut: the partition filter's IncludeBackground. Default off.
+  void SetIncludeBackground(bool include);
+  bool GetIncludeBackground();
+  void IncludeBackgroundOn() { this->SetIncludeBackground(true); }
+  void IncludeBackgroundOff() { this->SetIncludeBackground(false); }
+  ///@}
+
+  /// Output port 1: the cured label image.
+  vtkImageData* GetCuredLabels();
+  /// Output port 2: the quality table.
+  vtkTable* GetQuality();
+
+  ///@{
+  /// Wall time of each stage in the last execution, seconds (0 for a stage that did not run).
+  vtkGetMacro(CureTime, double);
+  vtkGetMacro(PartitionTime, double);
+  vtkGetMacro(FlowTime, double);
+  vtkGetMacro(QualityTime, double);
+  ///@}
+
+  /// Also the stages' modification times (but not this filter's own setting of their inputs).
+  vtkMTimeType GetMTime() override;
 
 protected:
   vtkMultiMaterialMesh();
   ~vtkMultiMaterialMesh() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  vtkIdType MinimumRegionSize = 64;
   bool Cure = true;
-  int NumberOfIterations = 16;
+  bool Smooth = true;
+  bool ComputeQuality = true;
   vtkTypeInt64 BackgroundLabel = 0;
-  bool IncludeBackground = false;
+  double CureTime = 0;
+  double PartitionTime = 0;
+  double FlowTime = 0;
+  double QualityTime = 0;
 
 private:
   vtkMultiMaterialMesh(const vtkMultiMaterialMesh&) = delete;
   void operator=(const vtkMultiMaterialMesh&) = delete;
+  /// Run one stage: progress mapped to [lo, hi], abort passed on, errors reported as ours.
+  bool RunStage(vtkAlgorithm* stage, double lo, double hi, double& seconds);
+  vtkMTimeType StagesMTime();
+
+  vtkNew<vtkNonManifoldCure> CureFilter;
+  vtkNew<vtkMultiMaterialPartition> PartitionFilter;
+  vtkNew<vtkConstrainedGeometricFlow> FlowFilter;
+  vtkNew<vtkMultiMaterialMeshQuality> QualityFilter;
+  /// The stages' latest modification time once RequestData had set them up: later changes are
+  /// the user's.
+  vtkMTimeType StageSetUpTime = 0;
 };
 
 #endif

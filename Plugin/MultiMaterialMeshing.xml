@@ -145,6 +145,9 @@
     </SourceProxy>
     <SourceProxy name="MultiMaterialMesh" class="vtkMultiMaterialMesh" label="Multi-Material Mesh">
       <Documentation short_help="One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.">One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.</Documentation>
+      <OutputPort name="Meshes" index="0" />
+      <OutputPort name="Cured Labels" index="1" />
+      <OutputPort name="Quality" index="2" />
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
         <DataTypeDomain name="input_type"><DataType value="vtkImageData" /></DataTypeDomain>
@@ -167,7 +170,11 @@
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="16">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Flow iterations; 0 outputs the voxel-face meshes. Default 16.</Documentation>
+        <Documentation>Flow iterations. Default 16.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Smooth" label="Smooth" command="SetSmooth" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Run the constrained geometric flow. Default on; off outputs the voxel-face meshes.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />

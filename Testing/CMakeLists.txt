@@ -13,7 +13,7 @@ function(mm_add_gtest name)
   if(ARGC GREATER 1)
     set(filter "${ARGV1}")
   endif()
-  add_executable(${name} Cxx/${name}.cxx Cxx/mmMeshChecker.h Cxx/mmTestHelpers.h)
+  add_executable(${name} Cxx/${name}.cxx Cxx/mmMeshChecker.h Cxx/mmTestHelpers.h Cxx/mmSnapshot.h)
   target_link_libraries(${name} PRIVATE GTest::gtest_main MultiMaterial::Filters mmPhantoms
     VTK::IOXML VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
@@ -36,6 +36,7 @@ mm_add_gtest(TestChainFuzz)
 mm_add_gtest(TestDeterminism)
 mm_add_gtest(TestMeshChecks)
 mm_add_gtest(TestIO)
+mm_add_gtest(TestMultiMaterialMesh)
 target_link_libraries(TestIO PRIVATE VTK::jsoncpp) # parses the --stats JSON back
 
 # mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).

@@ -7,25 +7,21 @@
 //   mode bits 2..5  MinimumRegionSize - 1 of the cures (1..16)
 //   mode bit 6      labels from the cell scalars (else the point scalars)
 // The file is read by mmReadLabelVolume, mmmesh's reading (NIfTI header check, extent guard),
-// with limits of 8192 voxels and 48 per axis; an image read goes through vtkTinyRegionCure,
-// vtkNonManifoldCure -> vtkMultiMaterialPartition -> vtkConstrainedGeometricFlow ->
-// vtkMultiMaterialMeshQuality, and vtkMultiMaterialMesh.
+// with limits of 8192 voxels and 48 per axis; an image read goes through vtkTinyRegionCure and
+// through vtkMultiMaterialMesh, mmmesh's pipeline (vtkNonManifoldCure -> vtkMultiMaterialPartition
+// with interface patches -> vtkConstrainedGeometricFlow -> vtkMultiMaterialMeshQuality).
 // Errors are expected (bad input); crashes, sanitizer reports, leaks of the project's own
 // objects and hangs are findings.
 #include "mmIO.h"
 
 #include "vtkCellData.h"
-#include "vtkConstrainedGeometricFlow.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkLogger.h"
-#include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
-#include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
 #include "vtkNew.h"
-#include "vtkNonManifoldCure.h"
 #include "vtkObject.h"
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
@@ -78,24 +74,12 @@ void Pipeline(vtkImageData* image, int minRegion, bool cells)
     select(tiny);
     tiny->Update();
   }
-  vtkNew<vtkNonManifoldCure> cure;
-  cure->SetInputData(image);
-  cure->SetMinimumRegionSize(minRegion);
-  select(cure);
-  vtkNew<vtkMultiMaterialPartition> partition;
-  partition->SetInputConnection(cure->GetOutputPort());
-  select(partition);
-  vtkNew<vtkConstrainedGeometricFlow> flow;
-  flow->SetInputConnection(partition->GetOutputPort(0));
-  flow->SetNumberOfIterations(2);
-  vtkNew<vtkMultiMaterialMeshQuality> quality;
-  quality->SetInputConnection(flow->GetOutputPort());
-  quality->Update();
-  partition->Update(); // port 1 too
+  // The pipeline mmmesh runs (cures, partition, flow, quality), with the interface patches.
   vtkNew<vtkMultiMaterialMesh> mesh;
   mesh->SetInputData(image);
   mesh->SetMinimumRegionSize(minRegion);
-  mesh->SetNumberOfIterations(1);
+  mesh->SetNumberOfIterations(2);
+  mesh->GetPartitionFilter()->GenerateInterfacePatchesOn();
   select(mesh);
   mesh->Update();
 }

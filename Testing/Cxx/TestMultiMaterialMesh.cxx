@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkMultiMaterialMesh is the stage chain: its three outputs are byte-identical to those of
+// vtkNonManifoldCure -> vtkMultiMaterialPartition -> vtkConstrainedGeometricFlow ->
+// vtkMultiMaterialMeshQuality chained by hand with the same parameters (defaults, stage
+// parameters set through the owned filters, cell-data labels chosen by name, no cure, no flow);
+// a stage parameter changed through the owned filter re-executes it, nothing else does; a
+// stage's error is the filter's error.
+#include "mmPhantoms.h"
+#include "mmSnapshot.h"
+#include "mmTestHelpers.h"
+
+#include "vtkConstrainedGeometricFlow.h"
+#include "vtkDoubleArray.h"
+#include "vtkExecutive.h"
+#include "vtkImageData.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialMesh.h"
+#include "vtkMultiMaterialMeshQuality.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkNew.h"
+#include "vtkNonManifoldCure.h"
+#include "vtkTable.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+namespace
+{
+using mmtest::FirstDifference;
+using mmtest::Snapshot;
+
+/// Blobs of 6 labels with noise (cure work), anisotropic spacing.
+vtkSmartPointer<vtkImageData> Phantom(bool cellData = false)
+{
+  mmdata::LabelVolume v = mmdata::RandomBlobs(26, 22, 20, 6, 11, 0, 4.0);
+  const mmdata::LabelVolume n = mmdata::RandomNoise(26, 22, 20, 6, 0.03, 12);
+  for (std::size_t x = 0; x < v.Size(); ++x)
+    if (n.Labels[x])
+      v.Labels[x] = n.Labels[x];
+  mmtest::ImageGeometry g;
+  g.Spacing[0] = 0.8;
+  g.Spacing[2] = 1.3;
+  g.CellData = cellData;
+  return mmtest::MakeImage(v.Dims, g, mmtest::MakeIntLabels(v, "materials"), !cellData);
+}
+
+void AddTable(Snapshot& s, vtkTable* t)
+{
+  for (vtkIdType c = 0; c < t->GetNumberOfColumns(); ++c)
+  {
+    vtkAbstractArray* col = t->GetColumn(c);
+    if (vtkDataArray* a = vtkDataArray::SafeDownCast(col))
+      s.Add(std::string("quality ") + col->GetName(), a);
+    else
+      for (vtkIdType r = 0; r < col->GetNumberOfTuples(); ++r)
+      {
+        const std::string v = col->GetVariantValue(r).ToString();
+        s.Add(std::string("quality ") + col->GetName(), v.data(), v.size());
+      }
+  }
+}
+
+struct ChainSetup
+{
+  bool Cure = true, Smooth = true;
+  std::function<void(vtkNonManifoldCure*)> CureSetup = [](vtkNonManifoldCure*) {};
+  std::function<void(vtkConstrainedGeometricFlow*)> FlowSetup = [](vtkConstrainedGeometricFlow*) {};
+  std::function<void(vtkAlgorithm*)> Select = [](vtkAlgorithm*) {};
+};
+
+/// The stages chained by hand (cure: MinimumRegionSize 64, as the one-click filter's default).
+Snapshot Chain(vtkImageData* image, const ChainSetup& s)
+{
+  vtkNew<vtkNonManifoldCure> cure;
+  cure->SetInputData(image);
+  cure->SetMinimumRegionSize(64);
+  s.Select(cure);
+  s.CureSetup(cure);
+  vtkNew<vtkMultiMaterialPartition> part;
+  if (s.Cure)
+    part->SetInputConnection(cure->GetOutputPort());
+  else
+    part->SetInputData(image);
+  s.Select(part);
+  vtkNew<vtkConstrainedGeometricFlow> flow;
+  flow->SetInputConnection(part->GetOutputPort(0));
+  s.FlowSetup(flow);
+  vtkNew<vtkMultiMaterialMeshQuality> quality;
+  if (s.Smooth)
+    quality->SetInputConnection(flow->GetOutputPort());
+  else
+    quality->SetInputConnection(part->GetOutputPort(0));
+  quality->Update();
+  Snapshot snap;
+  snap.AddBlocks(s.Smooth ? flow->GetOutput() : part->GetOutput(0));
+  vtkImageData* labels = s.Cure ? cure->GetOutput() : image;
+  snap.Add("labels", labels->GetPointData()->GetScalars());
+  snap.Add("cell labels", labels->GetCellData()->GetScalars());
+  snap.AddAttributes("labels field data", labels->GetFieldData(), false);
+  AddTable(snap, quality->GetOutput());
+  return snap;
+}
+
+Snapshot OneClick(vtkMultiMaterialMesh* mesh)
+{
+  mesh->Update();
+  Snapshot snap;
+  snap.AddBlocks(mesh->GetOutput());
+  vtkImageData* labels = mesh->GetCuredLabels();
+  snap.Add("labels", labels->GetPointData()->GetScalars());
+  snap.Add("cell labels", labels->GetCellData()->GetScalars());
+  snap.AddAttributes("labels field data", labels->GetFieldData(), false);
+  AddTable(snap, mesh->GetQuality());
+  return snap;
+}
+} // namespace
+
+TEST(MultiMaterialMesh, EqualsTheStageChain)
+{
+  auto image = Phantom();
+  const Snapshot chain = Chain(image, ChainSetup());
+  ASSERT_GT(chain.Bytes.size(), 50u);
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  EXPECT_EQ(FirstDifference(chain, OneClick(mesh)), "");
+  EXPECT_GT(mesh->GetOutput()->GetNumberOfBlocks(), 3u);
+  EXPECT_EQ(mesh->GetQuality()->GetNumberOfRows(), mesh->GetOutput()->GetNumberOfBlocks());
+  EXPECT_GT(mesh->GetCureFilter()->GetNumberOfVoxelsRelabelled(), 0) << "no cure work";
+  EXPECT_GT(mesh->GetFlowTime(), 0.0);
+}
+
+// Stage parameters set through the owned filters; changing one re-executes, nothing else does.
+TEST(MultiMaterialMesh, StageParametersByComposition)
+{
+  auto image = Phantom();
+  ChainSetup s;
+  s.CureSetup = [](vtkNonManifoldCure* c) {
+    c->SetSeed(7);
+    c->SetMinimumRegionSize(16);
+  };
+  s.FlowSetup = [](vtkConstrainedGeometricFlow* f) {
+    f->SetTimeStep(0.01);
+    f->SetMinimumAngle(20);
+    f->SetNumberOfIterations(5);
+  };
+  const Snapshot chain = Chain(image, s);
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  const Snapshot defaults = OneClick(mesh);
+  EXPECT_NE(FirstDifference(chain, defaults), "") << "the parameters change nothing";
+  s.CureSetup(mesh->GetCureFilter());
+  s.FlowSetup(mesh->GetFlowFilter());
+  EXPECT_EQ(FirstDifference(chain, OneClick(mesh)), "");
+  // Up to date: no re-execution.
+  const vtkMTimeType executed = mesh->GetOutput()->GetMTime();
+  mesh->Update();
+  EXPECT_EQ(mesh->GetOutput()->GetMTime(), executed) << "re-executed without a change";
+  mesh->GetFlowFilter()->SetNumberOfIterations(16);
+  mesh->GetCureFilter()->SetSeed(0);
+  mesh->GetCureFilter()->SetMinimumRegionSize(64);
+  mesh->GetFlowFilter()->SetTimeStep(0.02);
+  mesh->GetFlowFilter()->SetMinimumAngle(25);
+  EXPECT_EQ(FirstDifference(defaults, OneClick(mesh)), "") << "back to the defaults";
+  EXPECT_GT(mesh->GetOutput()->GetMTime(), executed);
+  // The shortcuts are the stages' parameters.
+  mesh->SetNumberOfIterations(3);
+  EXPECT_EQ(mesh->GetFlowFilter()->GetNumberOfIterations(), 3);
+  mesh->SetMinimumRegionSize(9);
+  EXPECT_EQ(mesh->GetCureFilter()->GetMinimumRegionSize(), 9);
+  mesh->IncludeBackgroundOn();
+  EXPECT_TRUE(mesh->GetPartitionFilter()->GetIncludeBackground());
+}
+
+TEST(MultiMaterialMesh, CellLabelsByNameNoCureNoFlow)
+{
+  auto image = Phantom(true);
+  for (int variant = 0; variant < 3; ++variant)
+  {
+    SCOPED_TRACE(variant);
+    ChainSetup s;
+    s.Select = [](vtkAlgorithm* a) {
+      a->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "materials");
+    };
+    s.Cure = variant != 1;
+    s.Smooth = variant != 2;
+    const Snapshot chain = Chain(image, s);
+    vtkNew<vtkMultiMaterialMesh> mesh;
+    mesh->SetInputData(image);
+    s.Select(mesh);
+    mesh->SetCure(s.Cure);
+    mesh->SetSmooth(s.Smooth);
+    EXPECT_EQ(FirstDifference(chain, OneClick(mesh)), "");
+    EXPECT_GT(mesh->GetOutput()->GetNumberOfBlocks(), 3u);
+  }
+}
+
+TEST(MultiMaterialMesh, StageErrorIsTheFiltersError)
+{
+  mmdata::LabelVolume v = mmdata::Sphere(8, 3.0);
+  vtkNew<vtkDoubleArray> labels; // float labels: the cure refuses them
+  labels->SetName("labels");
+  for (std::size_t x = 0; x < v.Size(); ++x)
+    labels->InsertNextValue(v.Labels[x]);
+  auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), labels);
+  vtkNew<mmtest::ErrorObserver> stage, whole;
+  vtkNew<vtkNonManifoldCure> cure;
+  cure->SetInputData(image);
+  cure->AddObserver(vtkCommand::ErrorEvent, stage);
+  cure->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, stage);
+  cure->Update();
+  ASSERT_GT(stage->Errors, 0);
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  mesh->AddObserver(vtkCommand::ErrorEvent, whole);
+  mesh->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, whole);
+  mesh->Update();
+  ASSERT_GT(whole->Errors, 0);
+  // The stage's first message, without VTK's "ERROR: In file, line N\nclass (ptr): " prefix.
+  const std::string reason = stage->ErrorText.substr(stage->ErrorText.find("): ") + 3);
+  const std::string first = reason.substr(0, reason.find('\n'));
+  ASSERT_GT(first.size(), 10u) << stage->ErrorText;
+  EXPECT_NE(whole->ErrorText.find(first), std::string::npos) << whole->ErrorText;
+  EXPECT_EQ(mesh->GetOutput()->GetNumberOfBlocks(), 0u);
+}
