@@ -22,6 +22,7 @@ set(mm_kernel_sources
   "${_mm_dir}/mmVTKLabels.cxx"
   "${_mm_dir}/mmVTKComplex.cxx"
   "${_mm_dir}/mmVTKStatistics.cxx"
+  "${_mm_dir}/mmVTKFilter.cxx"
   "${_mm_dir}/mmIO.cxx"
   "${_mm_dir}/mmNiftiCheck.cxx"
   "${_mm_dir}/mmRunReport.cxx")
@@ -32,8 +33,7 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmInterfaceComplex.h"
   "${_mm_dir}/Kernels/mmGeometricFlow.h"
   "${_mm_dir}/Kernels/mmMeshChecks.h"
-  "${_mm_dir}/Kernels/mmParallel.h"
-  "${_mm_dir}/Kernels/mmTiming.h")
+  "${_mm_dir}/Kernels/mmParallel.h")
 vtk_module_add_module(MultiMaterial::Filters
   CLASSES ${mm_classes}
   SOURCES ${mm_kernel_sources}
@@ -45,7 +45,8 @@ vtk_module_add_module(MultiMaterial::Filters
   PRIVATE_HEADERS
     "${_mm_dir}/mmVTKLabels.h"
     "${_mm_dir}/mmVTKComplex.h"
-    "${_mm_dir}/mmVTKStatistics.h")
+    "${_mm_dir}/mmVTKStatistics.h"
+    "${_mm_dir}/mmVTKFilter.h")
 # Kernel headers are public (plain C++, usable without a pipeline), installed under Kernels/.
 install(FILES ${mm_kernel_headers}
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/MultiMaterialMeshing/Kernels")

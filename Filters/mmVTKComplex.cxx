@@ -270,8 +270,9 @@ struct Ids64
 };
 } // namespace
 
-long double mmExactLabelValue(vtkDataArray* a)
+long double mmExactLabelValue(vtkDataArray* a, vtkIdType tuple, int component)
 {
+  const vtkIdType index = tuple * a->GetNumberOfComponents() + component;
   switch (a->GetDataType())
   {
     case VTK_LONG:
@@ -280,7 +281,7 @@ long double mmExactLabelValue(vtkDataArray* a)
       if (a->GetDataTypeSize() == 8)
       {
         std::int64_t v;
-        std::memcpy(&v, a->GetVoidPointer(0), 8);
+        std::memcpy(&v, static_cast<const char*>(a->GetVoidPointer(0)) + 8 * index, 8);
         return static_cast<long double>(v);
       }
       break;
@@ -289,14 +290,20 @@ long double mmExactLabelValue(vtkDataArray* a)
       if (a->GetDataTypeSize() == 8)
       {
         std::uint64_t v;
-        std::memcpy(&v, a->GetVoidPointer(0), 8);
+        std::memcpy(&v, static_cast<const char*>(a->GetVoidPointer(0)) + 8 * index, 8);
         return static_cast<long double>(v);
       }
       break;
     default:
       break;
   }
-  return static_cast<long double>(a->GetComponent(0, 0));
+  return static_cast<long double>(a->GetComponent(tuple, component));
+}
+
+std::string mmExactLabelText(long double value)
+{
+  return value < 0 ? std::to_string(static_cast<long long>(value))
+                   : std::to_string(static_cast<unsigned long long>(value));
 }
 
 bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
@@ -305,7 +312,7 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
   mapping = mmComplexMapping();
   c.Clear();
   // Leaves and their labels.
-  std::vector<long double> labelValues;
+  std::vector<long double>& labelValues = mapping.BlockLabelValue;
   {
     vtkSmartPointer<vtkDataObjectTreeIterator> it;
     it.TakeReference(in->NewTreeIterator());
@@ -335,6 +342,9 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
     error = "two blocks have the same Label";
     return false;
   }
+  for (const long double value : labelValues)
+    mapping.BlockLabel.push_back(static_cast<std::int32_t>(
+      std::lower_bound(sortedValues.begin(), sortedValues.end(), value) - sortedValues.begin()));
   bool haveGlobalIds = !mapping.Blocks.empty();
   for (vtkPolyData* pd : mapping.Blocks)
     haveGlobalIds = haveGlobalIds && (pd->GetNumberOfPoints() == 0 || pd->GetPointData()->GetGlobalIds());
@@ -477,9 +487,7 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
   }
   for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
   {
-    const std::int32_t label = static_cast<std::int32_t>(
-      std::lower_bound(sortedValues.begin(), sortedValues.end(), labelValues[b]) -
-      sortedValues.begin());
+    const std::int32_t label = mapping.BlockLabel[b];
     const auto& map = mapping.PointToVertex[b];
     const std::int64_t* ids = connectivity[b].Data;
     const std::size_t first = firstEntry[b];

@@ -13,6 +13,7 @@
 #define mmVTKComplex_h
 
 #include "Kernels/mmInterfaceComplex.h"
+#include "vtkType.h" // For vtkIdType
 
 #include <string>
 #include <vector>
@@ -40,23 +41,31 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
 void mmComplexToPatches(
   const mm::InterfaceComplex& c, const mmComplexLabels& labels, vtkMultiBlockDataSet* out);
 
-/// The value of a one-tuple integral label array, exact for every 64-bit value (long double
-/// has a 64-bit mantissa on x86-64); other arrays through GetComponent.
-long double mmExactLabelValue(vtkDataArray* array);
+/// The value of component `component` of tuple `tuple` of an integral label array, exact for
+/// every 64-bit value (long double has a 64-bit mantissa on x86-64); other arrays through
+/// GetComponent.
+long double mmExactLabelValue(vtkDataArray* array, vtkIdType tuple = 0, int component = 0);
+/// An integral value of mmExactLabelValue as decimal text.
+std::string mmExactLabelText(long double value);
 
 /// Where each point of each leaf block of a multiblock lives in the complex.
 struct mmComplexMapping
 {
   std::vector<vtkPolyData*> Blocks;
   std::vector<std::vector<std::int32_t>> PointToVertex;
+  /// Block b's label in the complex: the rank of its field data "Label" among the blocks'
+  /// (else of its leaf index), so that Inner / Outer and the per-label results index by it.
+  std::vector<std::int32_t> BlockLabel;
+  /// Block b's "Label" value (exact for every 64-bit integer; the leaf index when absent).
+  std::vector<long double> BlockLabelValue;
   double VoxelSize = 0; ///< From field data "VoxelSize" when present.
 };
 
 /**
  * Rebuild the shared complex from a multiblock of per-material triangle meshes. Shared vertices
  * are identified by "GlobalIds" when every block has them, else by identical coordinates. Each
- * block's label is its field data "Label" (else its leaf index). Returns false with a reason on
- * non-triangle cells or inconsistent sharing.
+ * block's label is its field data "Label" (else its leaf index), ranked: mapping.BlockLabel.
+ * Returns false with a reason on non-triangle cells or inconsistent sharing.
  */
 bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
   mmComplexMapping& mapping, std::string& error);

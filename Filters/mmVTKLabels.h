@@ -13,7 +13,7 @@
 #ifndef mmVTKLabels_h
 #define mmVTKLabels_h
 
-#include "Kernels/mmInterfaceComplex.h" // For LatticeToWorld
+#include "Kernels/mmGrid.h" // For Dims, LatticeToWorld
 #include "vtkDataObject.h"  // For FIELD_ASSOCIATION_POINTS
 #include "vtkInformation.h" // For the requested array name
 #include "vtkSmartPointer.h" // For vtkSmartPointer
@@ -49,19 +49,6 @@ struct mmLabelField
 bool mmGetLabels(vtkDataArray* array, int association, vtkImageData* image,
   long long backgroundLabel, mmLabelField& out, std::string& error,
   const char* requestedName = nullptr);
-
-/// In a filter: fetch SetInputArrayToProcess(0)'s array and call mmGetLabels.
-#define mmGetLabelsOfFilter(inputVector, image, field, error)                                     \
-  [&]() {                                                                                          \
-    int association_ = vtkDataObject::FIELD_ASSOCIATION_POINTS;                                    \
-    vtkDataArray* array_ = this->GetInputArrayToProcess(0, inputVector, association_);            \
-    vtkInformation* request_ = this->GetInputArrayInformation(0);                                  \
-    const char* name_ = request_ && request_->Has(vtkDataObject::FIELD_NAME())                    \
-      ? request_->Get(vtkDataObject::FIELD_NAME())                                                 \
-      : nullptr;                                                                                   \
-    return mmGetLabels(                                                                            \
-      array_, association_, image, this->BackgroundLabel, field, error, name_);                    \
-  }()
 
 /// A new array like the input label array holding Values[ids[v]] for every voxel.
 vtkSmartPointer<vtkDataArray> mmMakeLabelArray(const mmLabelField& field, const std::int32_t* ids);

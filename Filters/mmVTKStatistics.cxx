@@ -1,13 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmVTKStatistics.h"
 
-#include "mmVTKLabels.h"
-
-#include "vtkAlgorithm.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
-#include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkTable.h"
 #include "vtkTypeInt64Array.h"
@@ -93,29 +89,6 @@ void mmSetScalar(vtkFieldData* fd, const char* name, double value)
   a->InsertNextValue(value);
   fd->RemoveArray(name);
   fd->AddArray(a);
-}
-
-bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
-  const mm::CureParameters& p, mm::CureResult& result, std::string& error)
-{
-  result = mm::CureLabels(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels,
-    p, [self](double f) {
-      self->UpdateProgress(f);
-      return !self->GetAbortExecute();
-    });
-  if (result.Aborted)
-  {
-    output->Initialize();
-    return true;
-  }
-  if (!result.Error.empty())
-  {
-    output->Initialize();
-    error = result.Error;
-    return false;
-  }
-  mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
-  return true;
 }
 
 void mmAddFlowFigures(vtkFieldData* fd, const mm::FlowResult& r)

@@ -14,8 +14,6 @@
 #include "Kernels/mmGeometricFlow.h"
 #include "Kernels/mmVoxelCures.h"
 
-#include <string>
-
 class vtkFieldData;
 class vtkTable;
 
@@ -33,17 +31,5 @@ void mmAddFlowFigures(vtkFieldData* fd, const mm::FlowResult& r);
 
 /// Set a one-value double array `name` in field data (replacing one of the same name).
 void mmSetScalar(vtkFieldData* fd, const char* name, double value);
-
-class vtkAlgorithm;
-class vtkImageData;
-struct mmLabelField;
-/**
- * The shared body of the cure filters once the labels are fetched: run mm::CureLabels on
- * `field` with progress and abort, then replace the label array of `output` (a shallow copy of
- * the input). Returns false with `error` set when the cure failed (output emptied); an abort
- * empties the output and returns true.
- */
-bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
-  const mm::CureParameters& p, mm::CureResult& result, std::string& error);
 
 #endif

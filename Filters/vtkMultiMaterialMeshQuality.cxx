@@ -3,6 +3,7 @@
 
 #include "Kernels/mmMeshChecks.h"
 #include "Kernels/mmParallel.h"
+#include "mmVTKComplex.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -104,7 +105,7 @@ int vtkMultiMaterialMeshQuality::RequestData(
     double Volume = 0, Area = 0;
     bool OnlyTriangles = true;
     bool BadPointIds = false;
-    std::set<long long> Others;
+    std::set<long double> Others; ///< Exact for every 64-bit label (mmExactLabelValue).
   };
   std::vector<Figures> figures(blocks.size());
   // Largest blocks first, one block per task (blocks differ in size by orders of magnitude).
@@ -174,10 +175,10 @@ int vtkMultiMaterialMeshQuality::RequestData(
       if (bl->GetNumberOfComponents() == 2)
       {
         bool first = true;
-        long long last = 0;
+        long double last = 0;
         for (vtkIdType t = 0; t < bl->GetNumberOfTuples(); ++t)
         {
-          const long long o = static_cast<long long>(bl->GetComponent(t, 1));
+          const long double o = mmExactLabelValue(bl, t, 1);
           if (first || o != last)
             f.Others.insert(o);
           first = false;
@@ -205,8 +206,9 @@ int vtkMultiMaterialMeshQuality::RequestData(
     vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
     vtkDataArray* vv = pd->GetFieldData()->GetArray("VoxelVolume");
     const double voxelVolume = vv && vv->GetNumberOfTuples() ? vv->GetComponent(0, 0) : 0.0;
-    const std::int64_t iv[] = { lab && lab->GetNumberOfTuples() ? static_cast<std::int64_t>(lab->GetComponent(0, 0)) : leaf,
-      q.Triangles, topo.Vertices, topo.Closed() ? 1 : 0, topo.BoundaryEdges, topo.NonManifoldEdges,
+    const std::int64_t label =
+      lab && lab->GetNumberOfTuples() ? static_cast<std::int64_t>(mmExactLabelValue(lab)) : leaf;
+    const std::int64_t iv[] = { label, q.Triangles, topo.Vertices, topo.Closed() ? 1 : 0, topo.BoundaryEdges, topo.NonManifoldEdges,
       topo.NonManifoldVertices, topo.MisorientedEdges, topo.Components, topo.Genus };
     for (std::size_t c = 0; c < ints.size(); ++c)
       ints[c]->InsertNextValue(iv[c]);
@@ -217,7 +219,7 @@ int vtkMultiMaterialMeshQuality::RequestData(
       dbls[c]->InsertNextValue(dv[c]);
     std::ostringstream s;
     for (auto o = f.Others.begin(); o != f.Others.end(); ++o)
-      s << (o == f.Others.begin() ? "" : " ") << *o;
+      s << (o == f.Others.begin() ? "" : " ") << mmExactLabelText(*o);
     shares->InsertNextValue(s.str());
   }
   return 1;

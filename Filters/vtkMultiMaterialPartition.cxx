@@ -4,6 +4,7 @@
 #include "Kernels/mmVoxelCures.h"
 #include "Kernels/mmTiming.h"
 #include "mmVTKComplex.h"
+#include "mmVTKFilter.h"
 #include "mmVTKLabels.h"
 
 #include "vtkDataArray.h"
@@ -51,7 +52,9 @@ int vtkMultiMaterialPartition::RequestData(
   mm::PhaseTimer timer("partition", "MM_PARTITION_TIMING");
   mmLabelField field;
   std::string error;
-  if (!mmGetLabelsOfFilter(inputVector, input, field, error))
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  if (!mmGetSelectedLabels(this, array, association, input, this->BackgroundLabel, field, error))
   {
     vtkErrorMacro(<< error);
     return 0;
@@ -75,11 +78,7 @@ int vtkMultiMaterialPartition::RequestData(
   mm::InterfaceComplex complex;
   bool aborted = false;
   mm::BuildFromVoxels(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels,
-    field.Map, complex, [this, &aborted](double f) {
-      this->UpdateProgress(0.8 * f);
-      aborted = this->GetAbortExecute() != 0;
-      return !aborted;
-    });
+    field.Map, complex, mmProgress(this, 0.0, 0.8, &aborted));
   if (aborted)
   {
     return 1;

@@ -2,6 +2,7 @@
 #include "vtkTinyRegionCure.h"
 
 #include "Kernels/mmVoxelCures.h"
+#include "mmVTKFilter.h"
 #include "mmVTKLabels.h"
 #include "mmVTKStatistics.h"
 
@@ -44,7 +45,9 @@ int vtkTinyRegionCure::RequestData(
   }
   mmLabelField field;
   std::string error;
-  if (!mmGetLabelsOfFilter(inputVector, input, field, error))
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  if (!mmGetSelectedLabels(this, array, association, input, this->BackgroundLabel, field, error))
   {
     vtkErrorMacro(<< error);
     return 0;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file mmGrid.h
- * @brief Voxel grid geometry shared by every kernel: dimensions, indexing, the 2x2x2 cube.
+ * @brief Voxel grid geometry shared by every kernel: dimensions, indexing, the lattice-to-world
+ * map, the 2x2x2 cube.
  *
  * Kernels work on a dense voxel array of compact label ids (int32, x fastest). The image's
  * outside counts as the background label: the helpers below return the background id for
@@ -38,6 +39,21 @@ struct Dims
   bool Inside(int i, int j, int k) const
   {
     return i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
+  }
+};
+
+/**
+ * Affine map from lattice coordinates (voxel corner (i,j,k), 0 <= i <= nx) to world
+ * coordinates: x = M[r][0]*i + M[r][1]*j + M[r][2]*k + M[r][3].
+ */
+struct LatticeToWorld
+{
+  double M[3][4] = { { 1, 0, 0, 0 }, { 0, 1, 0, 0 }, { 0, 0, 1, 0 } };
+  double Determinant() const
+  {
+    return this->M[0][0] * (this->M[1][1] * this->M[2][2] - this->M[1][2] * this->M[2][1]) -
+      this->M[0][1] * (this->M[1][0] * this->M[2][2] - this->M[1][2] * this->M[2][0]) +
+      this->M[0][2] * (this->M[1][0] * this->M[2][1] - this->M[1][1] * this->M[2][0]);
   }
 };
 

@@ -20,13 +20,6 @@ void InterfaceComplex::Clear()
   this->NumberOfLabels = 0;
 }
 
-double LatticeToWorld::Determinant() const
-{
-  return this->M[0][0] * (this->M[1][1] * this->M[2][2] - this->M[1][2] * this->M[2][1]) -
-    this->M[0][1] * (this->M[1][0] * this->M[2][2] - this->M[1][2] * this->M[2][0]) +
-    this->M[0][2] * (this->M[1][0] * this->M[2][1] - this->M[1][1] * this->M[2][0]);
-}
-
 //------------------------------------------------------------------------------
 void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t background,
   int numLabels, const LatticeToWorld& map, InterfaceComplex& out,

@@ -20,7 +20,7 @@
 #ifndef mmInterfaceComplex_h
 #define mmInterfaceComplex_h
 
-#include "mmGrid.h"
+#include "mmGrid.h" // For Dims, LatticeToWorld, ProgressFunction
 
 #include <cstdint> // For int32_t
 #include <vector>  // For std::vector
@@ -40,16 +40,6 @@ struct InterfaceComplex
   std::size_t NumberOfPoints() const { return Points.size() / 3; }
   std::size_t NumberOfTriangles() const { return Triangles.size() / 3; }
   void Clear();
-};
-
-/**
- * Affine map from lattice coordinates (voxel corner (i,j,k), 0 <= i <= nx) to world
- * coordinates: x = M[r][0]*i + M[r][1]*j + M[r][2]*k + M[r][3].
- */
-struct LatticeToWorld
-{
-  double M[3][4] = { { 1, 0, 0, 0 }, { 0, 1, 0, 0 }, { 0, 0, 1, 0 } };
-  double Determinant() const;
 };
 
 /**

@@ -2,7 +2,8 @@
 /**
  * @file mmTiming.h
  * @brief Phase timings for benchmarks: printed to stderr only when an environment variable is
- * set (MM_CURE_TIMING, MM_PARTITION_TIMING, MM_FLOW_TIMING), free otherwise.
+ * set (MM_CURE_TIMING, MM_PARTITION_TIMING, MM_FLOW_TIMING), free otherwise. Private to the
+ * module (not installed).
  */
 #ifndef mmTiming_h
 #define mmTiming_h
@@ -10,6 +11,7 @@
 #include <chrono>  // For steady_clock
 #include <cstdio>  // For fprintf
 #include <cstdlib> // For getenv
+#include <string>  // For std::string
 
 namespace mm
 {
@@ -24,6 +26,7 @@ public:
   {
   }
   /// Print the time since the previous Lap (or the construction), labelled `phase`.
+  void Lap(const std::string& phase) { this->Lap(phase.c_str()); }
   void Lap(const char* phase)
   {
     if (!this->On)

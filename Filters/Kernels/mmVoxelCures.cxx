@@ -2,12 +2,10 @@
 #include "mmVoxelCures.h"
 
 #include "mmParallel.h"
+#include "mmTiming.h"
 
 #include <algorithm>
 #include <array>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <numeric>
 
@@ -870,14 +868,9 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
   else
     input32.assign(ids, ids + n);
   // MM_CURE_TIMING=1 prints the time of each phase to stderr (for benchmarks).
-  const bool timing = std::getenv("MM_CURE_TIMING") != nullptr;
-  auto clock0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what, int it) {
-    const auto now = std::chrono::steady_clock::now();
-    if (timing)
-      std::fprintf(stderr, "cure: iteration %d %s %.3f s\n", it, what,
-        std::chrono::duration<double>(now - clock0).count());
-    clock0 = now;
+  PhaseTimer timer("cure", "MM_CURE_TIMING");
+  auto lap = [&timer](const char* what, int it) {
+    timer.Lap("iteration " + std::to_string(it) + " " + what);
   };
   for (int it = 0; it < p.MaximumIterations; ++it)
   {

@@ -224,3 +224,25 @@ TEST(MultiMaterialMesh, StageErrorIsTheFiltersError)
   EXPECT_NE(whole->ErrorText.find(first), std::string::npos) << whole->ErrorText;
   EXPECT_EQ(mesh->GetOutput()->GetNumberOfBlocks(), 0u);
 }
+
+// The quality table's labels are exact above 2^53 (they were read through double).
+TEST(MultiMaterialMesh, QualityLabelsExact)
+{
+  mmdata::LabelVolume v = mmdata::TwoCubes(mmdata::Contact::Face, 3);
+  const std::vector<vtkTypeInt64> values = { 0, (vtkTypeInt64(1) << 60) + 1,
+    (vtkTypeInt64(1) << 60) + 3 };
+  auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(),
+    mmtest::MakeTypedLabels<vtkTypeInt64>(VTK_TYPE_INT64, v, values, "labels"));
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  mesh->SetMinimumRegionSize(1);
+  mesh->Update();
+  vtkTable* t = mesh->GetQuality();
+  ASSERT_EQ(t->GetNumberOfRows(), 2);
+  for (vtkIdType r = 0; r < 2; ++r)
+  {
+    EXPECT_EQ(t->GetValueByName(r, "Label").ToTypeInt64(), values[r + 1]);
+    EXPECT_EQ(t->GetValueByName(r, "SharesWith").ToString(),
+      "0 " + std::to_string(values[2 - r]));
+  }
+}

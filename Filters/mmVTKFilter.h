@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file mmVTKFilter.h
+ * @brief Private: what the module's filters do the same way, as TTK's ttkAlgorithm holds it for
+ * its filters: fetch the label array chosen by SetInputArrayToProcess(0, ...), adapt a kernel's
+ * progress callback to UpdateProgress and the abort flag, and the cure filters' common body.
+ * Plain functions on vtkAlgorithm, so filters of any VTK superclass use them.
+ */
+#ifndef mmVTKFilter_h
+#define mmVTKFilter_h
+
+#include "Kernels/mmGrid.h"       // For mm::ProgressFunction
+#include "Kernels/mmVoxelCures.h" // For mm::CureParameters, mm::CureResult
+
+#include <string> // For std::string
+
+class vtkAlgorithm;
+class vtkDataArray;
+class vtkImageData;
+struct mmLabelField;
+
+/**
+ * The labels of `image` chosen by `self`'s SetInputArrayToProcess(0, ...): `array` and
+ * `association` are what `self->GetInputArrayToProcess(0, inputVector, association)` returned
+ * (protected in vtkAlgorithm, so the filter fetches them), the requested name comes from
+ * `self`'s input array information. mmGetLabels with a one-line reason on failure.
+ */
+bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
+  vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error);
+
+/**
+ * A kernel's progress callback for `self`: a kernel fraction f is reported as
+ * UpdateProgress(lo + (hi - lo) f); the kernel is asked to stop when `self` is aborted, and
+ * `*aborted` (if given) says whether it was.
+ */
+mm::ProgressFunction mmProgress(
+  vtkAlgorithm* self, double lo = 0.0, double hi = 1.0, bool* aborted = nullptr);
+
+/**
+ * The shared body of the cure filters once the labels are fetched: run mm::CureLabels on
+ * `field` with progress and abort, then replace the label array of `output` (a shallow copy of
+ * the input). Returns false with `error` set when the cure failed (output emptied); an abort
+ * empties the output and returns true.
+ */
+bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
+  const mm::CureParameters& p, mm::CureResult& result, std::string& error);
+
+#endif
