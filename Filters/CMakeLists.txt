@@ -33,7 +33,8 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmInterfaceComplex.h"
   "${_mm_dir}/Kernels/mmGeometricFlow.h"
   "${_mm_dir}/Kernels/mmMeshChecks.h"
-  "${_mm_dir}/Kernels/mmParallel.h")
+  "${_mm_dir}/Kernels/mmParallel.h"
+  "${_mm_dir}/Kernels/mmUnionFind.h")
 vtk_module_add_module(MultiMaterial::Filters
   CLASSES ${mm_classes}
   SOURCES ${mm_kernel_sources}

@@ -2,6 +2,7 @@
 #include "mmMeshChecks.h"
 
 #include "mmParallel.h"
+#include "mmUnionFind.h"
 
 #include <algorithm>
 #include <cmath>
@@ -401,17 +402,60 @@ double RadiusRatio(const double a[3], const double b[3], const double c[3])
   return 2 * r / R;
 }
 
+namespace
+{
+/// One QualitySummary built triangle by triangle (the accumulation of both summaries below).
+class QualityAccumulator
+{
+public:
+  void Reserve(std::size_t n) { this->Angles.reserve(n); }
+  void Add(double angle, double radiusRatio)
+  {
+    QualitySummary& q = this->Q;
+    if (this->Angles.empty())
+    {
+      q.AngleHistogram.assign(12, 0);
+      q.MinimumAngle = 180;
+      q.MinimumRadiusRatio = 1;
+    }
+    this->Angles.push_back(angle);
+    q.MeanRadiusRatio += radiusRatio; // the sum until Finish
+    q.MinimumRadiusRatio = std::min(q.MinimumRadiusRatio, radiusRatio);
+    q.MinimumAngle = std::min(q.MinimumAngle, angle);
+    q.ShareBelow25 += angle < 25 ? 1 : 0;
+    ++q.AngleHistogram[std::min(11, std::max(0, static_cast<int>(angle / 5.0)))];
+  }
+  /// The summary (all zero, 12 empty bins, without triangles).
+  QualitySummary Finish()
+  {
+    QualitySummary& q = this->Q;
+    q.Triangles = static_cast<std::int64_t>(this->Angles.size());
+    if (this->Angles.empty())
+    {
+      q = QualitySummary();
+      q.AngleHistogram.assign(12, 0);
+      return q;
+    }
+    std::nth_element(
+      this->Angles.begin(), this->Angles.begin() + this->Angles.size() / 2, this->Angles.end());
+    q.MedianMinimumAngle = this->Angles[this->Angles.size() / 2];
+    q.ShareBelow25 /= static_cast<double>(q.Triangles);
+    q.MeanRadiusRatio /= static_cast<double>(q.Triangles);
+    return q;
+  }
+
+private:
+  QualitySummary Q;
+  std::vector<double> Angles;
+};
+} // namespace
+
 QualitySummary SummarizeQuality(const std::vector<double>& points,
   const std::vector<std::int32_t>& triangles, const std::vector<std::uint8_t>* select)
 {
-  QualitySummary q;
-  q.AngleHistogram.assign(12, 0);
-  std::vector<double> angles;
-  double rrSum = 0;
-  q.MinimumRadiusRatio = 1;
-  q.MinimumAngle = 180;
+  QualityAccumulator q;
   const std::size_t nt = triangles.size() / 3;
-  angles.reserve(nt);
+  q.Reserve(nt);
   for (std::size_t t = 0; t < nt; ++t)
   {
     if (select && !(*select)[t])
@@ -419,27 +463,9 @@ QualitySummary SummarizeQuality(const std::vector<double>& points,
     const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
     const double* b = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
     const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
-    const double ang = MinimumAngle(a, b, c);
-    const double rr = RadiusRatio(a, b, c);
-    angles.push_back(ang);
-    rrSum += rr;
-    q.MinimumRadiusRatio = std::min(q.MinimumRadiusRatio, rr);
-    q.MinimumAngle = std::min(q.MinimumAngle, ang);
-    q.ShareBelow25 += ang < 25 ? 1 : 0;
-    ++q.AngleHistogram[std::min(11, std::max(0, static_cast<int>(ang / 5.0)))];
+    q.Add(MinimumAngle(a, b, c), RadiusRatio(a, b, c));
   }
-  q.Triangles = static_cast<std::int64_t>(angles.size());
-  if (angles.empty())
-  {
-    q.MinimumAngle = 0;
-    q.MinimumRadiusRatio = 0;
-    return q;
-  }
-  std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
-  q.MedianMinimumAngle = angles[angles.size() / 2];
-  q.ShareBelow25 /= static_cast<double>(q.Triangles);
-  q.MeanRadiusRatio = rrSum / static_cast<double>(q.Triangles);
-  return q;
+  return q.Finish();
 }
 
 MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tris)
@@ -464,14 +490,8 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
   // the corner's outgoing edge when u <= w, as an incoming edge when the other end is higher),
   // so every vertex sorts only its own few edges. Components: union-find over triangles
   // sharing an edge.
-  std::vector<std::int32_t> parent(nt);
-  for (std::size_t t = 0; t < nt; ++t)
-    parent[t] = static_cast<std::int32_t>(t);
-  auto find = [&](std::int32_t x) {
-    while (parent[x] != x)
-      x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind<std::int32_t> components;
+  components.Reset(nt);
   struct E
   {
     std::int64_t Hi;
@@ -507,11 +527,7 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
       else if (edges[s].Forward == edges[s + 1].Forward)
         ++m.MisorientedEdges;
       for (std::size_t q = s + 1; q < e; ++q)
-      {
-        const std::int32_t a = find(edges[s].T), b = find(edges[q].T);
-        if (a != b)
-          parent[std::max(a, b)] = std::min(a, b);
-      }
+        components.Unite(edges[s].T, edges[q].T);
       s = e;
     }
   }
@@ -519,7 +535,8 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
   // single cycle (or a single path on a boundary).
   std::vector<std::pair<std::int64_t, std::int64_t>> link;
   std::vector<std::int64_t> lv;
-  std::vector<std::int32_t> lp, deg; // reused: no allocation per vertex
+  std::vector<std::int32_t> deg; // reused: no allocation per vertex
+  UnionFind<std::int32_t> linked;
   for (std::size_t v = 0; v < np; ++v)
   {
     if (off[v] == off[v + 1])
@@ -538,37 +555,28 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
     const std::size_t nlv = static_cast<std::size_t>(std::unique(lv.begin(), lv.end()) - lv.begin());
     lv.resize(nlv);
     // Union-find over link vertices; one component and degrees <= 2.
-    lp.resize(nlv);
+    linked.Reset(nlv);
     deg.assign(nlv, 0);
-    for (std::size_t q = 0; q < nlv; ++q)
-      lp[q] = static_cast<std::int32_t>(q);
-    auto lf = [&](std::int32_t x) {
-      while (lp[x] != x)
-        x = lp[x] = lp[lp[x]];
-      return x;
-    };
     for (const auto& e : link)
     {
       const auto a = static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.first) - lv.begin());
       const auto b = static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.second) - lv.begin());
       ++deg[a];
       ++deg[b];
-      const auto ra = lf(a), rb = lf(b);
-      if (ra != rb)
-        lp[std::max(ra, rb)] = std::min(ra, rb);
+      linked.Unite(a, b);
     }
     bool ok = true;
     int roots = 0;
     for (std::size_t q = 0; q < nlv; ++q)
     {
       ok = ok && deg[q] <= 2;
-      roots += lf(static_cast<std::int32_t>(q)) == static_cast<std::int32_t>(q);
+      roots += linked.Find(static_cast<std::int32_t>(q)) == static_cast<std::int32_t>(q);
     }
     if (!ok || roots != 1)
       ++m.NonManifoldVertices;
   }
   for (std::size_t t = 0; t < nt; ++t)
-    m.Components += find(static_cast<std::int32_t>(t)) == static_cast<std::int32_t>(t);
+    m.Components += components.Find(static_cast<std::int32_t>(t)) == static_cast<std::int32_t>(t);
   m.EulerCharacteristic = m.Vertices - m.Edges + static_cast<std::int64_t>(nt);
   m.Genus = (2 * m.Components - m.EulerCharacteristic) / 2;
   return m;
@@ -591,46 +599,19 @@ std::vector<QualitySummary> SummarizeQualityByLabel(const std::vector<double>& p
     }
   });
   const std::size_t nl = static_cast<std::size_t>(numberOfLabels) + 1;
-  std::vector<std::vector<double>> angles(nl);
-  std::vector<QualitySummary> out(nl);
-  auto add = [](QualitySummary& q, std::vector<double>& list, double ang, double r) {
-    if (q.AngleHistogram.empty())
-    {
-      q.AngleHistogram.assign(12, 0);
-      q.MinimumAngle = 180;
-      q.MinimumRadiusRatio = 1;
-    }
-    list.push_back(ang);
-    q.MeanRadiusRatio += r;
-    q.MinimumRadiusRatio = std::min(q.MinimumRadiusRatio, r);
-    q.MinimumAngle = std::min(q.MinimumAngle, ang);
-    q.ShareBelow25 += ang < 25 ? 1 : 0;
-    ++q.AngleHistogram[std::min(11, std::max(0, static_cast<int>(ang / 5.0)))];
-  };
-  overall = QualitySummary();
-  std::vector<double> all;
-  all.reserve(nt);
+  std::vector<QualityAccumulator> labels(nl);
+  QualityAccumulator all;
+  all.Reserve(nt);
   for (std::size_t t = 0; t < nt; ++t)
   {
-    add(overall, all, angle[t], rr[t]);
-    add(out[inner[t] + 1], angles[inner[t] + 1], angle[t], rr[t]);
-    add(out[outer[t] + 1], angles[outer[t] + 1], angle[t], rr[t]);
+    all.Add(angle[t], rr[t]);
+    labels[inner[t] + 1].Add(angle[t], rr[t]);
+    labels[outer[t] + 1].Add(angle[t], rr[t]);
   }
-  auto finish = [](QualitySummary& q, std::vector<double>& list) {
-    q.Triangles = static_cast<std::int64_t>(list.size());
-    if (list.empty())
-    {
-      q.AngleHistogram.assign(12, 0);
-      return;
-    }
-    std::nth_element(list.begin(), list.begin() + list.size() / 2, list.end());
-    q.MedianMinimumAngle = list[list.size() / 2];
-    q.ShareBelow25 /= static_cast<double>(q.Triangles);
-    q.MeanRadiusRatio /= static_cast<double>(q.Triangles);
-  };
-  finish(overall, all);
+  overall = all.Finish();
+  std::vector<QualitySummary> out(nl);
   for (std::size_t l = 0; l < nl; ++l)
-    finish(out[l], angles[l]);
+    out[l] = labels[l].Finish();
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include "mmParallel.h"
 #include "mmTiming.h"
+#include "mmUnionFind.h"
 
 #include <algorithm>
 #include <array>
@@ -17,36 +18,7 @@ namespace
 //---------------------------------------------------------------- union-find on voxels
 // Roots are always the smallest voxel index of their set (deterministic, and the root doubles
 // as the seed of a flood fill).
-struct UnionFind
-{
-  std::vector<std::int32_t> Parent;
-  std::vector<std::int32_t> Size; // valid at roots
-
-  std::int32_t Find(std::int32_t x)
-  {
-    while (Parent[x] != x)
-    {
-      Parent[x] = Parent[Parent[x]];
-      x = Parent[x];
-    }
-    return x;
-  }
-  void Unite(std::int32_t a, std::int32_t b)
-  {
-    a = Find(a);
-    b = Find(b);
-    if (a == b)
-    {
-      return;
-    }
-    if (b < a)
-    {
-      std::swap(a, b);
-    }
-    Parent[b] = a;
-    Size[a] += Size[b];
-  }
-};
+using VoxelSets = UnionFind<std::int32_t, true>;
 
 // Build the 6-connected components of equal labels. A fresh voxel joins its -x neighbour's set
 // directly; its -y (-z) union is skipped when the -x, -y and -x-y (-x, -z, -x-z) neighbours all
@@ -55,7 +27,7 @@ struct UnionFind
 // parallel (every union of a slab stays inside it), then joined across the planes between
 // slabs. Roots are the smallest index of their set, so the sets, roots and sizes are those of
 // the sequential loop for any number of slabs.
-void BuildComponents(const std::int32_t* ids, const Dims& d, UnionFind& uf)
+void BuildComponents(const std::int32_t* ids, const Dims& d, VoxelSets& uf)
 {
   const std::size_t n = d.Size();
   uf.Parent.resize(n);
@@ -363,7 +335,7 @@ RegionCount CountRegions(const std::int32_t* ids, const Dims& d, int numLabels)
   RegionCount r;
   if (d.Empty())
     return r;
-  UnionFind uf;
+  VoxelSets uf;
   BuildComponents(ids, d, uf);
   std::vector<std::int64_t> largest(static_cast<std::size_t>(numLabels), 0);
   const std::size_t n = d.Size();
@@ -407,7 +379,7 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
     return result;
   }
   const std::size_t n = d.Size();
-  UnionFind uf;
+  VoxelSets uf;
   BuildComponents(ids, d, uf);
 
   // The region being absorbed is marked in place: its voxels hold ~label (negative) until they
