@@ -13,12 +13,21 @@ set(mm_classes)
 foreach(c IN LISTS classes)
   list(APPEND mm_classes "${_mm_dir}/${c}")
 endforeach()
-set(mm_kernel_sources
+# The kernels: plain C++ without VTK, a static library of their own (their unit tests link it
+# alone); the module links it whole, so every kernel function is in the module's library too.
+add_library(mmKernels STATIC
   "${_mm_dir}/Kernels/mmVoxelCures.cxx"
   "${_mm_dir}/Kernels/mmInterfaceComplex.cxx"
   "${_mm_dir}/Kernels/mmGeometricFlow.cxx"
   "${_mm_dir}/Kernels/mmMeshChecks.cxx"
-  "${_mm_dir}/Kernels/mmParallel.cxx"
+  "${_mm_dir}/Kernels/mmParallel.cxx")
+find_package(Threads REQUIRED) # mmParallel: std::thread
+target_link_libraries(mmKernels PUBLIC Threads::Threads)
+target_include_directories(mmKernels PUBLIC "${_mm_dir}") # "Kernels/mmX.h"
+target_compile_features(mmKernels PUBLIC cxx_std_17)
+target_compile_options(mmKernels PRIVATE ${MM_WARNINGS})
+set_target_properties(mmKernels PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set(mm_module_sources
   "${_mm_dir}/mmVTKLabels.cxx"
   "${_mm_dir}/mmVTKComplex.cxx"
   "${_mm_dir}/mmVTKStatistics.cxx"
@@ -37,7 +46,7 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmUnionFind.h")
 vtk_module_add_module(MultiMaterial::Filters
   CLASSES ${mm_classes}
-  SOURCES ${mm_kernel_sources}
+  SOURCES ${mm_module_sources}
   # Public, not wrapped: files in and out, the run report (mmmesh, the fuzz target, tests).
   NOWRAP_HEADERS
     "${_mm_dir}/mmIO.h"
@@ -54,5 +63,6 @@ install(FILES ${mm_kernel_headers}
 vtk_module_include(MultiMaterial::Filters PUBLIC
   "$<BUILD_INTERFACE:${_mm_dir}>")
 find_package(ZLIB REQUIRED) # mmNiftiCheck.cxx reads NIfTI headers (.nii and .nii.gz)
-vtk_module_link(MultiMaterial::Filters PRIVATE ZLIB::ZLIB)
+vtk_module_link(MultiMaterial::Filters PRIVATE ZLIB::ZLIB
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,mmKernels>")
 vtk_module_compile_options(MultiMaterial::Filters PRIVATE ${MM_WARNINGS})

@@ -26,15 +26,27 @@ function(mm_add_gtest name)
     PROPERTIES TIMEOUT 300 LABELS "${name}")
 endfunction()
 
+# mm_add_kernel_gtest(Name): a kernel unit test, linked with the kernel library alone (no VTK).
+function(mm_add_kernel_gtest name)
+  add_executable(${name} Cxx/${name}.cxx Cxx/mmMeshChecker.h Cxx/mmVoxelTestHelpers.h)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main mmKernels mmPhantoms)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+  target_compile_options(${name} PRIVATE ${MM_WARNINGS})
+  gtest_discover_tests(${name}
+    TEST_PREFIX "${name}."
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 300 LABELS "${name}")
+endfunction()
+
 mm_add_gtest(TestPhantoms "-PhantomFile.*") # PhantomFile: run by mmphantom.read below
-mm_add_gtest(TestVoxelCures)
+mm_add_kernel_gtest(TestVoxelCures)
 mm_add_gtest(TestCureFilters)
 mm_add_gtest(TestPartition)
 mm_add_gtest(TestFlow)
 mm_add_gtest(TestBadInput)
 mm_add_gtest(TestChainFuzz)
 mm_add_gtest(TestDeterminism)
-mm_add_gtest(TestMeshChecks)
+mm_add_kernel_gtest(TestMeshChecks)
 mm_add_gtest(TestIO)
 mm_add_gtest(TestMultiMaterialMesh)
 target_link_libraries(TestIO PRIVATE VTK::jsoncpp) # parses the --stats JSON back

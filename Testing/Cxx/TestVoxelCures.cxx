@@ -6,7 +6,7 @@
 #include "Kernels/mmVoxelCures.h"
 #include "mmMeshChecker.h"
 #include "mmPhantoms.h"
-#include "mmTestHelpers.h"
+#include "mmVoxelTestHelpers.h"
 
 #include <gtest/gtest.h>
 
