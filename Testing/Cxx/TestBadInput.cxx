@@ -50,12 +50,7 @@ namespace
 using mmtest::ErrorObserver;
 using mmtest::ImageGeometry;
 
-void Watch(vtkAlgorithm* a, ErrorObserver* o)
-{
-  a->AddObserver(vtkCommand::ErrorEvent, o);
-  a->AddObserver(vtkCommand::WarningEvent, o);
-  a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, o);
-}
+using mmtest::Watch;
 
 /// A label array of type A (any vtkAOSDataArrayTemplate) from values, one per voxel.
 template <typename A, typename T>

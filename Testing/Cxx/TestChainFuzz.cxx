@@ -164,12 +164,7 @@ mmdata::LabelVolume Generate(const FuzzCase& c)
   }
 }
 
-void Watch(vtkAlgorithm* a, mmtest::ErrorObserver* o)
-{
-  a->AddObserver(vtkCommand::ErrorEvent, o);
-  a->AddObserver(vtkCommand::WarningEvent, o);
-  a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, o);
-}
+using mmtest::Watch;
 
 /// The invariant a violation belongs to (for the summary).
 std::string Category(const std::string& stage, const std::string& v)

@@ -626,21 +626,7 @@ TEST(CureFilters, MaximumLoopsReachedIsAnError)
 }
 
 //------------------------------------------------------------------------------ progress, abort
-namespace
-{
-struct ProgressRecorder : public vtkCommand
-{
-  static ProgressRecorder* New() { return new ProgressRecorder; }
-  void Execute(vtkObject* caller, unsigned long, void* data) override
-  {
-    this->Values.push_back(*static_cast<double*>(data));
-    if (this->AbortAfter >= 0 && static_cast<int>(this->Values.size()) > this->AbortAfter)
-      vtkAlgorithm::SafeDownCast(caller)->SetAbortExecute(1);
-  }
-  std::vector<double> Values;
-  int AbortAfter = -1;
-};
-} // namespace
+using mmtest::ProgressRecorder;
 
 TEST(CureFilters, ProgressAndAbort)
 {

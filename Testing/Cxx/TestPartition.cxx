@@ -1062,24 +1062,12 @@ TEST(Partition, Errors)
 
 TEST(Partition, ProgressAndAbort)
 {
-  struct Recorder : public vtkCommand
-  {
-    static Recorder* New() { return new Recorder; }
-    void Execute(vtkObject* caller, unsigned long, void* data) override
-    {
-      Values.push_back(*static_cast<double*>(data));
-      if (Abort)
-        vtkAlgorithm::SafeDownCast(caller)->SetAbortExecute(1);
-    }
-    std::vector<double> Values;
-    bool Abort = false;
-  };
   const mmdata::LabelVolume v = Cured(mmdata::RandomBlobs(12, 12, 12, 4, 5), 1);
   auto image = mmtest::MakeImage(v.Dims, Geometry(0, false), mmtest::MakeIntLabels(v));
   for (const bool abort : { false, true })
   {
-    vtkNew<Recorder> r;
-    r->Abort = abort;
+    vtkNew<mmtest::ProgressRecorder> r;
+    r->AbortAfter = abort ? 0 : -1;
     vtkNew<mmtest::ErrorObserver> obs;
     vtkNew<vtkMultiMaterialPartition> p;
     p->AddObserver(vtkCommand::ProgressEvent, r);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file mmTestHelpers.h
- * @brief Test-side helpers: error observer, label images of every integral type, label arrays
+ * @brief Test-side helpers: error observer and Watch, progress recorder, label images of every integral type, label arrays
  * back to int32 volumes, triangles of a vtkPolyData (and, from mmVoxelTestHelpers.h,
  * 6-connected regions). No project code here.
  */
@@ -12,9 +12,11 @@
 #include "mmVoxelTestHelpers.h" // EnvInt, Regions6, CheckMinimumRegionSize
 
 #include "vtkCellArray.h"
+#include "vtkAlgorithm.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkExecutive.h"
 #include "vtkImageData.h"
 #include "vtkIdTypeArray.h"
 #include "vtkPointData.h"
@@ -65,6 +67,29 @@ public:
   int Warnings = 0;
   std::string ErrorText;
   std::string WarningText;
+};
+
+/// Observe the errors and warnings of `a` and the errors of its executive with `o`.
+inline void Watch(vtkAlgorithm* a, ErrorObserver* o)
+{
+  a->AddObserver(vtkCommand::ErrorEvent, o);
+  a->AddObserver(vtkCommand::WarningEvent, o);
+  a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, o);
+}
+
+//------------------------------------------------------------------------------ progress
+/// Records ProgressEvent values; aborts its caller after AbortAfter reports (-1: never).
+struct ProgressRecorder : public vtkCommand
+{
+  static ProgressRecorder* New() { return new ProgressRecorder; }
+  void Execute(vtkObject* caller, unsigned long, void* data) override
+  {
+    this->Values.push_back(*static_cast<double*>(data));
+    if (this->AbortAfter >= 0 && static_cast<int>(this->Values.size()) > this->AbortAfter)
+      vtkAlgorithm::SafeDownCast(caller)->SetAbortExecute(1);
+  }
+  std::vector<double> Values;
+  int AbortAfter = -1;
 };
 
 //------------------------------------------------------------------------------ label images

@@ -16,7 +16,7 @@ if(MM_BUILD_PLUGIN)
   endif()
   add_test(NAME ParaView.GUI
     COMMAND "${_py_dir}/TestGUI.sh" "${_plugin_dir}" "${CMAKE_BINARY_DIR}/Testing/paraview-gui.png")
-  set_tests_properties(ParaView.GUI PROPERTIES TIMEOUT 400 RUN_SERIAL ON)
+  set_tests_properties(ParaView.GUI PROPERTIES TIMEOUT 400 RUN_SERIAL ON SKIP_RETURN_CODE 77)
 endif()
 add_test(NAME Install.Example
   COMMAND "${_py_dir}/TestInstall.sh" "${CMAKE_BINARY_DIR}" "${CMAKE_SOURCE_DIR}")

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Start the real ParaView GUI under Xvfb with the plugin, run the one-click filter on a volume
-# and save a screenshot of the whole window. Skipped (exit 0 with a message) without Xvfb.
+# and save a screenshot of the whole window. Without Xvfb or ImageMagick: skipped (exit 77,
+# which ctest reports as "Skipped", not as passed), or failed when MM_REQUIRE_ALL_TESTS=1 (CI
+# sets it: scripts/setup.sh installs both, so a missing one there is an error).
 set -u
 PLUGIN_DIR=$1
 OUT=$2
 if ! command -v xvfb-run >/dev/null 2>&1 || ! command -v import >/dev/null 2>&1; then
-  echo "SKIP: xvfb-run or ImageMagick import missing"; exit 0
+  if [ "${MM_REQUIRE_ALL_TESTS:-0}" = 1 ]; then
+    echo "FAIL: xvfb-run or ImageMagick import missing (MM_REQUIRE_ALL_TESTS=1)"; exit 1
+  fi
+  echo "SKIP: xvfb-run or ImageMagick import missing"; exit 77
 fi
 HERE=$(cd "$(dirname "$0")" && pwd)
 rm -f "$OUT"
@@ -30,4 +35,9 @@ timeout 300 xvfb-run -a -s '-screen 0 1400x900x24' bash /tmp/mm_gui_$$.sh
 rm -f /tmp/mm_gui_$$.sh
 rm -rf "$CFG"
 [ -s "$OUT" ] || { echo "no screenshot"; exit 1; }
-echo "screenshot: $OUT"
+# The script ran to its end (mesh shown and rendered), and the window shows a coloured mesh:
+# the screenshot has many distinct colours (an empty view or a blocked dialog has a few).
+[ -f /tmp/mm_gui_ready ] || { echo "the GUI script did not finish"; exit 1; }
+COLOURS=$(identify -format %k "$OUT")
+[ "$COLOURS" -ge 1000 ] || { echo "screenshot has $COLOURS colours: no mesh shown?"; exit 1; }
+echo "screenshot: $OUT ($COLOURS colours)"

@@ -31,10 +31,56 @@ for r in range(t.GetNumberOfRows()):
     assert abs(float(row['RelativeVolumeError'])) < 0.005, row
     assert float(row['MinimumAngle']) >= 15.0, row
 assert flow.GetNumberOfRemainingIntersections() == 0
-# The one-click filter gives the same blocks.
+# The one-click filter is the stage chain: the same blocks (names, labels, points and
+# triangles, bit for bit) as vtkNonManifoldCure -> vtkMultiMaterialPartition ->
+# vtkConstrainedGeometricFlow with the same parameters; its stage parameters are the stages'.
+from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+import numpy  # noqa: E402
+
+
+def run_chain(time_step):
+    c = vtkNonManifoldCure()
+    c.SetInputData(img)
+    c.SetMinimumRegionSize(8)
+    p = vtkMultiMaterialPartition()
+    p.SetInputConnection(c.GetOutputPort())
+    f = vtkConstrainedGeometricFlow()
+    f.SetInputConnection(p.GetOutputPort())
+    f.SetTimeStep(time_step)
+    f.Update()
+    return f.GetOutput()
+
+
+def blocks(mb):
+    out = []
+    for b in range(mb.GetNumberOfBlocks()):
+        pd = mb.GetBlock(b)
+        name = mb.GetMetaData(b).Get(vtkCompositeDataSet.NAME())
+        label = pd.GetFieldData().GetArray('Label').GetValue(0)
+        pts = vtk_to_numpy(pd.GetPoints().GetData())
+        conn = vtk_to_numpy(pd.GetPolys().GetConnectivityArray())
+        out.append((name, label, pts, conn))
+    return out
+
+
+def same(a, b):
+    assert len(a) == len(b), (len(a), len(b))
+    for x, y in zip(a, b):
+        assert x[0] == y[0] and x[1] == y[1], (x[:2], y[:2])
+        assert x[2].shape == y[2].shape and numpy.array_equal(x[2], y[2]), f"points of block {x[0]}"
+        assert numpy.array_equal(x[3], y[3]), f"triangles of block {x[0]}"
+
+
 one = vtkMultiMaterialMesh()
 one.SetInputData(img)
 one.SetMinimumRegionSize(8)
 one.Update()
 assert one.GetOutput().GetNumberOfBlocks() == 4
+same(blocks(one.GetOutput()), blocks(run_chain(0.02)))
+one.GetFlowFilter().SetTimeStep(0.01)
+one.Update()
+same(blocks(one.GetOutput()), blocks(run_chain(0.01)))
+assert one.GetQuality().GetNumberOfRows() == 4
+assert one.GetCuredLabels().GetNumberOfPoints() == img.GetNumberOfPoints()
 print('wrapping OK')
