@@ -38,14 +38,6 @@
 namespace
 {
 
-#if defined(__SANITIZE_ADDRESS__)
-#define MM_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define MM_ASAN 1
-#endif
-#endif
-
 const char* Usage =
   "usage: mmmesh [options] INPUT OUTPUT\n"
   "  INPUT   label volume: .nii .nii.gz .mha .mhd .vti .nrrd (integral labels)\n"
@@ -271,7 +263,8 @@ int Run(int argc, char* argv[])
 // MM_HUGE_PAGES=0 turns this off.
 void UseHugePages(char* argv[])
 {
-#ifndef MM_ASAN
+  if (mmBuiltWithAddressSanitizer())
+    return; // never under AddressSanitizer
   const char* opt = std::getenv("MM_HUGE_PAGES");
   if (opt && std::string(opt) == "0")
     return;
@@ -292,9 +285,6 @@ void UseHugePages(char* argv[])
     setenv("GLIBC_TUNABLES", old, 1);
   else
     unsetenv("GLIBC_TUNABLES");
-#else
-  (void)argv;
-#endif
 }
 
 int main(int argc, char* argv[])

@@ -327,6 +327,15 @@ void mmErrorCatcher::Watch(vtkAlgorithm* algorithm)
   algorithm->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
 }
 
+bool mmBuiltWithAddressSanitizer()
+{
+#ifdef MM_ASAN
+  return true;
+#else
+  return false;
+#endif
+}
+
 bool mmEndsWith(const std::string& s, const std::string& e)
 {
   return s.size() >= e.size() &&

@@ -86,6 +86,10 @@ MULTIMATERIALFILTERS_EXPORT bool mmIsLabelVolumeOutput(const std::string& file);
 MULTIMATERIALFILTERS_EXPORT bool mmWriteLabelVolume(
   vtkImageData* image, const std::string& file, std::string& error);
 
+/// True when the library is built with AddressSanitizer (no address-space cap then; mmmesh
+/// does not re-execute itself for huge pages either).
+MULTIMATERIALFILTERS_EXPORT bool mmBuiltWithAddressSanitizer();
+
 /// Case-insensitive suffix test.
 MULTIMATERIALFILTERS_EXPORT bool mmEndsWith(const std::string& s, const std::string& suffix);
 

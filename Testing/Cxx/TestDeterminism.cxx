@@ -102,11 +102,7 @@ void ExpectDeterministic(F&& run, const char* what)
 /// Blobs of 8 labels with noise: tiny regions and non-manifold configurations to cure.
 vtkSmartPointer<vtkImageData> Phantom()
 {
-  mmdata::LabelVolume v = mmdata::RandomBlobs(40, 36, 32, 8, 5, 0, 5.0);
-  const mmdata::LabelVolume n = mmdata::RandomNoise(40, 36, 32, 8, 0.04, 6);
-  for (std::size_t x = 0; x < v.Size(); ++x)
-    if (n.Labels[x])
-      v.Labels[x] = n.Labels[x];
+  const mmdata::LabelVolume v = mmtest::NoisyBlobs(40, 36, 32, 8, 5, 5.0, 0.04);
   mmtest::ImageGeometry g;
   g.Spacing[0] = 0.9;
   g.Spacing[1] = 1.1;

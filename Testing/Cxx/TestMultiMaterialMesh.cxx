@@ -34,11 +34,7 @@ using mmtest::Snapshot;
 /// Blobs of 6 labels with noise (cure work), anisotropic spacing.
 vtkSmartPointer<vtkImageData> Phantom(bool cellData = false)
 {
-  mmdata::LabelVolume v = mmdata::RandomBlobs(26, 22, 20, 6, 11, 0, 4.0);
-  const mmdata::LabelVolume n = mmdata::RandomNoise(26, 22, 20, 6, 0.03, 12);
-  for (std::size_t x = 0; x < v.Size(); ++x)
-    if (n.Labels[x])
-      v.Labels[x] = n.Labels[x];
+  const mmdata::LabelVolume v = mmtest::NoisyBlobs(26, 22, 20, 6, 11, 4.0, 0.03);
   mmtest::ImageGeometry g;
   g.Spacing[0] = 0.8;
   g.Spacing[2] = 1.3;

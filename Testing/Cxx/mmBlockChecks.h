@@ -379,25 +379,7 @@ inline std::vector<std::string> CheckRegionRule(
           queue.push_back(v);
         }
     }
-    for (std::size_t q = 0; q < queue.size(); ++q)
-    {
-      int i, j, k;
-      coords(queue[q], i, j, k);
-      const int di[6] = { -1, 1, 0, 0, 0, 0 }, dj[6] = { 0, 0, -1, 1, 0, 0 },
-                dk[6] = { 0, 0, 0, 0, -1, 1 };
-      for (int a = 0; a < 6; ++a)
-      {
-        const int x = i + di[a], y = j + dj[a], z = k + dk[a];
-        if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz)
-          continue;
-        const std::int64_t u = (static_cast<std::int64_t>(z) * ny + y) * nx + x;
-        if (region[u] < 0 && ids[u] == l)
-        {
-          region[u] = r;
-          queue.push_back(u);
-        }
-      }
-    }
+    Grow6(ids, dims, l, queue, region, std::int32_t(-1), r, [](std::int64_t) { return true; });
     size.push_back(static_cast<std::int64_t>(queue.size()));
     labelOf.push_back(l);
   }

@@ -93,6 +93,20 @@ struct ProgressRecorder : public vtkCommand
 };
 
 //------------------------------------------------------------------------------ label images
+/// RandomBlobs (seed `seed`) with RandomNoise of the same labels (seed `seed` + 1) sprinkled in:
+/// tiny regions and non-manifold configurations for the cures.
+inline mmdata::LabelVolume NoisyBlobs(
+  int nx, int ny, int nz, int numLabels, std::uint64_t seed, double radius, double noise)
+{
+  mmdata::LabelVolume v = mmdata::RandomBlobs(nx, ny, nz, numLabels, seed, 0, radius);
+  const mmdata::LabelVolume n = mmdata::RandomNoise(nx, ny, nz, numLabels, noise, seed + 1);
+  for (std::size_t x = 0; x < v.Size(); ++x)
+    if (n.Labels[x])
+      v.Labels[x] = n.Labels[x];
+  return v;
+}
+
+
 /// Geometry of a test image.
 struct ImageGeometry
 {

@@ -2,8 +2,8 @@
 /**
  * @file mmVoxelTestHelpers.h
  * @brief Test-side helpers without VTK (the kernel tests use them): an integer from the
- * environment, 6-connected regions by breadth-first search, the minimum region size check. No
- * project code here.
+ * environment, the breadth-first search over 6-neighbours (Grow6) and the regions, border test
+ * and minimum region size check built on it. No project code here.
  */
 #ifndef mmVoxelTestHelpers_h
 #define mmVoxelTestHelpers_h
@@ -41,11 +41,47 @@ struct Region
   std::int64_t First; ///< Its first voxel (x fastest).
 };
 
+/**
+ * The breadth-first search of these checks: grows `queue` (its seeds, already marked) to the
+ * 6-connected voxels labelled `label`, marking each voxel it adds with `value` (voxels whose
+ * mark is not `unmarked` are not entered), calling visit(v) for each voxel taken from the queue.
+ * visit returning false ends the search: Grow6 then returns false.
+ */
+template <typename Mark, typename Visit>
+bool Grow6(const std::int32_t* labels, const int dims[3], std::int32_t label,
+  std::vector<std::int64_t>& queue, std::vector<Mark>& mark, Mark unmarked, Mark value,
+  Visit&& visit)
+{
+  const int nx = dims[0], ny = dims[1], nz = dims[2];
+  const int di[6] = { -1, 1, 0, 0, 0, 0 }, dj[6] = { 0, 0, -1, 1, 0, 0 },
+            dk[6] = { 0, 0, 0, 0, -1, 1 };
+  for (std::size_t q = 0; q < queue.size(); ++q)
+  {
+    const std::int64_t v = queue[q];
+    if (!visit(v))
+      return false;
+    const int i = static_cast<int>(v % nx), j = static_cast<int>((v / nx) % ny),
+              k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
+    for (int a = 0; a < 6; ++a)
+    {
+      const int x = i + di[a], y = j + dj[a], z = k + dk[a];
+      if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz)
+        continue;
+      const std::int64_t u = (static_cast<std::int64_t>(z) * ny + y) * nx + x;
+      if (mark[u] == unmarked && labels[u] == label)
+      {
+        mark[u] = value;
+        queue.push_back(u);
+      }
+    }
+  }
+  return true;
+}
+
 /// 6-connected regions of equal labels, by breadth-first search, in order of first voxel.
 inline std::vector<Region> Regions6(const std::int32_t* labels, const int dims[3])
 {
-  const int nx = dims[0], ny = dims[1], nz = dims[2];
-  const std::int64_t n = static_cast<std::int64_t>(nx) * ny * nz;
+  const std::int64_t n = static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2];
   std::vector<char> seen(static_cast<std::size_t>(std::max<std::int64_t>(n, 0)), 0);
   std::vector<Region> regions;
   std::vector<std::int64_t> queue;
@@ -53,31 +89,10 @@ inline std::vector<Region> Regions6(const std::int32_t* labels, const int dims[3
   {
     if (seen[v0])
       continue;
-    const std::int32_t l = labels[v0];
-    queue.clear();
-    queue.push_back(v0);
+    queue.assign(1, v0);
     seen[v0] = 1;
-    for (std::size_t q = 0; q < queue.size(); ++q)
-    {
-      const std::int64_t v = queue[q];
-      const int i = static_cast<int>(v % nx), j = static_cast<int>((v / nx) % ny),
-                k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
-      const int di[6] = { -1, 1, 0, 0, 0, 0 }, dj[6] = { 0, 0, -1, 1, 0, 0 },
-                dk[6] = { 0, 0, 0, 0, -1, 1 };
-      for (int a = 0; a < 6; ++a)
-      {
-        const int x = i + di[a], y = j + dj[a], z = k + dk[a];
-        if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz)
-          continue;
-        const std::int64_t u = (static_cast<std::int64_t>(z) * ny + y) * nx + x;
-        if (!seen[u] && labels[u] == l)
-        {
-          seen[u] = 1;
-          queue.push_back(u);
-        }
-      }
-    }
-    regions.push_back(Region{ l, static_cast<std::int64_t>(queue.size()), v0 });
+    Grow6(labels, dims, labels[v0], queue, seen, char(0), char(1), [](std::int64_t) { return true; });
+    regions.push_back(Region{ labels[v0], static_cast<std::int64_t>(queue.size()), v0 });
   }
   return regions;
 }
@@ -89,25 +104,11 @@ inline bool TouchesBorder(const std::int32_t* labels, const int dims[3], std::in
   std::vector<char> seen(static_cast<std::size_t>(nx) * ny * nz, 0);
   std::vector<std::int64_t> queue{ v0 };
   seen[v0] = 1;
-  for (std::size_t q = 0; q < queue.size(); ++q)
-  {
-    const std::int64_t v = queue[q];
+  return !Grow6(labels, dims, labels[v0], queue, seen, char(0), char(1), [&](std::int64_t v) {
     const int i = static_cast<int>(v % nx), j = static_cast<int>((v / nx) % ny),
               k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
-    if (i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1)
-      return true;
-    const int di[6] = { -1, 1, 0, 0, 0, 0 }, dj[6] = { 0, 0, -1, 1, 0, 0 }, dk[6] = { 0, 0, 0, 0, -1, 1 };
-    for (int a = 0; a < 6; ++a)
-    {
-      const std::int64_t u = (static_cast<std::int64_t>(k + dk[a]) * ny + (j + dj[a])) * nx + (i + di[a]);
-      if (!seen[u] && labels[u] == labels[v0])
-      {
-        seen[u] = 1;
-        queue.push_back(u);
-      }
-    }
-  }
-  return false;
+    return !(i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1);
+  });
 }
 
 /**
