@@ -179,6 +179,39 @@ int Parse(int argc, char* argv[], Options& o)
     return Fail(2, "--write-labels must end in .vti, .nii or .nii.gz");
   return -1;
 }
+/// Process-wide settings: VTK's messages off the terminal, the thread count.
+void SetUp(const Options& o)
+{
+  vtkNew<QuietOutputWindow> quietWindow;
+  vtkOutputWindow::SetInstance(quietWindow);
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  vtkSMPTools::SetBackend("STDThread");
+  vtkSMPTools::Initialize(o.Threads);
+  mm::SetNumberOfThreads(o.Threads);
+}
+
+/// The options as the pipeline's parameters.
+void Configure(vtkMultiMaterialMesh* mesh, const Options& o)
+{
+  mesh->SetCure(o.Cure);
+  mesh->SetMinimumRegionSize(o.MinRegion);
+  mesh->SetBackgroundLabel(o.Background);
+  mesh->SetSmooth(o.Smooth);
+  mesh->SetNumberOfIterations(o.Iterations);
+}
+
+/// A progress bar per stage on a terminal (none with --quiet).
+std::vector<vtkSmartPointer<ProgressBar>> ProgressBars(vtkMultiMaterialMesh* mesh, const Options& o)
+{
+  std::vector<vtkSmartPointer<ProgressBar>> bars;
+  if (!o.Quiet && isatty(2))
+  {
+    bars.push_back(ProgressBar::On(mesh->GetCureFilter(), "cures (tiny regions, non-manifold)"));
+    bars.push_back(ProgressBar::On(mesh->GetPartitionFilter(), "partition (shared interfaces)"));
+    bars.push_back(ProgressBar::On(mesh->GetFlowFilter(), "constrained geometric flow"));
+  }
+  return bars;
+}
 } // namespace
 
 int Run(int argc, char* argv[])
@@ -191,12 +224,7 @@ int Run(int argc, char* argv[])
   const int parsed = Parse(argc, argv, o);
   if (parsed >= 0)
     return parsed;
-  vtkNew<QuietOutputWindow> quietWindow;
-  vtkOutputWindow::SetInstance(quietWindow);
-  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
-  vtkSMPTools::SetBackend("STDThread");
-  vtkSMPTools::Initialize(o.Threads);
-  mm::SetNumberOfThreads(o.Threads);
+  SetUp(o);
   mmRunReport report;
   report.Input = o.Input;
   report.Output = o.Output;
@@ -214,21 +242,11 @@ int Run(int argc, char* argv[])
   lap("read");
   vtkNew<vtkMultiMaterialMesh> mesh;
   mesh->SetInputData(image);
-  mesh->SetCure(o.Cure);
-  mesh->SetMinimumRegionSize(o.MinRegion);
-  mesh->SetBackgroundLabel(o.Background);
-  mesh->SetSmooth(o.Smooth);
-  mesh->SetNumberOfIterations(o.Iterations);
+  Configure(mesh, o);
   vtkNew<mmErrorCatcher> errors, flowErrors;
   errors->Watch(mesh);
   flowErrors->Watch(mesh->GetFlowFilter()); // a failing flow exits 1, bad input 2
-  std::vector<vtkSmartPointer<ProgressBar>> bars;
-  if (!o.Quiet && isatty(2))
-  {
-    bars.push_back(ProgressBar::On(mesh->GetCureFilter(), "cures (tiny regions, non-manifold)"));
-    bars.push_back(ProgressBar::On(mesh->GetPartitionFilter(), "partition (shared interfaces)"));
-    bars.push_back(ProgressBar::On(mesh->GetFlowFilter(), "constrained geometric flow"));
-  }
+  const auto bars = ProgressBars(mesh, o);
   mesh->Update();
   if (!errors->Message.empty())
     return Fail(flowErrors->Message.empty() ? 2 : 1, errors->Message);
