@@ -6,6 +6,7 @@
 // are the library's (mmIO.h, mmRunReport.h).
 
 #include "Kernels/mmParallel.h"
+#include "Kernels/mmTiming.h"
 
 #include "mmIO.h"
 #include "mmRunReport.h"
@@ -24,7 +25,6 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -229,12 +229,8 @@ int Run(int argc, char* argv[])
   report.Input = o.Input;
   report.Output = o.Output;
   report.Threads = o.Threads;
-  auto t0 = std::chrono::steady_clock::now();
-  auto lap = [&](const std::string& name) {
-    const auto t1 = std::chrono::steady_clock::now();
-    report.Times.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
-    t0 = t1;
-  };
+  mm::PhaseTimer clock("mmmesh", nullptr);
+  auto lap = [&](const char* name) { report.Times.emplace_back(name, clock.Lap(name)); };
   std::string error;
   vtkSmartPointer<vtkImageData> image = mmReadLabelVolume(o.Input, error);
   if (!image)
@@ -259,7 +255,7 @@ int Run(int argc, char* argv[])
   report.Flow = o.Smooth ? mesh->GetFlowFilter() : nullptr;
   report.Meshes = mesh->GetOutput();
   report.Quality = mesh->GetQuality();
-  t0 = std::chrono::steady_clock::now();
+  clock.Lap("pipeline"); // its stages' times are the filter's
   if (!o.LabelsFile.empty() && !mmWriteLabelVolume(mesh->GetCuredLabels(), o.LabelsFile, error))
     return Fail(2, error);
   if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, error))

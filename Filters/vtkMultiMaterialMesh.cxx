@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkMultiMaterialMesh.h"
 
+#include "Kernels/mmTiming.h"
 #include "mmIO.h"
 
 #include "vtkCommand.h"
@@ -18,7 +19,6 @@
 #include "vtkTable.h"
 
 #include <algorithm>
-#include <chrono>
 
 vtkStandardNewMacro(vtkMultiMaterialMesh);
 
@@ -139,7 +139,7 @@ int vtkMultiMaterialMesh::FillOutputPortInformation(int port, vtkInformation* in
 
 bool vtkMultiMaterialMesh::RunStage(vtkAlgorithm* stage, double lo, double hi, double& seconds)
 {
-  const auto start = std::chrono::steady_clock::now();
+  mm::PhaseTimer stopwatch("multi-material mesh", nullptr);
   vtkNew<StageProgress> progress;
   progress->Whole = this;
   progress->Lo = lo;
@@ -152,7 +152,7 @@ bool vtkMultiMaterialMesh::RunStage(vtkAlgorithm* stage, double lo, double hi, d
   stage->RemoveObserver(progressTag);
   stage->RemoveObservers(vtkCommand::ErrorEvent, errors);
   stage->GetExecutive()->RemoveObservers(vtkCommand::ErrorEvent, errors);
-  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  seconds = stopwatch.Lap(stage->GetClassName());
   if (!errors->Message.empty())
   {
     vtkErrorMacro(<< errors->Message);

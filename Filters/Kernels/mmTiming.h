@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file mmTiming.h
- * @brief Phase timings for benchmarks: printed to stderr only when an environment variable is
- * set (MM_CURE_TIMING, MM_PARTITION_TIMING, MM_FLOW_TIMING), free otherwise. Private to the
- * module (not installed).
+ * @brief The one stopwatch: phase times returned, and printed to stderr for benchmarks when an
+ * environment variable is set (MM_CURE_TIMING, MM_PARTITION_TIMING, MM_FLOW_TIMING). Private to
+ * the build tree (not installed).
  */
 #ifndef mmTiming_h
 #define mmTiming_h
@@ -18,23 +18,24 @@ namespace mm
 class PhaseTimer
 {
 public:
-  /// `what` prefixes every line; timing is on when the variable `env` is set.
+  /// `what` prefixes every line; lines are printed when the variable `env` is set (never when
+  /// `env` is null: a plain stopwatch).
   PhaseTimer(const char* what, const char* env)
     : What(what)
-    , On(std::getenv(env) != nullptr)
+    , On(env && std::getenv(env) != nullptr)
     , Last(std::chrono::steady_clock::now())
   {
   }
-  /// Print the time since the previous Lap (or the construction), labelled `phase`.
-  void Lap(const std::string& phase) { this->Lap(phase.c_str()); }
-  void Lap(const char* phase)
+  /// The seconds since the previous Lap (or the construction), printed labelled `phase` when on.
+  double Lap(const std::string& phase) { return this->Lap(phase.c_str()); }
+  double Lap(const char* phase)
   {
-    if (!this->On)
-      return;
     const auto now = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "%s: %s %.3f s\n", this->What, phase,
-      std::chrono::duration<double>(now - this->Last).count());
+    const double seconds = std::chrono::duration<double>(now - this->Last).count();
     this->Last = now;
+    if (this->On)
+      std::fprintf(stderr, "%s: %s %.3f s\n", this->What, phase, seconds);
+    return seconds;
   }
 
 private:
