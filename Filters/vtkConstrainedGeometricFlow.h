@@ -117,9 +117,10 @@ public:
   ///@}
 
   ///@{
-  /// Quality guard in degrees: a move that would take a triangle's smallest angle below this
-  /// (and below its current value) is halved, then rejected. Default 25; range [0, 40];
-  /// 0 disables.
+  /// Quality guard in degrees: a move that would take a triangle's smallest angle below this is
+  /// halved, then rejected (a triangle already below it at its start, as on anisotropic voxels:
+  /// below its start value less 0.1 % of the sine squared); the end phase pulls back what its
+  /// repairs broke, so no triangle ends below it. Default 25; range [0, 40]; 0 disables.
   vtkSetClampMacro(MinimumAngle, double, 0.0, 40.0);
   vtkGetMacro(MinimumAngle, double);
   ///@}

@@ -136,7 +136,7 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinimumAngle" label="Minimum Angle" command="SetMinimumAngle" number_of_elements="1" default_values="25" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="40" />
-        <Documentation>Quality guard in degrees: moves that would take a triangle's smallest angle below this (and below its current value) are halved, then rejected, and the end phase pulls back what its repairs broke: no triangle ends below it. Default 25; 0 disables.</Documentation>
+        <Documentation>Quality guard in degrees: moves that would take a triangle's smallest angle below this (a triangle below it at its start: below its start value) are halved, then rejected, and the end phase pulls back what its repairs broke: no triangle ends below it. Default 25; 0 disables.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="PreventIntersections" label="Prevent Intersections" command="SetPreventIntersections" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool" />
@@ -149,6 +149,9 @@
     </SourceProxy>
     <SourceProxy name="MultiMaterialMesh" class="vtkMultiMaterialMesh" label="Multi-Material Mesh">
       <Documentation short_help="One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.">One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.</Documentation>
+      <OutputPort name="Meshes" index="0" />
+      <OutputPort name="Cured Labels" index="1" />
+      <OutputPort name="Quality" index="2" />
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
         <DataTypeDomain name="input_type"><DataType value="vtkImageData" /></DataTypeDomain>
@@ -171,7 +174,11 @@
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
         <IntRangeDomain name="range" min="0" max="200" />
-        <Documentation>Flow iterations (implicit steps); 0 outputs the voxel-face meshes. Default 8.</Documentation>
+        <Documentation>Flow iterations (implicit steps). Default 8.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Smooth" label="Smooth" command="SetSmooth" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Run the constrained geometric flow. Default on; off outputs the voxel-face meshes.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />

@@ -359,7 +359,9 @@ struct Flow
     return shortest > 0 ? (l0 * l1 * l2) / shortest : 0.0;
   }
   // Triangle t at positions `pts` is bad when it collapsed, flipped (> ~87 degrees) against its
-  // start normal, or has its smallest angle below the guard and below its value at `ref`.
+  // start normal, or has its smallest angle below the guard and below its value at `ref` (the
+  // start, X0) less the relative `slack`; a triangle at or above the guard at `ref` is bad as
+  // soon as it is below the guard.
   bool TriangleBad(const std::vector<double>& pts, const std::vector<double>& ref, std::int32_t t,
     double slack = 1e-6) const
   {
@@ -387,11 +389,15 @@ struct Flow
     const double den0 = LongerEdgesProduct(at(ref, 0), at(ref, 1), at(ref, 2));
     if (m2 >= Sin2Guard * den0)
       return true; // would cross the guard from above: never
-    // Below the guard at ref already (a generic input's start): bad only if worse than at ref.
-    // A relative slack lets the tiny volume-correction offsets through.
+    // Below the guard at ref already (anisotropic voxels, a generic input): bad only if worse
+    // than at ref by more than the slack.
     return n2 * den0 < m2 * den * (1 - slack);
   }
   double Sin2Guard = 0;
+  // A triangle below the guard at its start may lose this share of its smallest angle's sine
+  // squared (so that the volume correction can move it); measured against the start, so the
+  // share never accumulates. Triangles at or above the guard at the start never go below it.
+  static constexpr double QualitySlack = 1e-3;
 
   double Apply()
   {
@@ -416,7 +422,7 @@ struct Flow
         }
       });
     changed.assign(MovedList.begin(), MovedList.end());
-    auto badTriangle = [&](std::int32_t t) { return TriangleBad(Pn, C.Points, t); };
+    auto badTriangle = [&](std::int32_t t) { return TriangleBad(Pn, X0, t, QualitySlack); };
     std::vector<std::uint32_t>& vertStamp = VertStamp;
     std::vector<std::int32_t>& bad = WorkBad;
     for (std::uint32_t round = 1;; ++round)
@@ -976,7 +982,8 @@ struct Flow
   }
 
   // The end phase's quality check: the repairs above move vertices without the step control.
-  // Vertices of triangles that are bad against their start (TriangleBad at X0) are pulled
+  // Vertices of triangles that are bad against their start (TriangleBad at X0, the step
+  // control's own test) are pulled
   // halfway back to their start, from round 3 on all the way. Returns true when any moved.
   bool EnforceQuality()
   {
@@ -990,7 +997,7 @@ struct Flow
       ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int chunk, std::int64_t t0, std::int64_t t1) {
         for (std::int64_t t = t0; t < t1; ++t)
           if (check[static_cast<std::size_t>(t)] &&
-            TriangleBad(C.Points, X0, static_cast<std::int32_t>(t), 1e-5))
+            TriangleBad(C.Points, X0, static_cast<std::int32_t>(t), QualitySlack))
             found[chunk].push_back(static_cast<std::int32_t>(t));
       });
       std::fill(mark.begin(), mark.end(), 0);
