@@ -19,6 +19,11 @@ add_library(mmKernels STATIC
   "${_mm_dir}/Kernels/mmVoxelCures.cxx"
   "${_mm_dir}/Kernels/mmInterfaceComplex.cxx"
   "${_mm_dir}/Kernels/mmGeometricFlow.cxx"
+  "${_mm_dir}/Kernels/mmFlowClassify.cxx"
+  "${_mm_dir}/Kernels/mmFlowStepControl.cxx"
+  "${_mm_dir}/Kernels/mmFlowVolume.cxx"
+  "${_mm_dir}/Kernels/mmFlowIntersections.cxx"
+  "${_mm_dir}/Kernels/mmFlowParts.h"
   "${_mm_dir}/Kernels/mmImplicitFairing.cxx"
   "${_mm_dir}/Kernels/mmMeshChecks.cxx"
   "${_mm_dir}/Kernels/mmParallel.cxx")

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The flow's set-up: vertex classes, start state (positions, normals, volumes), fairing graphs.
+#include "mmFlowParts.h"
+
+#include "mmParallel.h"
+
+#include <algorithm>
+#include <map>
+
+namespace mm
+{
+namespace flow
+{
+
+void Flow::Classify()
+{
+  BuildVertexTriangles(C, VT);
+  const std::size_t np = C.NumberOfPoints();
+  Class.assign(np, Fixed);
+  CurveA.assign(np, -1);
+  CurveB.assign(np, -1);
+  Patch.assign(np, -1);
+  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> patchIds;
+  std::vector<std::int32_t> nbrs, labels;
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    const std::int64_t b = VT.Offsets[v], e = VT.Offsets[v + 1];
+    if (b == e)
+      continue;
+    if (C.LabelCount[v] == 2)
+    {
+      const std::int32_t t = VT.Triangles[b];
+      const auto key = std::make_pair(C.Inner[t], C.Outer[t]);
+      auto it = patchIds.emplace(key, static_cast<std::int32_t>(Patches.size()));
+      if (it.second)
+        Patches.push_back(key);
+      Patch[v] = it.first->second;
+      Class[v] = Surface;
+      continue;
+    }
+    if (C.LabelCount[v] != 3)
+      continue;
+    // Junction neighbours: edges whose incident triangles carry 3 or more labels.
+    nbrs.clear();
+    for (std::int64_t q = b; q < e; ++q)
+      for (int a = 0; a < 3; ++a)
+      {
+        const std::int32_t u = C.Triangles[3 * VT.Triangles[q] + a];
+        if (u != static_cast<std::int32_t>(v) && C.LabelCount[u] >= 3)
+          nbrs.push_back(u);
+      }
+    std::sort(nbrs.begin(), nbrs.end());
+    nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+    std::int32_t found[3];
+    int nf = 0;
+    for (const std::int32_t u : nbrs)
+    {
+      labels.clear();
+      for (std::int64_t q = b; q < e; ++q)
+      {
+        const std::int32_t t = VT.Triangles[q];
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+        if (tri[0] == u || tri[1] == u || tri[2] == u)
+        {
+          labels.push_back(C.Inner[t]);
+          labels.push_back(C.Outer[t]);
+        }
+      }
+      std::sort(labels.begin(), labels.end());
+      if (std::unique(labels.begin(), labels.end()) - labels.begin() >= 3 && nf < 3)
+        found[nf++] = u;
+    }
+    if (nf == 2)
+    {
+      Class[v] = Curve;
+      CurveA[v] = found[0];
+      CurveB[v] = found[1];
+    }
+  }
+  // A patch without interior vertices cannot move to give back the volume its bounding
+  // curves would take (a one-voxel-wide strip, a single face): the curve vertices around such
+  // a patch stay fixed, so every material's volume can be kept.
+  std::vector<std::int64_t> interior(Patches.size(), 0);
+  for (std::size_t v = 0; v < np; ++v)
+    if (Class[v] == Surface)
+      ++interior[Patch[v]];
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    if (Class[v] != Curve)
+      continue;
+    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+    {
+      const std::int32_t t = VT.Triangles[q];
+      auto it = patchIds.find(std::make_pair(C.Inner[t], C.Outer[t]));
+      if (it == patchIds.end() || interior[it->second] == 0)
+      {
+        Class[v] = Fixed;
+        break;
+      }
+    }
+  }
+  for (std::size_t v = 0; v < np; ++v)
+    if (Class[v] == Curve)
+      CurveVertices.push_back(static_cast<std::int32_t>(v));
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    R.SurfaceVertices += Class[v] == Surface;
+    R.CurveVertices += Class[v] == Curve;
+    R.FixedVertices += Class[v] == Fixed && VT.Offsets[v] != VT.Offsets[v + 1];
+  }
+}
+
+void Flow::Start()
+{
+  X0 = C.Points;
+  const std::size_t nt = C.NumberOfTriangles();
+  N0.resize(3 * nt);
+  double sum = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    const std::int32_t* tri = &C.Triangles[3 * t];
+    double e1[3], e2[3], e3[3], n[3];
+    Edges(tri, e1, e2, e3, n);
+    const double len = Norm(n);
+    for (int a = 0; a < 3; ++a)
+      N0[3 * t + a] = len > 0 ? n[a] / len : 0;
+    sum += std::min(Norm(e1), std::min(Norm(e2), Norm(e3)));
+  }
+  H = P.VoxelSize > 0 ? P.VoxelSize : (nt ? sum / nt : 1.0);
+  if (!(H > 0))
+    H = 1;
+  R.VoxelSize = H;
+  Proposed = C.Points;
+  Moved.assign(C.NumberOfPoints(), 0);
+  TriStamp.assign(nt, 0);
+  VertStamp.assign(C.NumberOfPoints(), 0);
+  V0 = MaterialVolumes(C);
+  FreeVolume.assign(V0.size(), false);
+  FreeVolume[0] = true; // exterior
+  for (const std::int32_t l : P.FreeVolumeLabels)
+    if (l + 1 >= 0 && static_cast<std::size_t>(l + 1) < FreeVolume.size())
+      FreeVolume[l + 1] = true;
+}
+
+void Flow::BuildGraphs()
+{
+  const std::size_t np = C.NumberOfPoints();
+  CurveGraph.Rows = CurveVertices;
+  CurveGraph.Offsets.assign(1, 0);
+  for (const std::int32_t v : CurveVertices)
+  {
+    CurveGraph.Neighbours.push_back(CurveA[v]);
+    CurveGraph.Neighbours.push_back(CurveB[v]);
+    CurveGraph.Offsets.push_back(static_cast<std::int64_t>(CurveGraph.Neighbours.size()));
+  }
+  SurfaceGraph.Offsets.assign(1, 0);
+  std::vector<std::int32_t> nbrs;
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    if (Class[v] != Surface)
+      continue;
+    nbrs.clear();
+    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+      for (int a = 0; a < 3; ++a)
+      {
+        const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q]) + a];
+        if (u != static_cast<std::int32_t>(v))
+          nbrs.push_back(u);
+      }
+    std::sort(nbrs.begin(), nbrs.end());
+    nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+    SurfaceGraph.Rows.push_back(static_cast<std::int32_t>(v));
+    SurfaceGraph.Neighbours.insert(SurfaceGraph.Neighbours.end(), nbrs.begin(), nbrs.end());
+    SurfaceGraph.Offsets.push_back(static_cast<std::int64_t>(SurfaceGraph.Neighbours.size()));
+  }
+}
+
+} // namespace flow
+} // namespace mm

@@ -1,0 +1,377 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The flow's step control: the voxel band, the triangle test, applying proposals, the end quality check.
+#include "mmFlowParts.h"
+
+#include "mmParallel.h"
+
+#include <algorithm>
+
+namespace mm
+{
+namespace flow
+{
+
+void Flow::SetUpBand()
+{
+  const double sinGuard = std::sin(P.MinimumAngle * M_PI / 180.0);
+  Sin2Guard = sinGuard * sinGuard;
+  Band = P.BandHalfWidth > 0;
+  if (P.HasLattice)
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+        A[r][c] = P.Lattice.M[r][c];
+      T[r] = P.Lattice.M[r][3];
+    }
+  else
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        A[r][c] = r == c ? H : 0.0;
+  const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+    A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+    A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  if (!(std::fabs(det) > 0) || !std::isfinite(det))
+  {
+    Band = false;
+    return;
+  }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+    {
+      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+      Ainv[r][c] = (A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1]) / det;
+    }
+}
+
+void Flow::ToLattice(const double* x, double* u) const
+{
+  const double d[3] = { x[0] - T[0], x[1] - T[1], x[2] - T[2] };
+  for (int r = 0; r < 3; ++r)
+    u[r] = Ainv[r][0] * d[0] + Ainv[r][1] * d[1] + Ainv[r][2] * d[2];
+}
+
+void Flow::ClampToBand(std::size_t v, double* p) const
+{
+  if (!Band)
+    return;
+  double u[3], u0[3];
+  ToLattice(p, u);
+  ToLattice(&X0[3 * v], u0);
+  const double w = P.BandHalfWidth;
+  bool inside = true;
+  for (int a = 0; a < 3; ++a)
+    inside = inside && u[a] >= u0[a] - w && u[a] <= u0[a] + w;
+  if (inside)
+    return;
+  const double* x = &C.Points[3 * v];
+  const double* n = &Dir[3 * v];
+  double d[3], keep[3], rest[3];
+  Sub(p, x, d);
+  const double dn = Dot(d, n);
+  for (int k = 0; k < 3; ++k)
+  {
+    const double along = dn * n[k];
+    keep[k] = Class[v] == Curve ? d[k] - along : along;
+    rest[k] = d[k] - keep[k];
+  }
+  // Largest s in [0, 1] with ub + s * dl inside the box (ub inside), per lattice axis.
+  auto reach = [&](const double* ub, const double* dWorld) {
+    double dl[3];
+    for (int r = 0; r < 3; ++r)
+      dl[r] = Ainv[r][0] * dWorld[0] + Ainv[r][1] * dWorld[1] + Ainv[r][2] * dWorld[2];
+    double s = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      if (dl[a] > 0)
+        s = std::min(s, (u0[a] + w - ub[a]) / dl[a]);
+      else if (dl[a] < 0)
+        s = std::min(s, (u0[a] - w - ub[a]) / dl[a]);
+    }
+    return std::max(0.0, s);
+  };
+  double ux[3];
+  ToLattice(x, ux);
+  const double s1 = reach(ux, keep);
+  double q[3];
+  if (s1 < 1)
+    for (int k = 0; k < 3; ++k)
+      q[k] = x[k] + s1 * keep[k];
+  else
+  {
+    double ub[3], kl[3];
+    for (int r = 0; r < 3; ++r)
+      kl[r] = Ainv[r][0] * keep[0] + Ainv[r][1] * keep[1] + Ainv[r][2] * keep[2];
+    for (int a = 0; a < 3; ++a)
+      ub[a] = ux[a] + kl[a];
+    const double s2 = reach(ub, rest);
+    for (int k = 0; k < 3; ++k)
+      q[k] = x[k] + keep[k] + s2 * rest[k];
+  }
+  // Rounding (or a start outside the box): the nearest point of the box.
+  ToLattice(q, u);
+  for (int a = 0; a < 3; ++a)
+    u[a] = std::min(u0[a] + w, std::max(u0[a] - w, u[a]));
+  for (int r = 0; r < 3; ++r)
+    p[r] = A[r][0] * u[0] + A[r][1] * u[1] + A[r][2] * u[2] + T[r];
+}
+
+void Flow::Propose(std::int32_t v, const double* p)
+{
+  MarkMoved(v);
+  std::copy_n(p, 3, &Proposed[3 * static_cast<std::size_t>(v)]);
+}
+
+void Flow::MarkMoved(std::int32_t v)
+{
+  if (!Moved[v])
+  {
+    Moved[v] = 1;
+    MovedList.push_back(v);
+  }
+}
+
+double Flow::LongerEdgesProduct(const double* a, const double* b, const double* c)
+{
+  double e0[3], e1[3], e2[3];
+  Sub(b, a, e0);
+  Sub(c, b, e1);
+  Sub(a, c, e2);
+  const double l0 = Dot(e0, e0), l1 = Dot(e1, e1), l2 = Dot(e2, e2);
+  const double shortest = std::min(l0, std::min(l1, l2));
+  return shortest > 0 ? (l0 * l1 * l2) / shortest : 0.0;
+}
+
+bool Flow::TriangleBad(const std::vector<double>& pts, const std::vector<double>& ref, std::int32_t t,
+  double slack) const
+{
+  const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+  auto at = [&](const std::vector<double>& q, int a) { return &q[3 * static_cast<std::size_t>(tri[a])]; };
+  double e1[3], e2[3], n[3];
+  Sub(at(pts, 1), at(pts, 0), e1);
+  Sub(at(pts, 2), at(pts, 0), e2);
+  Cross(e1, e2, n);
+  const double n2 = Dot(n, n);
+  const double d = Dot(n, &N0[3 * static_cast<std::size_t>(t)]);
+  const double minArea2 = StepControlLimits::CollapsedArea * H * H;
+  if (n2 < minArea2 * minArea2 || d < 0 || d * d < StepControlLimits::FoldedCos2 * n2)
+    return true;
+  if (!(P.MinimumAngle > 0))
+    return false;
+  const double den = LongerEdgesProduct(at(pts, 0), at(pts, 1), at(pts, 2));
+  if (n2 >= Sin2Guard * den)
+    return false; // smallest angle at or above the guard
+  double f1[3], f2[3], m[3];
+  Sub(at(ref, 1), at(ref, 0), f1);
+  Sub(at(ref, 2), at(ref, 0), f2);
+  Cross(f1, f2, m);
+  const double m2 = Dot(m, m);
+  const double den0 = LongerEdgesProduct(at(ref, 0), at(ref, 1), at(ref, 2));
+  if (m2 >= Sin2Guard * den0)
+    return true; // would cross the guard from above: never
+  // Below the guard at ref already (anisotropic voxels, a generic input): bad only if worse
+  // than at ref by more than the slack.
+  return n2 * den0 < m2 * den * (1 - slack);
+}
+
+double Flow::Apply()
+{
+  std::vector<std::uint8_t>& moved = Moved;
+  const std::size_t np = C.NumberOfPoints();
+  const double maxD = P.MaximumDisplacement * H;
+  std::vector<std::int32_t>& changed = WorkChanged;
+  // Clamp every proposal to its voxel band (the box around its start corner, in lattice
+  // coordinates) and to the displacement bound, in parallel: each vertex its own.
+  ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
+    [&](int, std::int64_t i0, std::int64_t i1) {
+      for (std::int64_t i = i0; i < i1; ++i)
+      {
+        const std::size_t v = static_cast<std::size_t>(MovedList[static_cast<std::size_t>(i)]);
+        ClampToBand(v, &Proposed[3 * v]);
+        double d[3];
+        Sub(&Proposed[3 * v], &X0[3 * v], d);
+        const double len = Norm(d);
+        if (len > maxD)
+          for (int a = 0; a < 3; ++a)
+            Proposed[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
+      }
+    });
+  changed.assign(MovedList.begin(), MovedList.end());
+  auto badTriangle = [&](std::int32_t t) { return TriangleBad(Proposed, X0, t, StepControlLimits::QualitySlack); };
+  std::vector<std::uint32_t>& vertStamp = VertStamp;
+  std::vector<std::int32_t>& bad = WorkBad;
+  for (std::uint32_t round = 1;; ++round)
+  {
+    const std::uint32_t stamp = ++Stamp;
+    // Round 1, when most vertices moved: every triangle with a moved vertex, scanned in
+    // parallel. Else the triangles around the vertices changed last round, in parallel over
+    // those vertices, each triangle checked once: the first thread to stamp it checks it.
+    // Which thread finds a bad triangle varies, the set of bad triangles does not, and what
+    // follows depends only on that set (each bad vertex is halved or rejected on its own).
+    const bool scanAll = round == 1 && changed.size() * 4 > np;
+    const std::int64_t n = scanAll ? static_cast<std::int64_t>(C.NumberOfTriangles())
+                                   : static_cast<std::int64_t>(changed.size());
+    ++Rounds;
+    const std::int64_t grain = scanAll ? 20000 : 4000;
+    const int chunks = ParallelChunks(n, grain);
+    std::vector<std::vector<std::int32_t>> found(chunks);
+    std::vector<std::int64_t> checkedByChunk(chunks, 0);
+    ParallelFor(n, grain, [&](int chunk, std::int64_t b, std::int64_t e) {
+      std::int64_t checked = 0;
+      for (std::int64_t q = b; q < e; ++q)
+      {
+        if (scanAll)
+        {
+          const std::int32_t t = static_cast<std::int32_t>(q);
+          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(q)];
+          if (!(moved[tri[0]] | moved[tri[1]] | moved[tri[2]]))
+            continue;
+          ++checked;
+          if (badTriangle(t))
+            found[chunk].push_back(t);
+          continue;
+        }
+        const std::int32_t v = changed[static_cast<std::size_t>(q)];
+        for (std::int64_t r = VT.Offsets[v]; r < VT.Offsets[v + 1]; ++r)
+        {
+          const std::int32_t t = VT.Triangles[r];
+          if (__atomic_exchange_n(&TriStamp[t], stamp, __ATOMIC_RELAXED) == stamp)
+            continue; // claimed this round already (by this or another thread)
+          ++checked;
+          if (badTriangle(t))
+            found[chunk].push_back(t);
+        }
+      }
+      checkedByChunk[chunk] = checked;
+    });
+    for (const std::int64_t n : checkedByChunk)
+      Checked += n;
+    bad.clear();
+    for (const auto& f : found)
+      for (const std::int32_t t : f)
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int32_t v = C.Triangles[3 * static_cast<std::size_t>(t) + a];
+          if (moved[v] && vertStamp[v] != stamp)
+          {
+            vertStamp[v] = stamp;
+            bad.push_back(v);
+          }
+        }
+    if (bad.empty())
+      break;
+    // In vertex order, so that the next round walks the mesh arrays in order: a short list is
+    // sorted, a long one read back from the stamps (a parallel scan).
+    if (bad.size() < 8192)
+      std::sort(bad.begin(), bad.end());
+    else
+    {
+      const int scanChunks = ParallelChunks(static_cast<std::int64_t>(np), 65536);
+      std::vector<std::vector<std::int32_t>> part(scanChunks);
+      ParallelFor(static_cast<std::int64_t>(np), 65536, [&](int chunk, std::int64_t v0, std::int64_t v1) {
+        for (std::int64_t v = v0; v < v1; ++v)
+          if (vertStamp[static_cast<std::size_t>(v)] == stamp)
+            part[chunk].push_back(static_cast<std::int32_t>(v));
+      });
+      bad.clear();
+      for (const auto& q : part)
+        bad.insert(bad.end(), q.begin(), q.end());
+    }
+    for (const std::int32_t v : bad)
+    {
+      double* p = &Proposed[3 * static_cast<std::size_t>(v)];
+      const double* x = X(v);
+      if (round <= StepControlLimits::Halvings) // halve, then reject: rejections only shrink
+      {
+        for (int a = 0; a < 3; ++a)
+          p[a] = x[a] + 0.5 * (p[a] - x[a]);
+      }
+      else
+      {
+        for (int a = 0; a < 3; ++a)
+          p[a] = x[a];
+        moved[v] = 0;
+        ++R.RejectedMoves;
+      }
+    }
+    changed.swap(bad);
+  }
+  // Commit the accepted moves (in parallel; the largest move is a maximum over chunks).
+  const int chunks = ParallelChunks(static_cast<std::int64_t>(MovedList.size()), 20000);
+  std::vector<double> maxByChunk(chunks, 0.0);
+  ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
+    [&](int chunk, std::int64_t i0, std::int64_t i1) {
+      double m = 0;
+      for (std::int64_t i = i0; i < i1; ++i)
+      {
+        const std::size_t v = static_cast<std::size_t>(MovedList[static_cast<std::size_t>(i)]);
+        if (moved[v])
+        {
+          double d[3];
+          Sub(&Proposed[3 * v], &C.Points[3 * v], d);
+          m = std::max(m, Norm(d));
+          for (int a = 0; a < 3; ++a)
+            C.Points[3 * v + a] = Proposed[3 * v + a];
+        }
+        moved[v] = 0;
+        std::copy_n(&C.Points[3 * v], 3, &Proposed[3 * v]);
+      }
+      maxByChunk[chunk] = m;
+    });
+  const double maxMove = *std::max_element(maxByChunk.begin(), maxByChunk.end());
+  MovedList.clear();
+  return maxMove;
+}
+
+bool Flow::EnforceQuality()
+{
+  const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
+  bool any = false;
+  std::vector<std::uint8_t> mark(np, 0), check(nt, 1);
+  for (int round = 0; round < 1000; ++round)
+  {
+    const int chunks = ParallelChunks(static_cast<std::int64_t>(nt), 20000);
+    std::vector<std::vector<std::int32_t>> found(chunks);
+    ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int chunk, std::int64_t t0, std::int64_t t1) {
+      for (std::int64_t t = t0; t < t1; ++t)
+        if (check[static_cast<std::size_t>(t)] &&
+          TriangleBad(C.Points, X0, static_cast<std::int32_t>(t), StepControlLimits::QualitySlack))
+          found[chunk].push_back(static_cast<std::int32_t>(t));
+    });
+    std::fill(mark.begin(), mark.end(), 0);
+    bool moved = false;
+    for (const auto& f : found)
+      for (const std::int32_t t : f)
+        for (int a = 0; a < 3; ++a)
+          mark[C.Triangles[3 * static_cast<std::size_t>(t) + a]] = 1;
+    const double keep = round < StepControlLimits::HalfwayRounds ? 0.5 : 0.0;
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      if (!mark[v])
+        continue;
+      bool atStart = true;
+      for (int k = 0; k < 3; ++k)
+        atStart = atStart && C.Points[3 * v + k] == X0[3 * v + k];
+      if (atStart)
+      {
+        mark[v] = 0;
+        continue;
+      }
+      moved = true;
+      ++R.AngleRepairs;
+      for (int k = 0; k < 3; ++k)
+        C.Points[3 * v + k] = X0[3 * v + k] + keep * (C.Points[3 * v + k] - X0[3 * v + k]);
+    }
+    if (!moved)
+      break;
+    any = true;
+    // Next round: the triangles around the vertices just pulled back.
+    std::fill(check.begin(), check.end(), 0);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int a = 0; a < 3; ++a)
+        check[t] = check[t] || mark[C.Triangles[3 * t + a]];
+  }
+  return any;
+}
+
+} // namespace flow
+} // namespace mm
