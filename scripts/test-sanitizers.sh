@@ -28,7 +28,7 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
 fi
 # The gtest suites, mmphantom (its read test) and nothing else: no benchmarks, no mmmesh.
 TARGETS=(TestPhantoms TestVoxelCures TestCureFilters TestPartition TestFlow TestBadInput
-  TestChainFuzz TestDeterminism TestMeshChecks mmphantom)
+  TestChainFuzz TestDeterminism TestMeshChecks TestIO TestMultiMaterialMesh mmphantom)
 cmake --build "$BUILD_DIR" -j "$JOBS" --target "${TARGETS[@]}"
 cd "$BUILD_DIR"
 # The gtest cases (named Suite.Case.Test, 300 s each at most) and the phantom file round trip.
