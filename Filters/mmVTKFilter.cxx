@@ -8,6 +8,7 @@
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
 
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
@@ -30,9 +31,26 @@ mm::ProgressFunction mmProgress(vtkAlgorithm* self, double lo, double hi, bool* 
   };
 }
 
-bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
-  const mm::CureParameters& p, mm::CureResult& result, std::string& error)
+bool mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,
+  const mm::CureParameters& p, const char* progressText, mm::CureResult& result, bool& cured,
+  std::string& error)
 {
+  cured = false;
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  if (!input || !output)
+  {
+    error = "Input and output must be vtkImageData.";
+    return false;
+  }
+  mmLabelField field;
+  if (!mmGetSelectedLabels(self, array, association, input, background, field, error))
+    return false;
+  output->ShallowCopy(input);
+  if (field.Dims.Empty())
+    return true;
+  self->SetProgressText(progressText);
   result = mm::CureLabels(
     field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels, p, mmProgress(self));
   if (result.Aborted)
@@ -47,5 +65,6 @@ bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
     return false;
   }
   mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
+  cured = true;
   return true;
 }

@@ -3,7 +3,7 @@
  * @file mmVTKFilter.h
  * @brief Private: what the module's filters do the same way, as TTK's ttkAlgorithm holds it for
  * its filters: fetch the label array chosen by SetInputArrayToProcess(0, ...), adapt a kernel's
- * progress callback to UpdateProgress and the abort flag, and the cure filters' common body.
+ * progress callback to UpdateProgress and the abort flag, and the cure filters' common request.
  * Plain functions on vtkAlgorithm, so filters of any VTK superclass use them.
  */
 #ifndef mmVTKFilter_h
@@ -17,6 +17,7 @@
 class vtkAlgorithm;
 class vtkDataArray;
 class vtkImageData;
+class vtkInformationVector;
 struct mmLabelField;
 
 /**
@@ -37,12 +38,17 @@ mm::ProgressFunction mmProgress(
   vtkAlgorithm* self, double lo = 0.0, double hi = 1.0, bool* aborted = nullptr);
 
 /**
- * The shared body of the cure filters once the labels are fetched: run mm::CureLabels on
- * `field` with progress and abort, then replace the label array of `output` (a shallow copy of
- * the input). Returns false with `error` set when the cure failed (output emptied); an abort
- * empties the output and returns true.
+ * The cure filters' RequestData up to their statistics: the output image (port 0) becomes a
+ * shallow copy of the input with the labels chosen by `array` / `association` (what
+ * `self->GetInputArrayToProcess(0, inputVector, association)` returned) cured by
+ * mm::CureLabels(p), with progress (named `progressText`) and abort. Returns false with a
+ * one-line `error` on invalid input or a failed cure (output emptied); else true, `cured` saying
+ * whether `result` is a finished cure (false for an empty image, or an abort, which empties the
+ * output).
  */
-bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
-  const mm::CureParameters& p, mm::CureResult& result, std::string& error);
+bool mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,
+  const mm::CureParameters& p, const char* progressText, mm::CureResult& result, bool& cured,
+  std::string& error);
 
 #endif

@@ -8,7 +8,9 @@
 #include "vtkTable.h"
 #include "vtkTypeInt64Array.h"
 
+#include <initializer_list>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -19,52 +21,49 @@ vtkTypeInt64Array* Column(vtkTable* t, const char* name)
   t->AddColumn(a);
   return a;
 }
+
+/// The table of one kind of cure loop (cleared first): a row per loop of every outer iteration,
+/// columns Iteration, Loop (both from 1), then `names`, the values row(loop) in that order.
+template <typename LoopsOf, typename Row>
+void LoopTable(const mm::CureResult& r, vtkTable* t, std::initializer_list<const char*> names,
+  LoopsOf loopsOf, Row row)
+{
+  t->Initialize();
+  std::vector<vtkTypeInt64Array*> columns{ Column(t, "Iteration"), Column(t, "Loop") };
+  for (const char* name : names)
+    columns.push_back(Column(t, name));
+  for (std::size_t i = 0; i < r.Iterations.size(); ++i)
+  {
+    const auto& loops = loopsOf(r.Iterations[i]);
+    for (std::size_t l = 0; l < loops.size(); ++l)
+    {
+      columns[0]->InsertNextValue(static_cast<vtkTypeInt64>(i + 1));
+      columns[1]->InsertNextValue(static_cast<vtkTypeInt64>(l + 1));
+      const std::vector<vtkTypeInt64> values = row(loops[l]);
+      for (std::size_t c = 0; c < values.size(); ++c)
+        columns[2 + c]->InsertNextValue(values[c]);
+    }
+  }
+}
 }
 
 void mmTinyRegionTable(const mm::CureResult& r, vtkTable* t)
 {
-  t->Initialize();
-  auto* it = Column(t, "Iteration");
-  auto* loop = Column(t, "Loop");
-  auto* thr = Column(t, "Threshold");
-  auto* reg = Column(t, "Regions");
-  auto* rem = Column(t, "RegionsRemoved");
-  auto* rel = Column(t, "VoxelsRelabelled");
-  for (std::size_t i = 0; i < r.Iterations.size(); ++i)
-  {
-    const auto& loops = r.Iterations[i].Tiny.Loops;
-    for (std::size_t l = 0; l < loops.size(); ++l)
-    {
-      it->InsertNextValue(static_cast<vtkTypeInt64>(i + 1));
-      loop->InsertNextValue(static_cast<vtkTypeInt64>(l + 1));
-      thr->InsertNextValue(loops[l].Threshold);
-      reg->InsertNextValue(loops[l].Regions);
-      rem->InsertNextValue(loops[l].RegionsRemoved);
-      rel->InsertNextValue(loops[l].VoxelsRelabelled);
-    }
-  }
+  LoopTable(r, t, { "Threshold", "Regions", "RegionsRemoved", "VoxelsRelabelled" },
+    [](const mm::CureIteration& it) -> const auto& { return it.Tiny.Loops; },
+    [](const auto& loop) {
+      return std::vector<vtkTypeInt64>{ loop.Threshold, loop.Regions, loop.RegionsRemoved,
+        loop.VoxelsRelabelled };
+    });
 }
 
 void mmNonManifoldTable(const mm::CureResult& r, vtkTable* t)
 {
-  t->Initialize();
-  auto* it = Column(t, "Iteration");
-  auto* loop = Column(t, "Loop");
-  auto* nv = Column(t, "NonManifoldVertices");
-  auto* ne = Column(t, "NonManifoldEdges");
-  auto* rel = Column(t, "VoxelsRelabelled");
-  for (std::size_t i = 0; i < r.Iterations.size(); ++i)
-  {
-    const auto& loops = r.Iterations[i].NonManifold.Loops;
-    for (std::size_t l = 0; l < loops.size(); ++l)
-    {
-      it->InsertNextValue(static_cast<vtkTypeInt64>(i + 1));
-      loop->InsertNextValue(static_cast<vtkTypeInt64>(l + 1));
-      nv->InsertNextValue(loops[l].Vertices);
-      ne->InsertNextValue(loops[l].Edges);
-      rel->InsertNextValue(loops[l].VoxelsRelabelled);
-    }
-  }
+  LoopTable(r, t, { "NonManifoldVertices", "NonManifoldEdges", "VoxelsRelabelled" },
+    [](const mm::CureIteration& it) -> const auto& { return it.NonManifold.Loops; },
+    [](const auto& loop) {
+      return std::vector<vtkTypeInt64>{ loop.Vertices, loop.Edges, loop.VoxelsRelabelled };
+    });
 }
 
 void mmAddTableToFieldData(vtkTable* table, const char* prefix, vtkFieldData* fd)

@@ -38,34 +38,11 @@ vtkTable* vtkNonManifoldCure::GetTinyRegionStatistics()
 int vtkNonManifoldCure::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
-  vtkImageData* output = vtkImageData::GetData(outputVector);
   this->NonManifoldStatistics->Initialize();
   this->TinyRegionStatistics->Initialize();
   this->NumberOfIterations = 0;
   this->NumberOfVoxelsRelabelled = 0;
   this->InitialNonManifoldVertices = this->InitialNonManifoldEdges = 0;
-  if (!input || !output)
-  {
-    vtkErrorMacro("Input and output must be vtkImageData.");
-    return 0;
-  }
-  mmLabelField field;
-  std::string error;
-  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-  if (!mmGetSelectedLabels(this, array, association, input, this->BackgroundLabel, field, error))
-  {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  output->ShallowCopy(input);
-  if (field.Dims.Empty())
-  {
-    return 1;
-  }
-  this->SetProgressText(
-    this->MinimumRegionSize > 1 ? "Tiny-region and non-manifold cures" : "Non-manifold cure");
   mm::CureParameters p;
   p.CureTinyRegions = this->MinimumRegionSize > 1;
   p.Tiny.MinimumRegionSize = this->MinimumRegionSize;
@@ -73,16 +50,23 @@ int vtkNonManifoldCure::RequestData(
   p.NonManifold.Seed = this->Seed;
   p.NonManifold.JoinLoops = this->JoinLoops;
   p.NonManifold.MaximumLoops = this->MaximumLoops;
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   mm::CureResult r;
-  if (!mmRunCure(this, output, field, p, r, error))
+  bool cured = false;
+  std::string error;
+  if (!mmCureRequest(this, array, association, inputVector, outputVector, this->BackgroundLabel, p,
+        p.CureTinyRegions ? "Tiny-region and non-manifold cures" : "Non-manifold cure", r, cured,
+        error))
   {
     vtkErrorMacro(<< error);
     return 0;
   }
-  if (r.Aborted)
+  if (!cured)
   {
     return 1;
   }
+  vtkImageData* output = vtkImageData::GetData(outputVector);
   this->NumberOfIterations = static_cast<int>(r.Iterations.size());
   this->NumberOfVoxelsRelabelled = r.VoxelsRelabelled;
   if (!r.Iterations.empty() && !r.Iterations[0].NonManifold.Loops.empty())

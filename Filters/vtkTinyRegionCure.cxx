@@ -33,45 +33,29 @@ vtkTable* vtkTinyRegionCure::GetLoopStatistics()
 int vtkTinyRegionCure::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
-  vtkImageData* output = vtkImageData::GetData(outputVector);
   this->LoopStatistics->Initialize();
   this->NumberOfVoxelsRelabelled = 0;
   this->NumberOfRegions = 0;
-  if (!input || !output)
-  {
-    vtkErrorMacro("Input and output must be vtkImageData.");
-    return 0;
-  }
-  mmLabelField field;
-  std::string error;
-  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-  if (!mmGetSelectedLabels(this, array, association, input, this->BackgroundLabel, field, error))
-  {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  output->ShallowCopy(input);
-  if (field.Dims.Empty())
-  {
-    return 1;
-  }
-  this->SetProgressText("Tiny-region cure");
   mm::CureParameters p;
   p.CureNonManifold = false;
   p.Tiny.MinimumRegionSize = this->MinimumRegionSize;
   p.Tiny.KeepLargestRegion = this->KeepLargestRegion;
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   mm::CureResult r;
-  if (!mmRunCure(this, output, field, p, r, error))
+  bool cured = false;
+  std::string error;
+  if (!mmCureRequest(this, array, association, inputVector, outputVector, this->BackgroundLabel, p,
+        "Tiny-region cure", r, cured, error))
   {
     vtkErrorMacro(<< error);
     return 0;
   }
-  if (r.Aborted)
+  if (!cured)
   {
     return 1;
   }
+  vtkImageData* output = vtkImageData::GetData(outputVector);
   this->NumberOfVoxelsRelabelled = r.VoxelsRelabelled;
   this->NumberOfRegions = r.FinalRegions;
   mmTinyRegionTable(r, this->LoopStatistics);
