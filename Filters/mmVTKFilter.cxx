@@ -9,6 +9,7 @@
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkSetGet.h"
 
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
@@ -31,40 +32,41 @@ mm::ProgressFunction mmProgress(vtkAlgorithm* self, double lo, double hi, bool* 
   };
 }
 
-bool mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
+int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,
-  const mm::CureParameters& p, const char* progressText, mm::CureResult& result, bool& cured,
-  std::string& error)
+  const mm::CureParameters& p, const char* progressText, mm::CureResult& result)
 {
-  cured = false;
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkImageData* output = vtkImageData::GetData(outputVector);
   if (!input || !output)
   {
-    error = "Input and output must be vtkImageData.";
-    return false;
+    vtkErrorWithObjectMacro(self, "Input and output must be vtkImageData.");
+    return 0;
   }
   mmLabelField field;
+  std::string error;
   if (!mmGetSelectedLabels(self, array, association, input, background, field, error))
-    return false;
+  {
+    vtkErrorWithObjectMacro(self, << error);
+    return 0;
+  }
   output->ShallowCopy(input);
   if (field.Dims.Empty())
-    return true;
+    return 1;
   self->SetProgressText(progressText);
   result = mm::CureLabels(
     field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels, p, mmProgress(self));
   if (result.Aborted)
   {
     output->Initialize();
-    return true;
+    return 1;
   }
   if (!result.Error.empty())
   {
     output->Initialize();
-    error = result.Error;
-    return false;
+    vtkErrorWithObjectMacro(self, << result.Error);
+    return 0;
   }
   mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
-  cured = true;
-  return true;
+  return 2;
 }

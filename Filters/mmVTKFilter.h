@@ -41,14 +41,12 @@ mm::ProgressFunction mmProgress(
  * The cure filters' RequestData up to their statistics: the output image (port 0) becomes a
  * shallow copy of the input with the labels chosen by `array` / `association` (what
  * `self->GetInputArrayToProcess(0, inputVector, association)` returned) cured by
- * mm::CureLabels(p), with progress (named `progressText`) and abort. Returns false with a
- * one-line `error` on invalid input or a failed cure (output emptied); else true, `cured` saying
- * whether `result` is a finished cure (false for an empty image, or an abort, which empties the
- * output).
+ * mm::CureLabels(p), with progress (named `progressText`) and abort. Returns 0 after reporting
+ * invalid input or a failed cure as `self`'s error (output emptied), 1 when there is nothing
+ * more to do (an empty image, an abort: output emptied), 2 when `result` is a finished cure.
  */
-bool mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
+int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,
-  const mm::CureParameters& p, const char* progressText, mm::CureResult& result, bool& cured,
-  std::string& error);
+  const mm::CureParameters& p, const char* progressText, mm::CureResult& result);
 
 #endif

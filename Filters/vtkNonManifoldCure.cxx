@@ -53,18 +53,13 @@ int vtkNonManifoldCure::RequestData(
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   mm::CureResult r;
-  bool cured = false;
-  std::string error;
-  if (!mmCureRequest(this, array, association, inputVector, outputVector, this->BackgroundLabel, p,
-        p.CureTinyRegions ? "Tiny-region and non-manifold cures" : "Non-manifold cure", r, cured,
-        error))
+  const char* text =
+    p.CureTinyRegions ? "Tiny-region and non-manifold cures" : "Non-manifold cure";
+  const int status = mmCureRequest(
+    this, array, association, inputVector, outputVector, this->BackgroundLabel, p, text, r);
+  if (status < 2)
   {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  if (!cured)
-  {
-    return 1;
+    return status; // 0: error (reported), 1: nothing to add (empty image, abort)
   }
   vtkImageData* output = vtkImageData::GetData(outputVector);
   this->NumberOfIterations = static_cast<int>(r.Iterations.size());

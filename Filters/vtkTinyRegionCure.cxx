@@ -43,17 +43,11 @@ int vtkTinyRegionCure::RequestData(
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   mm::CureResult r;
-  bool cured = false;
-  std::string error;
-  if (!mmCureRequest(this, array, association, inputVector, outputVector, this->BackgroundLabel, p,
-        "Tiny-region cure", r, cured, error))
+  const int status = mmCureRequest(this, array, association, inputVector, outputVector,
+    this->BackgroundLabel, p, "Tiny-region cure", r);
+  if (status < 2)
   {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  if (!cured)
-  {
-    return 1;
+    return status; // 0: error (reported), 1: nothing to add (empty image, abort)
   }
   vtkImageData* output = vtkImageData::GetData(outputVector);
   this->NumberOfVoxelsRelabelled = r.VoxelsRelabelled;
