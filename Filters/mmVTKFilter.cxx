@@ -8,6 +8,8 @@
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkSetGet.h"
 
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
@@ -30,22 +32,41 @@ mm::ProgressFunction mmProgress(vtkAlgorithm* self, double lo, double hi, bool* 
   };
 }
 
-bool mmRunCure(vtkAlgorithm* self, vtkImageData* output, mmLabelField& field,
-  const mm::CureParameters& p, mm::CureResult& result, std::string& error)
+int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,
+  const mm::CureParameters& p, const char* progressText, mm::CureResult& result)
 {
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  if (!input || !output)
+  {
+    vtkErrorWithObjectMacro(self, "Input and output must be vtkImageData.");
+    return 0;
+  }
+  mmLabelField field;
+  std::string error;
+  if (!mmGetSelectedLabels(self, array, association, input, background, field, error))
+  {
+    vtkErrorWithObjectMacro(self, << error);
+    return 0;
+  }
+  output->ShallowCopy(input);
+  if (field.Dims.Empty())
+    return 1;
+  self->SetProgressText(progressText);
   result = mm::CureLabels(
     field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels, p, mmProgress(self));
   if (result.Aborted)
   {
     output->Initialize();
-    return true;
+    return 1;
   }
   if (!result.Error.empty())
   {
     output->Initialize();
-    error = result.Error;
-    return false;
+    vtkErrorWithObjectMacro(self, << result.Error);
+    return 0;
   }
   mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
-  return true;
+  return 2;
 }
