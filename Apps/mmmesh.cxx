@@ -118,7 +118,8 @@ struct Options
 int Parse(int argc, char* argv[], Options& o)
 {
   std::vector<std::string> positional;
-  auto number = [&](int& i, const std::string& opt, long long lo, long long hi, long long& out) {
+  auto number = [&](int& i, const std::string& opt, long long lo, long long hi, long long& out)
+  {
     if (i + 1 >= argc)
       return opt + " needs a value";
     char* end = nullptr;

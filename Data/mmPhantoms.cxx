@@ -267,8 +267,8 @@ Vec3 HexamerSeedDirection()
 {
   Vec3 a, b, c;
   ReferenceFace(a, b, c);
-  return Normalized({ 4 * a[0] + 2 * b[0] + c[0], 4 * a[1] + 2 * b[1] + c[1],
-    4 * a[2] + 2 * b[2] + c[2] });
+  return Normalized(
+    { 4 * a[0] + 2 * b[0] + c[0], 4 * a[1] + 2 * b[1] + c[1], 4 * a[2] + 2 * b[2] + c[2] });
 }
 
 LabelVolume NearestDirectionShell(
@@ -289,7 +289,8 @@ LabelVolume NearestDirectionShell(
         double bestDot = -2.0;
         for (std::size_t d = 0; d < directions.size(); ++d)
         {
-          const double dot = (x * directions[d][0] + y * directions[d][1] + z * directions[d][2]) / r;
+          const double dot =
+            (x * directions[d][0] + y * directions[d][1] + z * directions[d][2]) / r;
           if (dot > bestDot)
           {
             bestDot = dot;

@@ -130,12 +130,11 @@ LabelVolume NestedShells(int size, int shells = 3);
  * Random overlapping balls with labels 1..numLabels on background, painted in order. `blobs`
  * balls (0: about one per 64 voxels, at least 1), radii uniform in [0.5, maxRadius] voxels.
  */
-LabelVolume RandomBlobs(int nx, int ny, int nz, int numLabels, std::uint64_t seed, int blobs = 0,
-  double maxRadius = 3.0);
+LabelVolume RandomBlobs(
+  int nx, int ny, int nz, int numLabels, std::uint64_t seed, int blobs = 0, double maxRadius = 3.0);
 
 /// Every voxel is non-background with probability `density`, then a uniform label 1..numLabels.
-LabelVolume RandomNoise(
-  int nx, int ny, int nz, int numLabels, double density, std::uint64_t seed);
+LabelVolume RandomNoise(int nx, int ny, int nz, int numLabels, double density, std::uint64_t seed);
 
 /**
  * A size^3 grid filled by cubic cells of `cell` voxels; cell (a, b, c) has label

@@ -125,28 +125,32 @@ struct MeshFormatRow
 };
 const MeshFormatRow MeshFormats[] = {
   { "vtp",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm> {
+    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    {
       auto w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
       w->SetFileName(file.c_str());
       mmSetXMLWriterDefaults(w);
       return w;
     } },
   { "stl",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm> {
+    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    {
       auto w = vtkSmartPointer<vtkSTLWriter>::New();
       w->SetFileName(file.c_str());
       w->SetFileTypeToBinary();
       return w;
     } },
   { "ply",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm> {
+    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    {
       auto w = vtkSmartPointer<vtkPLYWriter>::New();
       w->SetFileName(file.c_str());
       w->SetFileTypeToBinary();
       return w;
     } },
   { "obj",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm> {
+    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    {
       auto w = vtkSmartPointer<vtkOBJWriter>::New();
       w->SetFileName(file.c_str());
       return w;
@@ -208,37 +212,41 @@ public:
     std::vector<std::size_t> order(n);
     for (std::size_t i = 0; i < n; ++i)
       order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return this->Pieces[a].first->GetNumberOfCells() > this->Pieces[b].first->GetNumberOfCells();
-    });
+    std::stable_sort(order.begin(), order.end(),
+      [&](std::size_t a, std::size_t b) {
+        return this->Pieces[a].first->GetNumberOfCells() >
+          this->Pieces[b].first->GetNumberOfCells();
+      });
     std::vector<std::string> errors(n);
-    mm::ParallelForEach(static_cast<std::int64_t>(n), [&](int, std::int64_t k) {
-      const std::size_t i = order[static_cast<std::size_t>(k)];
-      vtkNew<vtkXMLPolyDataWriter> w;
-      w->SetFileName(this->Pieces[i].second.c_str());
-      w->SetInputData(this->Pieces[i].first);
-      w->SetByteOrder(this->GetByteOrder());
-      if (vtkDataCompressor* c = this->GetCompressor())
+    mm::ParallelForEach(static_cast<std::int64_t>(n),
+      [&](int, std::int64_t k)
       {
-        // A compressor of the same kind and level for each thread (the multiblock writer
-        // shares one among its sequential writers).
-        auto own = vtkSmartPointer<vtkDataCompressor>::Take(c->NewInstance());
-        own->SetCompressionLevel(c->GetCompressionLevel());
-        w->SetCompressor(own);
-      }
-      else
-        w->SetCompressor(nullptr);
-      w->SetBlockSize(this->GetBlockSize());
-      w->SetDataMode(this->GetDataMode());
-      w->SetEncodeAppendedData(this->GetEncodeAppendedData());
-      w->SetHeaderType(this->GetHeaderType());
-      w->SetIdType(this->GetIdType());
-      vtkNew<mmErrorCatcher> we;
-      w->AddObserver(vtkCommand::ErrorEvent, we);
-      if (!w->Write() || !we->Message.empty())
-        errors[i] = "cannot write '" + this->Pieces[i].second + "'" +
-          (we->Message.empty() ? "" : ": " + we->Message);
-    });
+        const std::size_t i = order[static_cast<std::size_t>(k)];
+        vtkNew<vtkXMLPolyDataWriter> w;
+        w->SetFileName(this->Pieces[i].second.c_str());
+        w->SetInputData(this->Pieces[i].first);
+        w->SetByteOrder(this->GetByteOrder());
+        if (vtkDataCompressor* c = this->GetCompressor())
+        {
+          // A compressor of the same kind and level for each thread (the multiblock writer
+          // shares one among its sequential writers).
+          auto own = vtkSmartPointer<vtkDataCompressor>::Take(c->NewInstance());
+          own->SetCompressionLevel(c->GetCompressionLevel());
+          w->SetCompressor(own);
+        }
+        else
+          w->SetCompressor(nullptr);
+        w->SetBlockSize(this->GetBlockSize());
+        w->SetDataMode(this->GetDataMode());
+        w->SetEncodeAppendedData(this->GetEncodeAppendedData());
+        w->SetHeaderType(this->GetHeaderType());
+        w->SetIdType(this->GetIdType());
+        vtkNew<mmErrorCatcher> we;
+        w->AddObserver(vtkCommand::ErrorEvent, we);
+        if (!w->Write() || !we->Message.empty())
+          errors[i] = "cannot write '" + this->Pieces[i].second + "'" +
+            (we->Message.empty() ? "" : ": " + we->Message);
+      });
     for (const auto& e : errors)
       if (!e.empty())
         return e;

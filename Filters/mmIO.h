@@ -8,7 +8,8 @@
  * .mhd .vti .nrrd). A NIfTI header is checked before VTK's reader sees it (mmNiftiCheck.h); the
  * whole extent in the header is refused above a limit before any voxel is allocated; the read
  * runs under an address-space cap (what is mapped plus 2 GB plus 64 bytes per point of that
- * extent; not under AddressSanitizer), so a corrupt file that claims gigabytes fails at once. Every failure is one line, "cannot read 'FILE': reason".
+ * extent; not under AddressSanitizer), so a corrupt file that claims gigabytes fails at once. Every
+ * failure is one line, "cannot read 'FILE': reason".
  *
  * Writing: a `.vtm` (one `.vtp` piece per material, written in parallel, the same bytes as
  * vtkXMLMultiBlockDataWriter's) or a directory of `material_NAME.FORMAT` files, the format one

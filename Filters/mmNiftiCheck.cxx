@@ -19,22 +19,26 @@ std::string mmCheckNiftiHeader(const std::string& file)
   if (n < 348)
     return "too short for a NIfTI header (" + std::to_string(n < 0 ? 0 : n) + " bytes)";
   bool swap = false;
-  auto u32 = [&](int off) {
+  auto u32 = [&](int off)
+  {
     std::uint32_t v;
     std::memcpy(&v, h + off, 4);
     return swap ? __builtin_bswap32(v) : v;
   };
-  auto i16 = [&](int off) {
+  auto i16 = [&](int off)
+  {
     std::uint16_t v;
     std::memcpy(&v, h + off, 2);
     return static_cast<std::int16_t>(swap ? __builtin_bswap16(v) : v);
   };
-  auto i64 = [&](int off) {
+  auto i64 = [&](int off)
+  {
     std::uint64_t v;
     std::memcpy(&v, h + off, 8);
     return static_cast<std::int64_t>(swap ? __builtin_bswap64(v) : v);
   };
-  auto f32 = [&](int off) {
+  auto f32 = [&](int off)
+  {
     const std::uint32_t v = u32(off);
     float x;
     std::memcpy(&x, &v, 4);

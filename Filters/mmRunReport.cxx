@@ -40,7 +40,8 @@ Json::Value TableRows(vtkTable* t)
       vtkDataArray* numbers = vtkDataArray::SafeDownCast(col);
       if (auto* s = vtkStringArray::SafeDownCast(col))
         row[col->GetName()] = s->GetValue(r);
-      else if (numbers && numbers->GetDataType() != VTK_FLOAT && numbers->GetDataType() != VTK_DOUBLE)
+      else if (numbers && numbers->GetDataType() != VTK_FLOAT &&
+        numbers->GetDataType() != VTK_DOUBLE)
         row[col->GetName()] = Json::Int64(numbers->GetVariantValue(r).ToTypeInt64());
       else if (numbers)
         row[col->GetName()] = Number(numbers->GetComponent(r, 0));
@@ -165,7 +166,8 @@ std::string mmRunReportSummary(const mmRunReport& r)
   if (r.Cure)
     s += Format("  cures: %d outer iterations, %lld voxels relabelled, %lld non-manifold "
                 "vertices and %lld edges in the input\n",
-      r.Cure->GetNumberOfIterations(), static_cast<long long>(r.Cure->GetNumberOfVoxelsRelabelled()),
+      r.Cure->GetNumberOfIterations(),
+      static_cast<long long>(r.Cure->GetNumberOfVoxelsRelabelled()),
       static_cast<long long>(r.Cure->GetInitialNonManifoldVertices()),
       static_cast<long long>(r.Cure->GetInitialNonManifoldEdges()));
   const QualityTotals q = Totals(r.Quality);
@@ -178,7 +180,8 @@ std::string mmRunReportSummary(const mmRunReport& r)
   if (r.Flow)
     s += Format("  flow: %d iterations, %lld rejected moves, %lld intersection repairs, "
                 "%lld intersecting pairs left\n",
-      r.Flow->GetNumberOfIterationsDone(), static_cast<long long>(r.Flow->GetNumberOfRejectedMoves()),
+      r.Flow->GetNumberOfIterationsDone(),
+      static_cast<long long>(r.Flow->GetNumberOfRejectedMoves()),
       static_cast<long long>(r.Flow->GetNumberOfIntersectionRepairs()),
       static_cast<long long>(r.Flow->GetNumberOfRemainingIntersections()));
   return s;

@@ -31,8 +31,8 @@
 
 namespace
 {
-vtkSmartPointer<vtkDataArray> LabelTuple(const mmComplexLabels& labels, const char* name,
-  std::int32_t a, std::int32_t b, int components)
+vtkSmartPointer<vtkDataArray> LabelTuple(
+  const mmComplexLabels& labels, const char* name, std::int32_t a, std::int32_t b, int components)
 {
   vtkSmartPointer<vtkDataArray> arr;
   if (labels.Values)
@@ -191,31 +191,34 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
   // One mesh per material, built in parallel (largest first), each thread with its own
   // vertex maps; the blocks are then set in label order.
   std::vector<std::int32_t> order(materials.begin(), materials.end());
-  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
-    return groups.End(a) - groups.Begin(a) > groups.End(b) - groups.Begin(b);
-  });
+  std::stable_sort(order.begin(), order.end(),
+    [&](std::int32_t a, std::int32_t b)
+    { return groups.End(a) - groups.Begin(a) > groups.End(b) - groups.Begin(b); });
   std::vector<vtkSmartPointer<vtkPolyData>> meshes(static_cast<std::size_t>(c.NumberOfLabels));
   const int workers = mm::ParallelWorkers(static_cast<std::int64_t>(order.size()));
   std::vector<std::vector<std::int32_t>> local(workers), stamp(workers);
-  mm::ParallelForEach(static_cast<std::int64_t>(order.size()), [&](int w, std::int64_t i) {
-    const std::int32_t l = order[static_cast<std::size_t>(i)];
-    if (stamp[w].empty())
+  mm::ParallelForEach(static_cast<std::int64_t>(order.size()),
+    [&](int w, std::int64_t i)
     {
-      local[w].assign(c.NumberOfPoints(), -1);
-      stamp[w].assign(c.NumberOfPoints(), -2);
-    }
-    const std::int64_t b = groups.Begin(l), e = groups.End(l);
-    auto mesh = MakeMesh(c, groups.Triangles.data() + b, e - b, local[w], stamp[w], l, labels, l, true);
-    mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
-    if (static_cast<std::size_t>(l) < labels.Counts.size())
-    {
-      vtkNew<vtkDoubleArray> vv;
-      vv->SetName("VoxelVolume");
-      vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
-      mesh->GetFieldData()->AddArray(vv);
-    }
-    meshes[static_cast<std::size_t>(l)] = mesh;
-  });
+      const std::int32_t l = order[static_cast<std::size_t>(i)];
+      if (stamp[w].empty())
+      {
+        local[w].assign(c.NumberOfPoints(), -1);
+        stamp[w].assign(c.NumberOfPoints(), -2);
+      }
+      const std::int64_t b = groups.Begin(l), e = groups.End(l);
+      auto mesh =
+        MakeMesh(c, groups.Triangles.data() + b, e - b, local[w], stamp[w], l, labels, l, true);
+      mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
+      if (static_cast<std::size_t>(l) < labels.Counts.size())
+      {
+        vtkNew<vtkDoubleArray> vv;
+        vv->SetName("VoxelVolume");
+        vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
+        mesh->GetFieldData()->AddArray(vv);
+      }
+      meshes[static_cast<std::size_t>(l)] = mesh;
+    });
   unsigned int block = 0;
   for (const std::int32_t l : materials)
   {
@@ -233,10 +236,12 @@ void mmComplexToPatches(
   std::vector<std::int64_t> order(nt);
   for (std::size_t t = 0; t < nt; ++t)
     order[t] = static_cast<std::int64_t>(t) * 2;
-  std::stable_sort(order.begin(), order.end(), [&](std::int64_t x, std::int64_t y) {
-    const std::int64_t a = x >> 1, b = y >> 1;
-    return c.Inner[a] != c.Inner[b] ? c.Inner[a] < c.Inner[b] : c.Outer[a] < c.Outer[b];
-  });
+  std::stable_sort(order.begin(), order.end(),
+    [&](std::int64_t x, std::int64_t y)
+    {
+      const std::int64_t a = x >> 1, b = y >> 1;
+      return c.Inner[a] != c.Inner[b] ? c.Inner[a] < c.Inner[b] : c.Outer[a] < c.Outer[b];
+    });
   std::vector<std::int32_t> local(c.NumberOfPoints(), -1), stamp(c.NumberOfPoints(), -2);
   unsigned int block = 0;
   for (std::size_t s = 0; s < nt;)
@@ -247,7 +252,8 @@ void mmComplexToPatches(
       ++e;
     auto mesh = MakeMesh(c, order.data() + s, static_cast<std::int64_t>(e - s), local, stamp,
       static_cast<std::int32_t>(block), labels, c.Inner[t0], false);
-    mesh->GetFieldData()->AddArray(LabelTuple(labels, "BoundaryLabels", c.Inner[t0], c.Outer[t0], 2));
+    mesh->GetFieldData()->AddArray(
+      LabelTuple(labels, "BoundaryLabels", c.Inner[t0], c.Outer[t0], 2));
     out->SetBlock(block, mesh);
     const std::string name = Name(labels, c.Inner[t0]) + "_" + Name(labels, c.Outer[t0]);
     out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), name.c_str());
@@ -318,8 +324,8 @@ std::string mmExactLabelText(long double value)
                    : std::to_string(static_cast<unsigned long long>(value));
 }
 
-bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
-  mmComplexMapping& mapping, std::string& error)
+bool mmMaterialsToComplex(
+  vtkMultiBlockDataSet* in, mm::InterfaceComplex& c, mmComplexMapping& mapping, std::string& error)
 {
   mapping = mmComplexMapping();
   c.Clear();
@@ -341,8 +347,8 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       }
       mapping.Blocks.push_back(pd);
       vtkDataArray* lab = pd->GetFieldData()->GetArray("Label");
-      labelValues.push_back(
-        lab && lab->GetNumberOfTuples() > 0 ? mmExactLabelValue(lab) : static_cast<long double>(leaf));
+      labelValues.push_back(lab && lab->GetNumberOfTuples() > 0 ? mmExactLabelValue(lab)
+                                                                : static_cast<long double>(leaf));
       vtkDataArray* vs = pd->GetFieldData()->GetArray("VoxelSize");
       if (vs && vs->GetNumberOfTuples() > 0)
         mapping.VoxelSize = vs->GetComponent(0, 0);
@@ -382,7 +388,8 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
       std::lower_bound(sortedValues.begin(), sortedValues.end(), value) - sortedValues.begin()));
   bool haveGlobalIds = !mapping.Blocks.empty();
   for (vtkPolyData* pd : mapping.Blocks)
-    haveGlobalIds = haveGlobalIds && (pd->GetNumberOfPoints() == 0 || pd->GetPointData()->GetGlobalIds());
+    haveGlobalIds =
+      haveGlobalIds && (pd->GetNumberOfPoints() == 0 || pd->GetPointData()->GetGlobalIds());
   // Complex vertices.
   std::vector<double> points;
   std::unordered_map<long long, std::int32_t> byId;
@@ -527,7 +534,8 @@ bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
     const std::int64_t* ids = connectivity[b].Data;
     const std::size_t first = firstEntry[b];
     mm::ParallelFor(static_cast<std::int64_t>(count[b]), 20000,
-      [&](int, std::int64_t t0, std::int64_t t1) {
+      [&](int, std::int64_t t0, std::int64_t t1)
+      {
         for (std::int64_t t = t0; t < t1; ++t)
           builder.SetTriangle(first + static_cast<std::size_t>(t), map[ids[3 * t]],
             map[ids[3 * t + 1]], map[ids[3 * t + 2]], label);

@@ -25,14 +25,14 @@ class vtkPolyData;
 /// Labels of a complex: value array (compact id -> label value, any integral type) and names.
 struct mmComplexLabels
 {
-  vtkDataArray* Values = nullptr;     ///< Tuple id = compact id; the exterior -1 has none.
-  std::vector<std::string> Names;     ///< Names[id]
-  std::int32_t Background = -1;       ///< Compact id of the background (-1: none)
-  double VoxelSize = 0;               ///< Stored as field data "VoxelSize" when > 0
-  std::vector<std::int64_t> Counts;   ///< Voxels per id: field data "VoxelVolume" of each block
-  double VoxelVolume = 0;             ///< Volume of one voxel
-  bool HasLattice = false;            ///< Lattice is stored as field data "LatticeToWorld"
-  mm::LatticeToWorld Lattice;         ///< Voxel corner (i, j, k) -> world (12 values, rows)
+  vtkDataArray* Values = nullptr;   ///< Tuple id = compact id; the exterior -1 has none.
+  std::vector<std::string> Names;   ///< Names[id]
+  std::int32_t Background = -1;     ///< Compact id of the background (-1: none)
+  double VoxelSize = 0;             ///< Stored as field data "VoxelSize" when > 0
+  std::vector<std::int64_t> Counts; ///< Voxels per id: field data "VoxelVolume" of each block
+  double VoxelVolume = 0;           ///< Volume of one voxel
+  bool HasLattice = false;          ///< Lattice is stored as field data "LatticeToWorld"
+  mm::LatticeToWorld Lattice;       ///< Voxel corner (i, j, k) -> world (12 values, rows)
 };
 
 /// One block per material present (the background only when includeBackground).
@@ -60,8 +60,8 @@ struct mmComplexMapping
   std::vector<std::int32_t> BlockLabel;
   /// Block b's "Label" value (exact for every 64-bit integer; the leaf index when absent).
   std::vector<long double> BlockLabelValue;
-  double VoxelSize = 0; ///< From field data "VoxelSize" when present.
-  bool HasLattice = false; ///< Field data "LatticeToWorld" (12 values) present and the same
+  double VoxelSize = 0;       ///< From field data "VoxelSize" when present.
+  bool HasLattice = false;    ///< Field data "LatticeToWorld" (12 values) present and the same
   mm::LatticeToWorld Lattice; ///< in every block that has it.
 };
 
@@ -71,7 +71,7 @@ struct mmComplexMapping
  * block's label is its field data "Label" (else its leaf index), ranked: mapping.BlockLabel.
  * Returns false with a reason on non-triangle cells or inconsistent sharing.
  */
-bool mmMaterialsToComplex(vtkMultiBlockDataSet* in, mm::InterfaceComplex& c,
-  mmComplexMapping& mapping, std::string& error);
+bool mmMaterialsToComplex(
+  vtkMultiBlockDataSet* in, mm::InterfaceComplex& c, mmComplexMapping& mapping, std::string& error);
 
 #endif

@@ -23,7 +23,8 @@ bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int associatio
 
 mm::ProgressFunction mmProgress(vtkAlgorithm* self, double lo, double hi, bool* aborted)
 {
-  return [self, lo, hi, aborted](double f) {
+  return [self, lo, hi, aborted](double f)
+  {
     self->UpdateProgress(lo + (hi - lo) * f);
     const bool abort = self->GetAbortExecute() != 0;
     if (aborted)

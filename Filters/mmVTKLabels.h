@@ -13,9 +13,9 @@
 #ifndef mmVTKLabels_h
 #define mmVTKLabels_h
 
-#include "Kernels/mmGrid.h" // For Dims, LatticeToWorld
-#include "vtkDataObject.h"  // For FIELD_ASSOCIATION_POINTS
-#include "vtkInformation.h" // For the requested array name
+#include "Kernels/mmGrid.h"  // For Dims, LatticeToWorld
+#include "vtkDataObject.h"   // For FIELD_ASSOCIATION_POINTS
+#include "vtkInformation.h"  // For the requested array name
 #include "vtkSmartPointer.h" // For vtkSmartPointer
 
 #include <string> // For std::string

@@ -49,9 +49,11 @@ void LoopTable(const mm::CureResult& r, vtkTable* t, std::initializer_list<const
 
 void mmTinyRegionTable(const mm::CureResult& r, vtkTable* t)
 {
-  LoopTable(r, t, { "Threshold", "Regions", "RegionsRemoved", "VoxelsRelabelled" },
+  LoopTable(
+    r, t, { "Threshold", "Regions", "RegionsRemoved", "VoxelsRelabelled" },
     [](const mm::CureIteration& it) -> const auto& { return it.Tiny.Loops; },
-    [](const auto& loop) {
+    [](const auto& loop)
+    {
       return std::vector<vtkTypeInt64>{ loop.Threshold, loop.Regions, loop.RegionsRemoved,
         loop.VoxelsRelabelled };
     });
@@ -59,7 +61,8 @@ void mmTinyRegionTable(const mm::CureResult& r, vtkTable* t)
 
 void mmNonManifoldTable(const mm::CureResult& r, vtkTable* t)
 {
-  LoopTable(r, t, { "NonManifoldVertices", "NonManifoldEdges", "VoxelsRelabelled" },
+  LoopTable(
+    r, t, { "NonManifoldVertices", "NonManifoldEdges", "VoxelsRelabelled" },
     [](const mm::CureIteration& it) -> const auto& { return it.NonManifold.Loops; },
     [](const auto& loop) {
       return std::vector<vtkTypeInt64>{ loop.Vertices, loop.Edges, loop.VoxelsRelabelled };

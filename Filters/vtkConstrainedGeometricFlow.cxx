@@ -66,7 +66,8 @@ int vtkConstrainedGeometricFlow::RequestData(
   // MM_FLOW_TIMING=1 prints the filter's own phases (conversions, quality) to stderr.
   const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
   auto clock0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) {
+  auto lap = [&](const char* what)
+  {
     if (!timing)
       return;
     const auto now = std::chrono::steady_clock::now();
@@ -129,10 +130,12 @@ int vtkConstrainedGeometricFlow::RequestData(
   const std::vector<mm::QualitySummary> blockBefore = mm::SummarizeQualityByLabel(complex.Points,
     complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, before);
   lap("quality before");
-  const mm::FlowResult r = mm::RunGeometricFlow(complex, p, [this](double f) {
-    this->UpdateProgress(f);
-    return !this->GetAbortExecute();
-  });
+  const mm::FlowResult r = mm::RunGeometricFlow(complex, p,
+    [this](double f)
+    {
+      this->UpdateProgress(f);
+      return !this->GetAbortExecute();
+    });
   lap("flow kernel");
   if (r.Aborted)
   {
@@ -155,8 +158,8 @@ int vtkConstrainedGeometricFlow::RequestData(
     vtkWarningMacro(<< r.RemainingIntersections << " triangle pairs still intersect");
   }
   mm::QualitySummary after;
-  const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(complex.Points,
-    complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
+  const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(
+    complex.Points, complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
   lap("quality after");
   // New points: each block's points from the one complex position of their vertex.
   for (std::size_t b = 0; b < outBlocks.size(); ++b)

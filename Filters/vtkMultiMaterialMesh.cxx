@@ -107,10 +107,9 @@ vtkTable* vtkMultiMaterialMesh::GetQuality()
 vtkMTimeType vtkMultiMaterialMesh::StagesMTime()
 {
   vtkMTimeType t = 0;
-  for (vtkObject* stage : { static_cast<vtkObject*>(this->CureFilter),
-         static_cast<vtkObject*>(this->PartitionFilter),
-         static_cast<vtkObject*>(this->FlowFilter),
-         static_cast<vtkObject*>(this->QualityFilter) })
+  for (vtkObject* stage :
+    { static_cast<vtkObject*>(this->CureFilter), static_cast<vtkObject*>(this->PartitionFilter),
+      static_cast<vtkObject*>(this->FlowFilter), static_cast<vtkObject*>(this->QualityFilter) })
     t = std::max(t, stage->GetMTime());
   return t;
 }

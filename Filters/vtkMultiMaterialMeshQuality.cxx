@@ -26,9 +26,9 @@
 
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
-#include <sstream>
 
 vtkStandardNewMacro(vtkMultiMaterialMeshQuality);
 
@@ -57,8 +57,8 @@ int vtkMultiMaterialMeshQuality::RequestData(
   shares->SetName("SharesWith");
   const char* intNames[] = { "Label", "Triangles", "Vertices", "Closed", "BoundaryEdges",
     "NonManifoldEdges", "NonManifoldVertices", "MisorientedEdges", "Components", "Genus" };
-  const char* dblNames[] = { "Volume", "VoxelVolume", "RelativeVolumeError", "Area",
-    "MinimumAngle", "MedianMinimumAngle", "ShareBelow25Degrees", "MeanRadiusRatio" };
+  const char* dblNames[] = { "Volume", "VoxelVolume", "RelativeVolumeError", "Area", "MinimumAngle",
+    "MedianMinimumAngle", "ShareBelow25Degrees", "MeanRadiusRatio" };
   std::vector<vtkSmartPointer<vtkTypeInt64Array>> ints;
   std::vector<vtkSmartPointer<vtkDoubleArray>> dbls;
   output->AddColumn(name);
@@ -112,80 +112,84 @@ int vtkMultiMaterialMeshQuality::RequestData(
   std::vector<std::size_t> order(blocks.size());
   for (std::size_t b = 0; b < blocks.size(); ++b)
     order[b] = b;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return blocks[a]->GetNumberOfPolys() > blocks[b]->GetNumberOfPolys();
-  });
-  mm::ParallelForEach(static_cast<std::int64_t>(blocks.size()), [&](int, std::int64_t i) {
-    const std::size_t b = order[static_cast<std::size_t>(i)];
-    vtkPolyData* pd = blocks[b];
-    Figures& f = figures[b];
-    const vtkIdType np = pd->GetNumberOfPoints();
-    std::vector<double> pts(3 * static_cast<std::size_t>(np));
-    auto* d = pd->GetPoints() ? vtkDoubleArray::SafeDownCast(pd->GetPoints()->GetData()) : nullptr;
-    if (d)
-      std::copy_n(d->GetPointer(0), pts.size(), pts.data());
-    else
-      for (vtkIdType q = 0; q < np; ++q)
-        pd->GetPoint(q, &pts[3 * q]);
-    vtkCellArray* polys = pd->GetPolys();
-    std::vector<std::int64_t> tris;
-    std::vector<std::int32_t> tris32;
-    tris.reserve(3 * static_cast<std::size_t>(polys->GetNumberOfCells()));
-    tris32.reserve(tris.capacity());
-    vtkNew<vtkIdList> scratch;
-    for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
+  std::stable_sort(order.begin(), order.end(),
+    [&](std::size_t a, std::size_t b)
+    { return blocks[a]->GetNumberOfPolys() > blocks[b]->GetNumberOfPolys(); });
+  mm::ParallelForEach(static_cast<std::int64_t>(blocks.size()),
+    [&](int, std::int64_t i)
     {
-      vtkIdType n;
-      const vtkIdType* ids;
-      polys->GetCellAtId(c, n, ids, scratch);
-      if (n != 3)
+      const std::size_t b = order[static_cast<std::size_t>(i)];
+      vtkPolyData* pd = blocks[b];
+      Figures& f = figures[b];
+      const vtkIdType np = pd->GetNumberOfPoints();
+      std::vector<double> pts(3 * static_cast<std::size_t>(np));
+      auto* d =
+        pd->GetPoints() ? vtkDoubleArray::SafeDownCast(pd->GetPoints()->GetData()) : nullptr;
+      if (d)
+        std::copy_n(d->GetPointer(0), pts.size(), pts.data());
+      else
+        for (vtkIdType q = 0; q < np; ++q)
+          pd->GetPoint(q, &pts[3 * q]);
+      vtkCellArray* polys = pd->GetPolys();
+      std::vector<std::int64_t> tris;
+      std::vector<std::int32_t> tris32;
+      tris.reserve(3 * static_cast<std::size_t>(polys->GetNumberOfCells()));
+      tris32.reserve(tris.capacity());
+      vtkNew<vtkIdList> scratch;
+      for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
       {
-        f.OnlyTriangles = false;
-        continue;
-      }
-      for (int a = 0; a < 3; ++a)
-      {
-        if (ids[a] < 0 || ids[a] >= np)
+        vtkIdType n;
+        const vtkIdType* ids;
+        polys->GetCellAtId(c, n, ids, scratch);
+        if (n != 3)
         {
-          f.BadPointIds = true;
-          return;
+          f.OnlyTriangles = false;
+          continue;
         }
-        tris.push_back(ids[a]);
-        tris32.push_back(static_cast<std::int32_t>(ids[a]));
-      }
-    }
-    f.Topology = mm::AnalyzeTopology(pts.size() / 3, tris);
-    f.Quality = mm::SummarizeQuality(pts, tris32);
-    for (std::size_t t = 0; t < tris.size() / 3; ++t)
-    {
-      const double* a = &pts[3 * tris[3 * t]];
-      const double* bb = &pts[3 * tris[3 * t + 1]];
-      const double* c = &pts[3 * tris[3 * t + 2]];
-      f.Volume += (a[0] * (bb[1] * c[2] - bb[2] * c[1]) - a[1] * (bb[0] * c[2] - bb[2] * c[0]) +
-                    a[2] * (bb[0] * c[1] - bb[1] * c[0])) / 6.0;
-      const double u[3] = { bb[0] - a[0], bb[1] - a[1], bb[2] - a[2] };
-      const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-      const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-        u[0] * w[1] - u[1] * w[0] };
-      f.Area += 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    }
-    // The neighbours: runs of equal values are common (faces come in patches), so a value is
-    // inserted only when it differs from the one before.
-    if (vtkDataArray* bl = pd->GetCellData()->GetArray("BoundaryLabels"))
-      if (bl->GetNumberOfComponents() == 2)
-      {
-        bool first = true;
-        long double last = 0;
-        for (vtkIdType t = 0; t < bl->GetNumberOfTuples(); ++t)
+        for (int a = 0; a < 3; ++a)
         {
-          const long double o = mmExactLabelValue(bl, t, 1);
-          if (first || o != last)
-            f.Others.insert(o);
-          first = false;
-          last = o;
+          if (ids[a] < 0 || ids[a] >= np)
+          {
+            f.BadPointIds = true;
+            return;
+          }
+          tris.push_back(ids[a]);
+          tris32.push_back(static_cast<std::int32_t>(ids[a]));
         }
       }
-  });
+      f.Topology = mm::AnalyzeTopology(pts.size() / 3, tris);
+      f.Quality = mm::SummarizeQuality(pts, tris32);
+      for (std::size_t t = 0; t < tris.size() / 3; ++t)
+      {
+        const double* a = &pts[3 * tris[3 * t]];
+        const double* bb = &pts[3 * tris[3 * t + 1]];
+        const double* c = &pts[3 * tris[3 * t + 2]];
+        f.Volume += (a[0] * (bb[1] * c[2] - bb[2] * c[1]) - a[1] * (bb[0] * c[2] - bb[2] * c[0]) +
+                      a[2] * (bb[0] * c[1] - bb[1] * c[0])) /
+          6.0;
+        const double u[3] = { bb[0] - a[0], bb[1] - a[1], bb[2] - a[2] };
+        const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+        const double cr[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+          u[0] * w[1] - u[1] * w[0] };
+        f.Area += 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+      }
+      // The neighbours: runs of equal values are common (faces come in patches), so a value is
+      // inserted only when it differs from the one before.
+      if (vtkDataArray* bl = pd->GetCellData()->GetArray("BoundaryLabels"))
+        if (bl->GetNumberOfComponents() == 2)
+        {
+          bool first = true;
+          long double last = 0;
+          for (vtkIdType t = 0; t < bl->GetNumberOfTuples(); ++t)
+          {
+            const long double o = mmExactLabelValue(bl, t, 1);
+            if (first || o != last)
+              f.Others.insert(o);
+            first = false;
+            last = o;
+          }
+        }
+    });
   for (const Figures& f : figures)
     if (f.BadPointIds)
     {
@@ -208,8 +212,9 @@ int vtkMultiMaterialMeshQuality::RequestData(
     const double voxelVolume = vv && vv->GetNumberOfTuples() ? vv->GetComponent(0, 0) : 0.0;
     const std::int64_t label =
       lab && lab->GetNumberOfTuples() ? static_cast<std::int64_t>(mmExactLabelValue(lab)) : leaf;
-    const std::int64_t iv[] = { label, q.Triangles, topo.Vertices, topo.Closed() ? 1 : 0, topo.BoundaryEdges, topo.NonManifoldEdges,
-      topo.NonManifoldVertices, topo.MisorientedEdges, topo.Components, topo.Genus };
+    const std::int64_t iv[] = { label, q.Triangles, topo.Vertices, topo.Closed() ? 1 : 0,
+      topo.BoundaryEdges, topo.NonManifoldEdges, topo.NonManifoldVertices, topo.MisorientedEdges,
+      topo.Components, topo.Genus };
     for (std::size_t c = 0; c < ints.size(); ++c)
       ints[c]->InsertNextValue(iv[c]);
     const double dv[] = { f.Volume, voxelVolume,

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkMultiMaterialPartition.h"
 
-#include "Kernels/mmVoxelCures.h"
 #include "Kernels/mmTiming.h"
+#include "Kernels/mmVoxelCures.h"
 #include "mmVTKComplex.h"
 #include "mmVTKFilter.h"
 #include "mmVTKLabels.h"
@@ -65,14 +65,16 @@ int vtkMultiMaterialPartition::RequestData(
     return 1;
   }
   this->SetProgressText("Partition: shared interface complex");
-  const mm::NonManifoldCount nm = mm::CountNonManifold(field.Ids.data(), field.Dims, field.Background);
+  const mm::NonManifoldCount nm =
+    mm::CountNonManifold(field.Ids.data(), field.Dims, field.Background);
   this->NumberOfNonManifoldVertices = nm.Vertices;
   this->NumberOfNonManifoldEdges = nm.Edges;
   timer.Lap("non-manifold count");
   if (nm.Total() > 0)
   {
-    vtkWarningMacro(<< "input is not manifold-cured: " << nm.Vertices << " non-manifold vertices and "
-                    << nm.Edges << " non-manifold edges; the meshes will not be 2-manifolds "
+    vtkWarningMacro(<< "input is not manifold-cured: " << nm.Vertices
+                    << " non-manifold vertices and " << nm.Edges
+                    << " non-manifold edges; the meshes will not be 2-manifolds "
                     << "there (run vtkNonManifoldCure first)");
   }
   mm::InterfaceComplex complex;

@@ -53,8 +53,7 @@ int vtkNonManifoldCure::RequestData(
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   mm::CureResult r;
-  const char* text =
-    p.CureTinyRegions ? "Tiny-region and non-manifold cures" : "Non-manifold cure";
+  const char* text = p.CureTinyRegions ? "Tiny-region and non-manifold cures" : "Non-manifold cure";
   const int status = mmCureRequest(
     this, array, association, inputVector, outputVector, this->BackgroundLabel, p, text, r);
   if (status < 2)

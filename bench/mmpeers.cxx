@@ -105,6 +105,7 @@ int main(int argc, char* argv[])
     triangles = s->GetOutput()->GetNumberOfPolys();
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%s %.3f s %lld triangles %zu labels\n", mode.c_str(), secs, triangles, values.size());
+  std::printf(
+    "%s %.3f s %lld triangles %zu labels\n", mode.c_str(), secs, triangles, values.size());
   return 0;
 }

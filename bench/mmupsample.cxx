@@ -42,7 +42,8 @@ int main(int argc, char* argv[])
   for (int k = 0; k < d[2] * f; ++k)
     for (int j = 0; j < d[1] * f; ++j)
       for (int i = 0; i < d[0] * f; ++i, ++o)
-        b->SetTuple1(o, a->GetTuple1((static_cast<vtkIdType>(k / f) * d[1] + j / f) * d[0] + i / f));
+        b->SetTuple1(
+          o, a->GetTuple1((static_cast<vtkIdType>(k / f) * d[1] + j / f) * d[0] + i / f));
   out->GetPointData()->SetScalars(b);
   vtkNew<vtkXMLImageDataWriter> w;
   w->SetInputData(out);

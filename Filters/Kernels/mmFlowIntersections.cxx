@@ -21,14 +21,12 @@ void Flow::RepairIntersections()
   for (int round = 0; round < 1000; ++round)
   {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto pairs =
-      FindIntersectingTriangles(C.Points, C.Triangles, H, first ? nullptr : &only);
+    const auto pairs = FindIntersectingTriangles(C.Points, C.Triangles, H, first ? nullptr : &only);
     first = false;
     R.RemainingIntersections = static_cast<std::int64_t>(pairs.size());
     if (std::getenv("MM_FLOW_TIMING"))
       std::fprintf(stderr, "flow: intersection repair round %d: %zu pairs, %.3f s\n", round,
-        pairs.size(),
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        pairs.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (pairs.empty())
       return;
     std::vector<std::uint8_t> mark(np, 0);

@@ -82,7 +82,7 @@ struct Flow
   std::vector<std::uint8_t> Class;
   std::vector<std::int32_t> CurveA, CurveB;
   std::vector<std::int32_t> CurveVertices;
-  std::vector<std::int32_t> Patch;                         // per vertex, -1 unless surface
+  std::vector<std::int32_t> Patch;                            // per vertex, -1 unless surface
   std::vector<std::pair<std::int32_t, std::int32_t>> Patches; // (inner, outer)
   std::vector<double> X0;
   std::vector<double> N0; // unit start normal per triangle

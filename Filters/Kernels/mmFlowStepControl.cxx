@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The flow's step control: the voxel band, the triangle test, applying proposals, the end quality check.
+// The flow's step control: the voxel band, the triangle test, applying proposals, the end quality
+// check.
 #include "mmFlowParts.h"
 
 #include "mmParallel.h"
@@ -75,7 +76,8 @@ void Flow::ClampToBand(std::size_t v, double* p) const
     rest[k] = d[k] - keep[k];
   }
   // Largest s in [0, 1] with ub + s * dl inside the box (ub inside), per lattice axis.
-  auto reach = [&](const double* ub, const double* dWorld) {
+  auto reach = [&](const double* ub, const double* dWorld)
+  {
     double dl[3];
     for (int r = 0; r < 3; ++r)
       dl[r] = Ainv[r][0] * dWorld[0] + Ainv[r][1] * dWorld[1] + Ainv[r][2] * dWorld[2];
@@ -141,11 +143,12 @@ double Flow::LongerEdgesProduct(const double* a, const double* b, const double* 
   return shortest > 0 ? (l0 * l1 * l2) / shortest : 0.0;
 }
 
-bool Flow::TriangleBad(const std::vector<double>& pts, const std::vector<double>& ref, std::int32_t t,
-  double slack) const
+bool Flow::TriangleBad(const std::vector<double>& pts, const std::vector<double>& ref,
+  std::int32_t t, double slack) const
 {
   const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-  auto at = [&](const std::vector<double>& q, int a) { return &q[3 * static_cast<std::size_t>(tri[a])]; };
+  auto at = [&](const std::vector<double>& q, int a)
+  { return &q[3 * static_cast<std::size_t>(tri[a])]; };
   double e1[3], e2[3], n[3];
   Sub(at(pts, 1), at(pts, 0), e1);
   Sub(at(pts, 2), at(pts, 0), e2);
@@ -182,7 +185,8 @@ double Flow::Apply()
   // Clamp every proposal to its voxel band (the box around its start corner, in lattice
   // coordinates) and to the displacement bound, in parallel: each vertex its own.
   ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
-    [&](int, std::int64_t i0, std::int64_t i1) {
+    [&](int, std::int64_t i0, std::int64_t i1)
+    {
       for (std::int64_t i = i0; i < i1; ++i)
       {
         const std::size_t v = static_cast<std::size_t>(MovedList[static_cast<std::size_t>(i)]);
@@ -196,7 +200,8 @@ double Flow::Apply()
       }
     });
   changed.assign(MovedList.begin(), MovedList.end());
-  auto badTriangle = [&](std::int32_t t) { return TriangleBad(Proposed, X0, t, StepControlLimits::QualitySlack); };
+  auto badTriangle = [&](std::int32_t t)
+  { return TriangleBad(Proposed, X0, t, StepControlLimits::QualitySlack); };
   std::vector<std::uint32_t>& vertStamp = VertStamp;
   std::vector<std::int32_t>& bad = WorkBad;
   for (std::uint32_t round = 1;; ++round)
@@ -215,34 +220,36 @@ double Flow::Apply()
     const int chunks = ParallelChunks(n, grain);
     std::vector<std::vector<std::int32_t>> found(chunks);
     std::vector<std::int64_t> checkedByChunk(chunks, 0);
-    ParallelFor(n, grain, [&](int chunk, std::int64_t b, std::int64_t e) {
-      std::int64_t checked = 0;
-      for (std::int64_t q = b; q < e; ++q)
+    ParallelFor(n, grain,
+      [&](int chunk, std::int64_t b, std::int64_t e)
       {
-        if (scanAll)
+        std::int64_t checked = 0;
+        for (std::int64_t q = b; q < e; ++q)
         {
-          const std::int32_t t = static_cast<std::int32_t>(q);
-          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(q)];
-          if (!(moved[tri[0]] | moved[tri[1]] | moved[tri[2]]))
+          if (scanAll)
+          {
+            const std::int32_t t = static_cast<std::int32_t>(q);
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(q)];
+            if (!(moved[tri[0]] | moved[tri[1]] | moved[tri[2]]))
+              continue;
+            ++checked;
+            if (badTriangle(t))
+              found[chunk].push_back(t);
             continue;
-          ++checked;
-          if (badTriangle(t))
-            found[chunk].push_back(t);
-          continue;
+          }
+          const std::int32_t v = changed[static_cast<std::size_t>(q)];
+          for (std::int64_t r = VT.Offsets[v]; r < VT.Offsets[v + 1]; ++r)
+          {
+            const std::int32_t t = VT.Triangles[r];
+            if (__atomic_exchange_n(&TriStamp[t], stamp, __ATOMIC_RELAXED) == stamp)
+              continue; // claimed this round already (by this or another thread)
+            ++checked;
+            if (badTriangle(t))
+              found[chunk].push_back(t);
+          }
         }
-        const std::int32_t v = changed[static_cast<std::size_t>(q)];
-        for (std::int64_t r = VT.Offsets[v]; r < VT.Offsets[v + 1]; ++r)
-        {
-          const std::int32_t t = VT.Triangles[r];
-          if (__atomic_exchange_n(&TriStamp[t], stamp, __ATOMIC_RELAXED) == stamp)
-            continue; // claimed this round already (by this or another thread)
-          ++checked;
-          if (badTriangle(t))
-            found[chunk].push_back(t);
-        }
-      }
-      checkedByChunk[chunk] = checked;
-    });
+        checkedByChunk[chunk] = checked;
+      });
     for (const std::int64_t n : checkedByChunk)
       Checked += n;
     bad.clear();
@@ -267,11 +274,13 @@ double Flow::Apply()
     {
       const int scanChunks = ParallelChunks(static_cast<std::int64_t>(np), 65536);
       std::vector<std::vector<std::int32_t>> part(scanChunks);
-      ParallelFor(static_cast<std::int64_t>(np), 65536, [&](int chunk, std::int64_t v0, std::int64_t v1) {
-        for (std::int64_t v = v0; v < v1; ++v)
-          if (vertStamp[static_cast<std::size_t>(v)] == stamp)
-            part[chunk].push_back(static_cast<std::int32_t>(v));
-      });
+      ParallelFor(static_cast<std::int64_t>(np), 65536,
+        [&](int chunk, std::int64_t v0, std::int64_t v1)
+        {
+          for (std::int64_t v = v0; v < v1; ++v)
+            if (vertStamp[static_cast<std::size_t>(v)] == stamp)
+              part[chunk].push_back(static_cast<std::int32_t>(v));
+        });
       bad.clear();
       for (const auto& q : part)
         bad.insert(bad.end(), q.begin(), q.end());
@@ -299,7 +308,8 @@ double Flow::Apply()
   const int chunks = ParallelChunks(static_cast<std::int64_t>(MovedList.size()), 20000);
   std::vector<double> maxByChunk(chunks, 0.0);
   ParallelFor(static_cast<std::int64_t>(MovedList.size()), 20000,
-    [&](int chunk, std::int64_t i0, std::int64_t i1) {
+    [&](int chunk, std::int64_t i0, std::int64_t i1)
+    {
       double m = 0;
       for (std::int64_t i = i0; i < i1; ++i)
       {
@@ -331,12 +341,15 @@ bool Flow::EnforceQuality()
   {
     const int chunks = ParallelChunks(static_cast<std::int64_t>(nt), 20000);
     std::vector<std::vector<std::int32_t>> found(chunks);
-    ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int chunk, std::int64_t t0, std::int64_t t1) {
-      for (std::int64_t t = t0; t < t1; ++t)
-        if (check[static_cast<std::size_t>(t)] &&
-          TriangleBad(C.Points, X0, static_cast<std::int32_t>(t), StepControlLimits::QualitySlack))
-          found[chunk].push_back(static_cast<std::int32_t>(t));
-    });
+    ParallelFor(static_cast<std::int64_t>(nt), 20000,
+      [&](int chunk, std::int64_t t0, std::int64_t t1)
+      {
+        for (std::int64_t t = t0; t < t1; ++t)
+          if (check[static_cast<std::size_t>(t)] &&
+            TriangleBad(
+              C.Points, X0, static_cast<std::int32_t>(t), StepControlLimits::QualitySlack))
+            found[chunk].push_back(static_cast<std::int32_t>(t));
+      });
     std::fill(mark.begin(), mark.end(), 0);
     bool moved = false;
     for (const auto& f : found)

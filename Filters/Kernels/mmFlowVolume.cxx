@@ -11,8 +11,7 @@ namespace mm
 namespace flow
 {
 
-bool Flow::ComputeCorrection(
-  std::vector<double>& offset, const double* crosses, std::size_t stride)
+bool Flow::ComputeCorrection(std::vector<double>& offset, const double* crosses, std::size_t stride)
 {
   const std::size_t np = C.NumberOfPoints(), nl = V0.size();
   offset.resize(3 * np); // every entry written below when the correction is needed
@@ -42,42 +41,47 @@ bool Flow::ComputeCorrection(
       const std::size_t nt = C.NumberOfTriangles();
       std::vector<double>& cross = WorkCross;
       cross.resize(3 * nt);
-      ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
-        for (std::int64_t t = t0; t < t1; ++t)
+      ParallelFor(static_cast<std::int64_t>(nt), 20000,
+        [&](int, std::int64_t t0, std::int64_t t1)
         {
-          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-          double e1[3], e2[3];
-          Sub(X(tri[1]), X(tri[0]), e1);
-          Sub(X(tri[2]), X(tri[0]), e2);
-          Cross(e1, e2, &cross[3 * static_cast<std::size_t>(t)]);
-        }
-      });
+          for (std::int64_t t = t0; t < t1; ++t)
+          {
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+            double e1[3], e2[3];
+            Sub(X(tri[1]), X(tri[0]), e1);
+            Sub(X(tri[2]), X(tri[0]), e2);
+            Cross(e1, e2, &cross[3 * static_cast<std::size_t>(t)]);
+          }
+        });
       crosses = cross.data();
       stride = 3;
     }
-    ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
-      for (std::int64_t v = v0; v < v1; ++v)
+    ParallelFor(static_cast<std::int64_t>(np), 20000,
+      [&](int, std::int64_t v0, std::int64_t v1)
       {
-        double* gv = &g[3 * static_cast<std::size_t>(v)];
-        gv[0] = gv[1] = gv[2] = 0;
-        gradientNorm[static_cast<std::size_t>(v)] = 0;
-        if (Class[v] != Surface)
-          continue;
-        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        for (std::int64_t v = v0; v < v1; ++v)
         {
-          const double* c = &crosses[stride * static_cast<std::size_t>(VT.Triangles[q])];
-          for (int k = 0; k < 3; ++k)
-            gv[k] += c[k] / 6.0;
+          double* gv = &g[3 * static_cast<std::size_t>(v)];
+          gv[0] = gv[1] = gv[2] = 0;
+          gradientNorm[static_cast<std::size_t>(v)] = 0;
+          if (Class[v] != Surface)
+            continue;
+          for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+          {
+            const double* c = &crosses[stride * static_cast<std::size_t>(VT.Triangles[q])];
+            for (int k = 0; k < 3; ++k)
+              gv[k] += c[k] / 6.0;
+          }
+          gradientNorm[static_cast<std::size_t>(v)] = Norm(gv);
         }
-        gradientNorm[static_cast<std::size_t>(v)] = Norm(gv);
-      }
-    });
+      });
     // Patch weights: sums in vertex order (sequential: the same bits for any thread count).
     for (std::size_t v = 0; v < np; ++v)
       if (Class[v] == Surface)
         PatchWeight[Patch[v]] += gradientNorm[v];
     // Solve L p = err over the kept labels (free labels grounded at 0) with Jacobi-CG.
-    auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
+    auto apply = [&](const std::vector<double>& x, std::vector<double>& y)
+    {
       std::fill(y.begin(), y.end(), 0.0);
       for (std::size_t q = 0; q < Patches.size(); ++q)
       {
@@ -128,21 +132,23 @@ bool Flow::ComputeCorrection(
         pdir[l] = z[l] + (rzNew / rz) * pdir[l];
       rz = rzNew;
     }
-    ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
-      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+    ParallelFor(static_cast<std::int64_t>(np), 20000,
+      [&](int, std::int64_t v0, std::int64_t v1)
       {
-        std::fill_n(&offset[3 * v], 3, 0.0);
-        if (Class[v] != Surface)
-          continue;
-        const std::size_t a = Patches[Patch[v]].first + 1, b = Patches[Patch[v]].second + 1;
-        const double s = (FreeVolume[a] ? 0 : x[a]) - (FreeVolume[b] ? 0 : x[b]);
-        const double gl = gradientNorm[v];
-        if (gl <= 0 || s == 0)
-          continue;
-        for (int k = 0; k < 3; ++k)
-          offset[3 * v + k] = s * g[3 * v + k] / gl;
-      }
-    });
+        for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+        {
+          std::fill_n(&offset[3 * v], 3, 0.0);
+          if (Class[v] != Surface)
+            continue;
+          const std::size_t a = Patches[Patch[v]].first + 1, b = Patches[Patch[v]].second + 1;
+          const double s = (FreeVolume[a] ? 0 : x[a]) - (FreeVolume[b] ? 0 : x[b]);
+          const double gl = gradientNorm[v];
+          if (gl <= 0 || s == 0)
+            continue;
+          for (int k = 0; k < 3; ++k)
+            offset[3 * v + k] = s * g[3 * v + k] / gl;
+        }
+      });
   }
   return true;
 }
@@ -171,7 +177,8 @@ void Flow::CorrectVolumes(int passes)
 bool Flow::EnforceVolumeTolerance(double tolerance)
 {
   const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
-  auto worstError = [&](std::vector<std::uint8_t>* badLabels) {
+  auto worstError = [&](std::vector<std::uint8_t>* badLabels)
+  {
     const std::vector<double> V = MaterialVolumes(C);
     double worst = 0;
     for (std::size_t l = 0; l < V.size(); ++l)
@@ -195,7 +202,8 @@ bool Flow::EnforceVolumeTolerance(double tolerance)
       if (badLabels[C.Inner[t] + 1] || badLabels[C.Outer[t] + 1])
         for (int a = 0; a < 3; ++a)
           inSet[C.Triangles[3 * t + a]] = 1;
-    auto place = [&](double alpha) {
+    auto place = [&](double alpha)
+    {
       for (std::size_t v = 0; v < np; ++v)
         if (inSet[v])
           for (int k = 0; k < 3; ++k)

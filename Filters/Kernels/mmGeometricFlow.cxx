@@ -7,8 +7,8 @@
 #include "mmParallel.h"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -22,80 +22,88 @@ void Flow::UpdateSurfaceWeights()
 {
   const std::size_t nt = C.NumberOfTriangles();
   TriangleCot.resize(4 * nt);
-  ParallelFor(static_cast<std::int64_t>(nt), 20000, [&](int, std::int64_t t0, std::int64_t t1) {
-    for (std::int64_t t = t0; t < t1; ++t)
+  ParallelFor(static_cast<std::int64_t>(nt), 20000,
+    [&](int, std::int64_t t0, std::int64_t t1)
     {
-      const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-      double ab[3], ac[3], bc[3], n[3];
-      Edges(tri, ab, ac, bc, n);
-      const double a2 = Norm(n);
-      double* o = &TriangleCot[4 * static_cast<std::size_t>(t)];
-      auto clampCot = [](double x) { return std::min(5.0, std::max(0.0, x)); };
-      o[0] = a2 > 0 ? clampCot(Dot(ab, ac) / a2) : 0.0;
-      o[1] = a2 > 0 ? clampCot(-Dot(ab, bc) / a2) : 0.0;
-      o[2] = a2 > 0 ? clampCot(Dot(ac, bc) / a2) : 0.0;
-      o[3] = 0.5 * a2;
-    }
-  });
+      for (std::int64_t t = t0; t < t1; ++t)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+        double ab[3], ac[3], bc[3], n[3];
+        Edges(tri, ab, ac, bc, n);
+        const double a2 = Norm(n);
+        double* o = &TriangleCot[4 * static_cast<std::size_t>(t)];
+        auto clampCot = [](double x) { return std::min(5.0, std::max(0.0, x)); };
+        o[0] = a2 > 0 ? clampCot(Dot(ab, ac) / a2) : 0.0;
+        o[1] = a2 > 0 ? clampCot(-Dot(ab, bc) / a2) : 0.0;
+        o[2] = a2 > 0 ? clampCot(Dot(ac, bc) / a2) : 0.0;
+        o[3] = 0.5 * a2;
+      }
+    });
   FairingGraph& g = SurfaceGraph;
   g.Weights.resize(g.Neighbours.size());
   g.Mass.resize(g.Rows.size());
-  ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 10000, [&](int, std::int64_t r0, std::int64_t r1) {
-    for (std::int64_t r = r0; r < r1; ++r)
+  ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 10000,
+    [&](int, std::int64_t r0, std::int64_t r1)
     {
-      const std::int32_t v = g.Rows[static_cast<std::size_t>(r)];
-      const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)], q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
-      std::fill(g.Weights.begin() + q0, g.Weights.begin() + q1, 0.0);
-      double area = 0;
-      auto add = [&](std::int32_t u, double w) {
-        for (std::int64_t q = q0; q < q1; ++q)
-          if (g.Neighbours[static_cast<std::size_t>(q)] == u)
-          {
-            g.Weights[static_cast<std::size_t>(q)] += w;
-            return;
-          }
-      };
-      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+      for (std::int64_t r = r0; r < r1; ++r)
       {
-        const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
-        const std::int32_t* tri = &C.Triangles[3 * t];
-        const int s = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
-        const int j = (s + 1) % 3, k = (s + 2) % 3;
-        add(tri[j], 0.5 * TriangleCot[4 * t + k]);
-        add(tri[k], 0.5 * TriangleCot[4 * t + j]);
-        area += TriangleCot[4 * t + 3];
+        const std::int32_t v = g.Rows[static_cast<std::size_t>(r)];
+        const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)],
+                           q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
+        std::fill(g.Weights.begin() + q0, g.Weights.begin() + q1, 0.0);
+        double area = 0;
+        auto add = [&](std::int32_t u, double w)
+        {
+          for (std::int64_t q = q0; q < q1; ++q)
+            if (g.Neighbours[static_cast<std::size_t>(q)] == u)
+            {
+              g.Weights[static_cast<std::size_t>(q)] += w;
+              return;
+            }
+        };
+        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        {
+          const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+          const std::int32_t* tri = &C.Triangles[3 * t];
+          const int s = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
+          const int j = (s + 1) % 3, k = (s + 2) % 3;
+          add(tri[j], 0.5 * TriangleCot[4 * t + k]);
+          add(tri[k], 0.5 * TriangleCot[4 * t + j]);
+          area += TriangleCot[4 * t + 3];
+        }
+        g.Mass[static_cast<std::size_t>(r)] = area > 0 ? area / 3.0 : 1e-12 * H * H;
       }
-      g.Mass[static_cast<std::size_t>(r)] = area > 0 ? area / 3.0 : 1e-12 * H * H;
-    }
-  });
+    });
 }
 
 void Flow::UpdateDirections()
 {
   const std::size_t np = C.NumberOfPoints();
   Dir.resize(3 * np);
-  ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
-    for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+  ParallelFor(static_cast<std::int64_t>(np), 20000,
+    [&](int, std::int64_t v0, std::int64_t v1)
     {
-      double n[3] = { 0, 0, 0 };
-      if (Class[v] == Surface)
-        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
-        {
-          const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
-          double e1[3], e2[3], c[3];
-          Sub(X(tri[1]), X(tri[0]), e1);
-          Sub(X(tri[2]), X(tri[0]), e2);
-          Cross(e1, e2, c);
-          for (int k = 0; k < 3; ++k)
-            n[k] += c[k];
-        }
-      else if (Class[v] == Curve)
-        Sub(X(CurveB[v]), X(CurveA[v]), n);
-      const double len = Norm(n);
-      for (int k = 0; k < 3; ++k)
-        Dir[3 * v + k] = len > 0 ? n[k] / len : 0.0;
-    }
-  });
+      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+      {
+        double n[3] = { 0, 0, 0 };
+        if (Class[v] == Surface)
+          for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+          {
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
+            double e1[3], e2[3], c[3];
+            Sub(X(tri[1]), X(tri[0]), e1);
+            Sub(X(tri[2]), X(tri[0]), e2);
+            Cross(e1, e2, c);
+            for (int k = 0; k < 3; ++k)
+              n[k] += c[k];
+          }
+        else if (Class[v] == Curve)
+          Sub(X(CurveB[v]), X(CurveA[v]), n);
+        const double len = Norm(n);
+        for (int k = 0; k < 3; ++k)
+          Dir[3 * v + k] = len > 0 ? n[k] / len : 0.0;
+      }
+    });
 }
 
 double Flow::Step()
@@ -123,42 +131,51 @@ double Flow::Step()
     std::vector<double>& t = WorkTangent;
     t.resize(3 * np);
     const FairingGraph& g = SurfaceGraph;
-    ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 20000, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::int64_t r = r0; r < r1; ++r)
+    ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 20000,
+      [&](int, std::int64_t r0, std::int64_t r1)
       {
-        const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
-        const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)], q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
-        double c[3] = { 0, 0, 0 };
-        for (std::int64_t q = q0; q < q1; ++q)
+        for (std::int64_t r = r0; r < r1; ++r)
+        {
+          const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
+          const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)],
+                             q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
+          double c[3] = { 0, 0, 0 };
+          for (std::int64_t q = q0; q < q1; ++q)
+            for (int k = 0; k < 3; ++k)
+              c[k] +=
+                x[3 * static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)]) + k];
+          const double* n = &Dir[3 * v];
           for (int k = 0; k < 3; ++k)
-            c[k] += x[3 * static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)]) + k];
-        const double* n = &Dir[3 * v];
-        for (int k = 0; k < 3; ++k)
-          c[k] = c[k] / static_cast<double>(std::max<std::int64_t>(1, q1 - q0)) - x[3 * v + k];
-        const double cn = Dot(c, n);
-        for (int k = 0; k < 3; ++k)
-          t[3 * v + k] = P.TangentialWeight * (c[k] - cn * n[k]);
-      }
-    });
-    ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 20000, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::int64_t r = r0; r < r1; ++r)
+            c[k] = c[k] / static_cast<double>(std::max<std::int64_t>(1, q1 - q0)) - x[3 * v + k];
+          const double cn = Dot(c, n);
+          for (int k = 0; k < 3; ++k)
+            t[3 * v + k] = P.TangentialWeight * (c[k] - cn * n[k]);
+        }
+      });
+    ParallelFor(static_cast<std::int64_t>(g.Rows.size()), 20000,
+      [&](int, std::int64_t r0, std::int64_t r1)
       {
-        const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
-        for (int k = 0; k < 3; ++k)
-          x[3 * v + k] += t[3 * v + k];
-      }
-    });
+        for (std::int64_t r = r0; r < r1; ++r)
+        {
+          const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
+          for (int k = 0; k < 3; ++k)
+            x[3 * v + k] += t[3 * v + k];
+        }
+      });
   }
   C.Points.swap(x); // C.Points: proposed, x: current
   std::vector<double>& offset = WorkOffset;
   const bool correct = P.PreserveVolume && ComputeCorrection(offset);
   C.Points.swap(x);
-  ParallelFor(static_cast<std::int64_t>(np), 20000, [&](int, std::int64_t v0, std::int64_t v1) {
-    for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
-      if (Class[v] != Fixed)
-        for (int k = 0; k < 3; ++k)
-          Proposed[3 * v + k] = x[3 * v + k] + (correct && Class[v] == Surface ? offset[3 * v + k] : 0.0);
-  });
+  ParallelFor(static_cast<std::int64_t>(np), 20000,
+    [&](int, std::int64_t v0, std::int64_t v1)
+    {
+      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+        if (Class[v] != Fixed)
+          for (int k = 0; k < 3; ++k)
+            Proposed[3 * v + k] =
+              x[3 * v + k] + (correct && Class[v] == Surface ? offset[3 * v + k] : 0.0);
+    });
   for (std::size_t v = 0; v < np; ++v)
     if (Class[v] != Fixed && VT.Offsets[v] != VT.Offsets[v + 1])
       MarkMoved(static_cast<std::int32_t>(v));
@@ -176,7 +193,8 @@ using flow::Flow;
 using flow::Norm;
 using flow::Sub;
 
-FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p0, const ProgressFunction& progress)
+FlowResult RunGeometricFlow(
+  InterfaceComplex& c, const FlowParameters& p0, const ProgressFunction& progress)
 {
   const FlowParameters& p = p0;
   FlowResult r;
@@ -185,7 +203,8 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p0, const
   // MM_FLOW_TIMING=1 prints the time of each phase to stderr (for benchmarks).
   const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
   auto clock0 = std::chrono::steady_clock::now();
-  auto lap = [&]() {
+  auto lap = [&]()
+  {
     const auto now = std::chrono::steady_clock::now();
     const double s = std::chrono::duration<double>(now - clock0).count();
     clock0 = now;
@@ -238,8 +257,9 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p0, const
       changed = f.EnforceVolumeTolerance(1e-3) || changed;
     changed = f.EnforceQuality() || changed;
     if (timing)
-      std::fprintf(stderr, "flow: end round %d: %lld intersection, %d volume, %lld quality repairs\n",
-        round, static_cast<long long>(r.IntersectionRepairs), r.VolumeFallbacks,
+      std::fprintf(stderr,
+        "flow: end round %d: %lld intersection, %d volume, %lld quality repairs\n", round,
+        static_cast<long long>(r.IntersectionRepairs), r.VolumeFallbacks,
         static_cast<long long>(r.AngleRepairs));
     if (!changed)
       break;
@@ -269,4 +289,3 @@ FlowResult RunGeometricFlow(InterfaceComplex& c, const FlowParameters& p0, const
 }
 
 } // namespace mm
-

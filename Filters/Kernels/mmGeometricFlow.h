@@ -47,7 +47,7 @@ namespace mm
 
 struct FlowParameters
 {
-  int NumberOfIterations = 8;        ///< Implicit steps. Range [0, 10000].
+  int NumberOfIterations = 8; ///< Implicit steps. Range [0, 10000].
   /// tau of each implicit step, in units of h^4 (h: voxel size): a wavelength w (in voxels) is
   /// damped by 1 / (1 + tau (2 pi / w)^4) per step. Range [0, 100].
   double TimeStep = 0.7;
@@ -56,21 +56,21 @@ struct FlowParameters
   double TangentialWeight = 0.2;
   /// The junction curves' tau as a fraction of TimeStep; 0 keeps the curves fixed. [0, 1].
   double CurveSmoothing = 1.0;
-  bool PreserveVolume = true;        ///< Per-material volume correction.
+  bool PreserveVolume = true; ///< Per-material volume correction.
   /// The voxel band: every vertex stays in the box of this half-width (in voxels, along the
   /// lattice axes) around its start corner, so no triangle ever reaches a voxel centre.
   /// Range [0, 0.499]; 0 disables.
   double BandHalfWidth = 0.49;
-  bool HasLattice = false;           ///< Lattice below is the voxel grid (else boxes along
-  LatticeToWorld Lattice;            ///< the world axes, VoxelSize wide).
-  double MaximumDisplacement = 1.0;  ///< Bound on |x - x0|, in voxels. Range (0, 10].
+  bool HasLattice = false;            ///< Lattice below is the voxel grid (else boxes along
+  LatticeToWorld Lattice;             ///< the world axes, VoxelSize wide).
+  double MaximumDisplacement = 1.0;   ///< Bound on |x - x0|, in voxels. Range (0, 10].
   double ConvergenceTolerance = 1e-4; ///< Stop when no vertex moved more (in voxels). [0, 1].
-  bool PreventIntersections = true;  ///< Final self-intersection repair.
+  bool PreventIntersections = true;   ///< Final self-intersection repair.
   /// Quality guard, degrees: no triangle's smallest angle ends below this or below its start
   /// value, whichever is smaller (moves are halved, then rejected; the end phase pulls
   /// vertices back to their start). Range [0, 40]; 0 disables.
   double MinimumAngle = 25.0;
-  double VoxelSize = 0;              ///< h; 0: estimated from the mesh (shortest edges).
+  double VoxelSize = 0;                       ///< h; 0: estimated from the mesh (shortest edges).
   std::vector<std::int32_t> FreeVolumeLabels; ///< Labels whose volume is not kept (background).
 };
 
@@ -78,8 +78,8 @@ struct FlowResult
 {
   int Iterations = 0;
   std::int64_t SurfaceVertices = 0, CurveVertices = 0, FixedVertices = 0;
-  std::int64_t RejectedMoves = 0;        ///< Moves halved to nothing by the step control.
-  std::int64_t IntersectionRepairs = 0;  ///< Vertices pulled back by the intersection repair.
+  std::int64_t RejectedMoves = 0;       ///< Moves halved to nothing by the step control.
+  std::int64_t IntersectionRepairs = 0; ///< Vertices pulled back by the intersection repair.
   std::int64_t RemainingIntersections = 0;
   int VolumeFallbacks = 0; ///< Times vertices were blended back to keep a volume within 0.1 %.
   std::int64_t AngleRepairs = 0;         ///< Vertices pulled back by the end phase's angle check.

@@ -12,8 +12,8 @@
 #ifndef mmGrid_h
 #define mmGrid_h
 
-#include <cstddef> // For std::size_t
-#include <cstdint> // For int32_t, int64_t
+#include <cstddef>    // For std::size_t
+#include <cstdint>    // For int32_t, int64_t
 #include <functional> // For std::function
 
 namespace mm
@@ -73,8 +73,8 @@ inline void GatherCube(const std::int32_t* ids, const Dims& d, int i, int j, int
 {
   for (int c = 0; c < 8; ++c)
   {
-    cube[c] = LabelAt(ids, d, i - 1 + (c & 1), j - 1 + ((c >> 1) & 1), k - 1 + ((c >> 2) & 1),
-      outside);
+    cube[c] =
+      LabelAt(ids, d, i - 1 + (c & 1), j - 1 + ((c >> 1) & 1), k - 1 + ((c >> 2) & 1), outside);
   }
 }
 

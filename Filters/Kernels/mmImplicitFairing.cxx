@@ -23,16 +23,18 @@ Vec3 BlockSum(std::int64_t n, F&& term)
 {
   const std::int64_t blocks = (n + ReductionBlock - 1) / ReductionBlock;
   std::vector<Vec3> partial(static_cast<std::size_t>(blocks), Vec3{ 0, 0, 0 });
-  ParallelFor(blocks, 4, [&](int, std::int64_t b0, std::int64_t b1) {
-    for (std::int64_t b = b0; b < b1; ++b)
+  ParallelFor(blocks, 4,
+    [&](int, std::int64_t b0, std::int64_t b1)
     {
-      Vec3 s{ 0, 0, 0 };
-      const std::int64_t e = std::min(n, (b + 1) * ReductionBlock);
-      for (std::int64_t r = b * ReductionBlock; r < e; ++r)
-        term(r, s);
-      partial[static_cast<std::size_t>(b)] = s;
-    }
-  });
+      for (std::int64_t b = b0; b < b1; ++b)
+      {
+        Vec3 s{ 0, 0, 0 };
+        const std::int64_t e = std::min(n, (b + 1) * ReductionBlock);
+        for (std::int64_t r = b * ReductionBlock; r < e; ++r)
+          term(r, s);
+        partial[static_cast<std::size_t>(b)] = s;
+      }
+    });
   Vec3 sum{ 0, 0, 0 };
   for (const Vec3& s : partial)
     for (int c = 0; c < 3; ++c)
@@ -43,10 +45,10 @@ Vec3 BlockSum(std::int64_t n, F&& term)
 struct System
 {
   std::int64_t N = 0;
-  std::vector<std::int64_t> Off, TOff; // B's off-diagonal rows and their transpose
-  std::vector<std::int32_t> Col, TCol; // row indices (unknowns only)
-  std::vector<float> W, TW;            // their weights (float: half the operator's memory traffic)
-  bool Symmetric = false;              // B^T's rows are B's (the transpose arrays are not kept)
+  std::vector<std::int64_t> Off, TOff;  // B's off-diagonal rows and their transpose
+  std::vector<std::int32_t> Col, TCol;  // row indices (unknowns only)
+  std::vector<float> W, TW;             // their weights (float: half the operator's memory traffic)
+  bool Symmetric = false;               // B^T's rows are B's (the transpose arrays are not kept)
   std::vector<double> M, S, InvM, Diag; // mass, sum of the row's weights, 1 / mass, diag of A
   double Tau = 0;
   std::vector<double> T; // work: (B x) / d, 3 per row
@@ -55,43 +57,47 @@ struct System
   // Returns x . y per column (by fixed blocks of rows, the same bits for any thread count).
   Vec3 Apply(const std::vector<double>& x, std::vector<double>& y)
   {
-    ParallelFor(N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::int64_t r = r0; r < r1; ++r)
+    ParallelFor(N, 8192,
+      [&](int, std::int64_t r0, std::int64_t r1)
+      {
+        for (std::int64_t r = r0; r < r1; ++r)
+        {
+          const std::size_t rr = static_cast<std::size_t>(r);
+          double s[3] = { -S[rr] * x[3 * rr], -S[rr] * x[3 * rr + 1], -S[rr] * x[3 * rr + 2] };
+          for (std::int64_t q = Off[rr]; q < Off[rr + 1]; ++q)
+          {
+            const std::size_t c = static_cast<std::size_t>(Col[static_cast<std::size_t>(q)]);
+            const double w = W[static_cast<std::size_t>(q)];
+            s[0] += w * x[3 * c];
+            s[1] += w * x[3 * c + 1];
+            s[2] += w * x[3 * c + 2];
+          }
+          for (int k = 0; k < 3; ++k)
+            T[3 * rr + k] = s[k] * InvM[rr];
+        }
+      });
+    return BlockSum(N,
+      [&](std::int64_t r, Vec3& acc)
       {
         const std::size_t rr = static_cast<std::size_t>(r);
-        double s[3] = { -S[rr] * x[3 * rr], -S[rr] * x[3 * rr + 1], -S[rr] * x[3 * rr + 2] };
-        for (std::int64_t q = Off[rr]; q < Off[rr + 1]; ++q)
+        double s[3] = { -S[rr] * T[3 * rr], -S[rr] * T[3 * rr + 1], -S[rr] * T[3 * rr + 2] };
+        const std::vector<std::int64_t>& off = Symmetric ? Off : TOff;
+        const std::vector<std::int32_t>& col = Symmetric ? Col : TCol;
+        const std::vector<float>& wt = Symmetric ? W : TW;
+        for (std::int64_t q = off[rr]; q < off[rr + 1]; ++q)
         {
-          const std::size_t c = static_cast<std::size_t>(Col[static_cast<std::size_t>(q)]);
-          const double w = W[static_cast<std::size_t>(q)];
-          s[0] += w * x[3 * c];
-          s[1] += w * x[3 * c + 1];
-          s[2] += w * x[3 * c + 2];
+          const std::size_t c = static_cast<std::size_t>(col[static_cast<std::size_t>(q)]);
+          const double w = wt[static_cast<std::size_t>(q)];
+          s[0] += w * T[3 * c];
+          s[1] += w * T[3 * c + 1];
+          s[2] += w * T[3 * c + 2];
         }
         for (int k = 0; k < 3; ++k)
-          T[3 * rr + k] = s[k] * InvM[rr];
-      }
-    });
-    return BlockSum(N, [&](std::int64_t r, Vec3& acc) {
-      const std::size_t rr = static_cast<std::size_t>(r);
-      double s[3] = { -S[rr] * T[3 * rr], -S[rr] * T[3 * rr + 1], -S[rr] * T[3 * rr + 2] };
-      const std::vector<std::int64_t>& off = Symmetric ? Off : TOff;
-      const std::vector<std::int32_t>& col = Symmetric ? Col : TCol;
-      const std::vector<float>& wt = Symmetric ? W : TW;
-      for (std::int64_t q = off[rr]; q < off[rr + 1]; ++q)
-      {
-        const std::size_t c = static_cast<std::size_t>(col[static_cast<std::size_t>(q)]);
-        const double w = wt[static_cast<std::size_t>(q)];
-        s[0] += w * T[3 * c];
-        s[1] += w * T[3 * c + 1];
-        s[2] += w * T[3 * c + 2];
-      }
-      for (int k = 0; k < 3; ++k)
-      {
-        y[3 * rr + k] = M[rr] * x[3 * rr + k] + Tau * s[k];
-        acc[k] += x[3 * rr + k] * y[3 * rr + k];
-      }
-    });
+        {
+          y[3 * rr + k] = M[rr] * x[3 * rr + k] + Tau * s[k];
+          acc[k] += x[3 * rr + k] * y[3 * rr + k];
+        }
+      });
   }
 };
 } // namespace
@@ -113,8 +119,11 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
   // B's off-diagonal entries (one per unknown neighbour), the fixed neighbours' weighted sums b,
   // the rows' weight sums S and masses M.
   const bool weighted = g.Weights.size() == g.Neighbours.size() && g.Mass.size() == n;
-  auto weight = [&](std::int64_t q) {
-    return weighted ? static_cast<double>(static_cast<float>(g.Weights[static_cast<std::size_t>(q)])) : 1.0;
+  auto weight = [&](std::int64_t q)
+  {
+    return weighted
+      ? static_cast<double>(static_cast<float>(g.Weights[static_cast<std::size_t>(q)]))
+      : 1.0;
   };
   s.Off.assign(n + 1, 0);
   s.M.resize(n);
@@ -150,7 +159,8 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
     std::int64_t w = s.Off[r];
     for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
     {
-      const std::int32_t c = rowOf[static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)])];
+      const std::int32_t c =
+        rowOf[static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)])];
       if (c >= 0)
       {
         s.W[static_cast<std::size_t>(w)] = static_cast<float>(weight(q));
@@ -218,41 +228,47 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
   // They start from y (the current positions) and stop at a residual relative to y's.
   std::vector<double> res(3 * n), z(3 * n), p(3 * n), ap(3 * n);
   s.Apply(x, ap);
-  ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
-    for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
-      res[i] = rhs[i] - ap[i];
-  });
+  ParallelFor(s.N, 8192,
+    [&](int, std::int64_t r0, std::int64_t r1)
+    {
+      for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1);
+           ++i)
+        res[i] = rhs[i] - ap[i];
+    });
   const Vec3 rrY = BlockSum(s.N, [&](std::int64_t r, Vec3& acc) { // at x = y
     for (int k = 0; k < 3; ++k)
       acc[k] += res[3 * static_cast<std::size_t>(r) + k] * res[3 * static_cast<std::size_t>(r) + k];
   });
   // z = res / diag and (res . z, res . res) per column, one pass; first (alpha != nullptr)
   // x += alpha p and res -= alpha A p.
-  auto update = [&](const double* alpha) {
+  auto update = [&](const double* alpha)
+  {
     const std::int64_t blocks = (s.N + ReductionBlock - 1) / ReductionBlock;
     std::vector<Vec3> part(2 * static_cast<std::size_t>(blocks), Vec3{ 0, 0, 0 });
-    ParallelFor(blocks, 4, [&](int, std::int64_t b0, std::int64_t b1) {
-      for (std::int64_t bl = b0; bl < b1; ++bl)
+    ParallelFor(blocks, 4,
+      [&](int, std::int64_t b0, std::int64_t b1)
       {
-        Vec3 rz{ 0, 0, 0 }, rr{ 0, 0, 0 };
-        const std::int64_t e = std::min(s.N, (bl + 1) * ReductionBlock);
-        for (std::int64_t r = bl * ReductionBlock; r < e; ++r)
-          for (int k = 0; k < 3; ++k)
-          {
-            const std::size_t i = 3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(k);
-            if (alpha)
+        for (std::int64_t bl = b0; bl < b1; ++bl)
+        {
+          Vec3 rz{ 0, 0, 0 }, rr{ 0, 0, 0 };
+          const std::int64_t e = std::min(s.N, (bl + 1) * ReductionBlock);
+          for (std::int64_t r = bl * ReductionBlock; r < e; ++r)
+            for (int k = 0; k < 3; ++k)
             {
-              x[i] += alpha[k] * p[i];
-              res[i] -= alpha[k] * ap[i];
+              const std::size_t i = 3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(k);
+              if (alpha)
+              {
+                x[i] += alpha[k] * p[i];
+                res[i] -= alpha[k] * ap[i];
+              }
+              z[i] = res[i] / s.Diag[static_cast<std::size_t>(r)];
+              rz[k] += res[i] * z[i];
+              rr[k] += res[i] * res[i];
             }
-            z[i] = res[i] / s.Diag[static_cast<std::size_t>(r)];
-            rz[k] += res[i] * z[i];
-            rr[k] += res[i] * res[i];
-          }
-        part[2 * static_cast<std::size_t>(bl)] = rz;
-        part[2 * static_cast<std::size_t>(bl) + 1] = rr;
-      }
-    });
+          part[2 * static_cast<std::size_t>(bl)] = rz;
+          part[2 * static_cast<std::size_t>(bl) + 1] = rr;
+        }
+      });
     std::pair<Vec3, Vec3> sums{ Vec3{ 0, 0, 0 }, Vec3{ 0, 0, 0 } };
     for (std::size_t bl = 0; bl < static_cast<std::size_t>(blocks); ++bl)
       for (int k = 0; k < 3; ++k)
@@ -290,10 +306,13 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
       beta[k] = active[k] && rz[k] > 0 ? pr.first[k] / rz[k] : 0.0;
       rz[k] = pr.first[k];
     }
-    ParallelFor(s.N, 8192, [&](int, std::int64_t r0, std::int64_t r1) {
-      for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1); ++i)
-        p[i] = z[i] + beta[i % 3] * p[i];
-    });
+    ParallelFor(s.N, 8192,
+      [&](int, std::int64_t r0, std::int64_t r1)
+      {
+        for (std::size_t i = 3 * static_cast<std::size_t>(r0); i < 3 * static_cast<std::size_t>(r1);
+             ++i)
+          p[i] = z[i] + beta[i % 3] * p[i];
+      });
   }
   result.Iterations = it;
   for (int k = 0; k < 3; ++k)

@@ -21,16 +21,16 @@ void InterfaceComplex::Clear()
 }
 
 //------------------------------------------------------------------------------
-void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t background,
-  int numLabels, const LatticeToWorld& map, InterfaceComplex& out,
-  const ProgressFunction& progress)
+void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t background, int numLabels,
+  const LatticeToWorld& map, InterfaceComplex& out, const ProgressFunction& progress)
 {
   out.Clear();
   out.NumberOfLabels = numLabels;
   if (d.Empty())
     return;
   const std::int64_t Lx = d.nx + 1, Ly = d.ny + 1, Lz = d.nz + 1;
-  auto lattice = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return (k * Ly + j) * Lx + i; };
+  auto lattice = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return (k * Ly + j) * Lx + i; };
   // A face: its lowest lattice vertex, its normal axis, the labels behind (lower index side)
   // and in front. Its four corners follow from the base and the axis (see Corners).
   struct Quad
@@ -42,7 +42,8 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
   const std::int64_t step[3] = { 1, Lx, Lx * Ly };
   // Corners in the winding of the +axis normal: x (i,j,k) (i,j+1,k) (i,j+1,k+1) (i,j,k+1);
   // y (i,j,k) (i,j,k+1) (i+1,j,k+1) (i+1,j,k); z (i,j,k) (i+1,j,k) (i+1,j+1,k) (i,j+1,k).
-  auto corners = [&](const Quad& q, std::int64_t v[4]) {
+  auto corners = [&](const Quad& q, std::int64_t v[4])
+  {
     const std::int64_t u = step[(q.Axis + 1) % 3], w = step[(q.Axis + 2) % 3];
     v[0] = q.Base;
     v[1] = q.Base + u;
@@ -55,7 +56,8 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
   auto mark = [&](std::int64_t v) { __atomic_store_n(&vertexId[v], 0, __ATOMIC_RELAXED); };
   std::atomic<bool> stop{ false };
   // Progress and abort from the calling thread (chunk 0) only; the other chunks follow `stop`.
-  auto report = [&](int chunk, double fraction) {
+  auto report = [&](int chunk, double fraction)
+  {
     if (chunk == 0 && !ReportProgress(progress, fraction))
       stop = true;
     return !stop.load(std::memory_order_relaxed);
@@ -67,36 +69,39 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
   const std::int64_t planes = d.nz + 1;
   const int slabs = ParallelChunks(planes, 4);
   std::vector<std::vector<Quad>> quads(static_cast<std::size_t>(slabs));
-  ParallelFor(planes, 4, [&](int chunk, std::int64_t k0, std::int64_t k1) {
-    std::vector<Quad>& q = quads[static_cast<std::size_t>(chunk)];
-    q.reserve(static_cast<std::size_t>(d.Size() / 8 / slabs + 16));
-    for (std::int64_t kk = k0; kk < k1; ++kk)
+  ParallelFor(planes, 4,
+    [&](int chunk, std::int64_t k0, std::int64_t k1)
     {
-      if (!report(chunk, 0.6 * static_cast<double>(kk - k0) / static_cast<double>(k1 - k0)))
-        return;
-      const int k = static_cast<int>(kk);
-      for (int j = 0; j <= d.ny; ++j)
-        for (int i = 0; i <= d.nx; ++i)
-        {
-          const std::int32_t here = LabelAt(ids, d, i, j, k, background);
-          const std::int64_t base = lattice(i, j, k);
-          const bool inX = i < d.nx, inY = j < d.ny, inZ = k < d.nz;
-          const std::int32_t behind[3] = { inY && inZ ? LabelAt(ids, d, i - 1, j, k, background) : here,
-            inX && inZ ? LabelAt(ids, d, i, j - 1, k, background) : here,
-            inX && inY ? LabelAt(ids, d, i, j, k - 1, background) : here };
-          for (std::int32_t axis = 0; axis < 3; ++axis)
-            if (behind[axis] != here)
-            {
-              const Quad f{ base, behind[axis], here, axis };
-              std::int64_t v[4];
-              corners(f, v);
-              for (const std::int64_t c : v)
-                mark(c);
-              q.push_back(f);
-            }
-        }
-    }
-  });
+      std::vector<Quad>& q = quads[static_cast<std::size_t>(chunk)];
+      q.reserve(static_cast<std::size_t>(d.Size() / 8 / slabs + 16));
+      for (std::int64_t kk = k0; kk < k1; ++kk)
+      {
+        if (!report(chunk, 0.6 * static_cast<double>(kk - k0) / static_cast<double>(k1 - k0)))
+          return;
+        const int k = static_cast<int>(kk);
+        for (int j = 0; j <= d.ny; ++j)
+          for (int i = 0; i <= d.nx; ++i)
+          {
+            const std::int32_t here = LabelAt(ids, d, i, j, k, background);
+            const std::int64_t base = lattice(i, j, k);
+            const bool inX = i < d.nx, inY = j < d.ny, inZ = k < d.nz;
+            const std::int32_t behind[3] = { inY && inZ ? LabelAt(ids, d, i - 1, j, k, background)
+                                                        : here,
+              inX && inZ ? LabelAt(ids, d, i, j - 1, k, background) : here,
+              inX && inY ? LabelAt(ids, d, i, j, k - 1, background) : here };
+            for (std::int32_t axis = 0; axis < 3; ++axis)
+              if (behind[axis] != here)
+              {
+                const Quad f{ base, behind[axis], here, axis };
+                std::int64_t v[4];
+                corners(f, v);
+                for (const std::int64_t c : v)
+                  mark(c);
+                q.push_back(f);
+              }
+          }
+      }
+    });
   if (stop)
     return;
 
@@ -105,42 +110,46 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
   // the same slabs).
   const int vslabs = ParallelChunks(Lz, 4);
   std::vector<std::int64_t> used(static_cast<std::size_t>(vslabs) + 1, 0);
-  ParallelFor(Lz, 4, [&](int chunk, std::int64_t k0, std::int64_t k1) {
-    std::int64_t n = 0;
-    for (std::int64_t v = lattice(0, 0, k0); v < lattice(0, 0, k1); ++v)
-      n += vertexId[v] >= 0;
-    used[static_cast<std::size_t>(chunk) + 1] = n;
-  });
+  ParallelFor(Lz, 4,
+    [&](int chunk, std::int64_t k0, std::int64_t k1)
+    {
+      std::int64_t n = 0;
+      for (std::int64_t v = lattice(0, 0, k0); v < lattice(0, 0, k1); ++v)
+        n += vertexId[v] >= 0;
+      used[static_cast<std::size_t>(chunk) + 1] = n;
+    });
   for (int c = 0; c < vslabs; ++c)
     used[c + 1] += used[c];
   const std::int64_t nv = used[vslabs];
   out.Points.resize(3 * static_cast<std::size_t>(nv));
   out.LabelCount.resize(static_cast<std::size_t>(nv));
-  ParallelFor(Lz, 4, [&](int chunk, std::int64_t k0, std::int64_t k1) {
-    std::int64_t next = used[static_cast<std::size_t>(chunk)];
-    for (std::int64_t k = k0; k < k1; ++k)
+  ParallelFor(Lz, 4,
+    [&](int chunk, std::int64_t k0, std::int64_t k1)
     {
-      if (!report(chunk, 0.6 + 0.3 * static_cast<double>(k - k0) / static_cast<double>(k1 - k0)))
-        return;
-      for (std::int64_t j = 0; j < Ly; ++j)
-        for (std::int64_t i = 0; i < Lx; ++i)
-        {
-          std::int32_t& id = vertexId[lattice(i, j, k)];
-          if (id < 0)
-            continue;
-          id = static_cast<std::int32_t>(next);
-          for (int r = 0; r < 3; ++r)
-            out.Points[3 * next + r] =
-              map.M[r][0] * i + map.M[r][1] * j + map.M[r][2] * k + map.M[r][3];
-          std::int32_t c[8];
-          GatherCube(ids, d, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k),
-            background, c);
-          std::sort(c, c + 8);
-          out.LabelCount[next] = static_cast<std::uint8_t>(std::unique(c, c + 8) - c);
-          ++next;
-        }
-    }
-  });
+      std::int64_t next = used[static_cast<std::size_t>(chunk)];
+      for (std::int64_t k = k0; k < k1; ++k)
+      {
+        if (!report(chunk, 0.6 + 0.3 * static_cast<double>(k - k0) / static_cast<double>(k1 - k0)))
+          return;
+        for (std::int64_t j = 0; j < Ly; ++j)
+          for (std::int64_t i = 0; i < Lx; ++i)
+          {
+            std::int32_t& id = vertexId[lattice(i, j, k)];
+            if (id < 0)
+              continue;
+            id = static_cast<std::int32_t>(next);
+            for (int r = 0; r < 3; ++r)
+              out.Points[3 * next + r] =
+                map.M[r][0] * i + map.M[r][1] * j + map.M[r][2] * k + map.M[r][3];
+            std::int32_t c[8];
+            GatherCube(
+              ids, d, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), background, c);
+            std::sort(c, c + 8);
+            out.LabelCount[next] = static_cast<std::uint8_t>(std::unique(c, c + 8) - c);
+            ++next;
+          }
+      }
+    });
   if (stop)
   {
     out.Clear();
@@ -157,33 +166,35 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
   out.Inner.resize(2 * nq);
   out.Outer.resize(2 * nq);
   const bool mirror = map.Determinant() < 0;
-  ParallelFor(static_cast<std::int64_t>(quads.size()), 1, [&](int, std::int64_t c0, std::int64_t c1) {
-    for (std::int64_t c = c0; c < c1; ++c)
+  ParallelFor(static_cast<std::int64_t>(quads.size()), 1,
+    [&](int, std::int64_t c0, std::int64_t c1)
     {
-      std::size_t t = 2 * firstQuad[static_cast<std::size_t>(c)];
-      for (const Quad& q : quads[static_cast<std::size_t>(c)])
+      for (std::int64_t c = c0; c < c1; ++c)
       {
-        std::int64_t lv[4];
-        corners(q, lv);
-        const std::int32_t v[4] = { vertexId[lv[0]], vertexId[lv[1]], vertexId[lv[2]],
-          vertexId[lv[3]] };
-        const bool flip = (q.A > q.B) != mirror;
-        const std::int32_t inner = std::min(q.A, q.B), outer = std::max(q.A, q.B);
-        const std::int32_t tri[2][3] = { { v[0], v[1], v[2] }, { v[0], v[2], v[3] } };
-        for (const auto& tr : tri)
+        std::size_t t = 2 * firstQuad[static_cast<std::size_t>(c)];
+        for (const Quad& q : quads[static_cast<std::size_t>(c)])
         {
-          std::int32_t* o = &out.Triangles[3 * t];
-          o[0] = tr[0];
-          o[1] = flip ? tr[2] : tr[1];
-          o[2] = flip ? tr[1] : tr[2];
-          out.Inner[t] = inner;
-          out.Outer[t] = outer;
-          ++t;
+          std::int64_t lv[4];
+          corners(q, lv);
+          const std::int32_t v[4] = { vertexId[lv[0]], vertexId[lv[1]], vertexId[lv[2]],
+            vertexId[lv[3]] };
+          const bool flip = (q.A > q.B) != mirror;
+          const std::int32_t inner = std::min(q.A, q.B), outer = std::max(q.A, q.B);
+          const std::int32_t tri[2][3] = { { v[0], v[1], v[2] }, { v[0], v[2], v[3] } };
+          for (const auto& tr : tri)
+          {
+            std::int32_t* o = &out.Triangles[3 * t];
+            o[0] = tr[0];
+            o[1] = flip ? tr[2] : tr[1];
+            o[2] = flip ? tr[1] : tr[2];
+            out.Inner[t] = inner;
+            out.Outer[t] = outer;
+            ++t;
+          }
         }
+        std::vector<Quad>().swap(quads[static_cast<std::size_t>(c)]);
       }
-      std::vector<Quad>().swap(quads[static_cast<std::size_t>(c)]);
-    }
-  });
+    });
   ReportProgress(progress, 1.0);
 }
 
@@ -218,25 +229,28 @@ std::vector<double> MaterialVolumes(const InterfaceComplex& c)
   const std::int64_t blocks =
     std::max<std::int64_t>(1, std::min<std::int64_t>(64, static_cast<std::int64_t>(nt / 32768)));
   std::vector<double> partial(static_cast<std::size_t>(blocks) * nl, 0.0);
-  ParallelFor(blocks, 1, [&](int, std::int64_t b0, std::int64_t b1) {
-    for (std::int64_t b = b0; b < b1; ++b)
+  ParallelFor(blocks, 1,
+    [&](int, std::int64_t b0, std::int64_t b1)
     {
-      double* vol = &partial[static_cast<std::size_t>(b) * nl];
-      const std::size_t t0 = nt * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
-      const std::size_t t1 = nt * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(blocks);
-      for (std::size_t t = t0; t < t1; ++t)
+      for (std::int64_t b = b0; b < b1; ++b)
       {
-        const double* a = &c.Points[3 * c.Triangles[3 * t]];
-        const double* bb = &c.Points[3 * c.Triangles[3 * t + 1]];
-        const double* e = &c.Points[3 * c.Triangles[3 * t + 2]];
-        const double det = a[0] * (bb[1] * e[2] - bb[2] * e[1]) -
-          a[1] * (bb[0] * e[2] - bb[2] * e[0]) + a[2] * (bb[0] * e[1] - bb[1] * e[0]);
-        // Outward for Inner (normal points away from it), inward for Outer.
-        vol[c.Inner[t] + 1] += det / 6.0;
-        vol[c.Outer[t] + 1] -= det / 6.0;
+        double* vol = &partial[static_cast<std::size_t>(b) * nl];
+        const std::size_t t0 = nt * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
+        const std::size_t t1 =
+          nt * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(blocks);
+        for (std::size_t t = t0; t < t1; ++t)
+        {
+          const double* a = &c.Points[3 * c.Triangles[3 * t]];
+          const double* bb = &c.Points[3 * c.Triangles[3 * t + 1]];
+          const double* e = &c.Points[3 * c.Triangles[3 * t + 2]];
+          const double det = a[0] * (bb[1] * e[2] - bb[2] * e[1]) -
+            a[1] * (bb[0] * e[2] - bb[2] * e[0]) + a[2] * (bb[0] * e[1] - bb[1] * e[0]);
+          // Outward for Inner (normal points away from it), inward for Outer.
+          vol[c.Inner[t] + 1] += det / 6.0;
+          vol[c.Outer[t] + 1] -= det / 6.0;
+        }
       }
-    }
-  });
+    });
   std::vector<double> vol(nl, 0.0);
   for (std::int64_t b = 0; b < blocks; ++b)
     for (std::size_t l = 0; l < nl; ++l)
@@ -327,22 +341,26 @@ bool ComplexBuilder::Finish(
     for (const Entry& e : this->Entries)
       sorted[fill[static_cast<std::size_t>(e.Sorted[0])]++] = e;
   }
-  ParallelFor(static_cast<std::int64_t>(nv), 50000, [&](int, std::int64_t v0, std::int64_t v1) {
-    for (std::int64_t v = v0; v < v1; ++v)
-      std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
-        [](const Entry& x, const Entry& y) {
-          return x.Sorted[1] != y.Sorted[1] ? x.Sorted[1] < y.Sorted[1]
-            : x.Sorted[2] != y.Sorted[2]    ? x.Sorted[2] < y.Sorted[2]
-                                            : x.Label < y.Label;
-        });
-  });
+  ParallelFor(static_cast<std::int64_t>(nv), 50000,
+    [&](int, std::int64_t v0, std::int64_t v1)
+    {
+      for (std::int64_t v = v0; v < v1; ++v)
+        std::sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
+          [](const Entry& x, const Entry& y)
+          {
+            return x.Sorted[1] != y.Sorted[1] ? x.Sorted[1] < y.Sorted[1]
+              : x.Sorted[2] != y.Sorted[2]    ? x.Sorted[2] < y.Sorted[2]
+                                              : x.Label < y.Label;
+          });
+    });
   std::vector<std::int64_t>().swap(start);
   this->InputToComplex.assign(this->Entries.size(), -1);
   bool ok = true;
   for (std::size_t s = 0; s < sorted.size();)
   {
     std::size_t e = s + 1;
-    while (e < sorted.size() && std::equal(sorted[e].Sorted, sorted[e].Sorted + 3, sorted[s].Sorted))
+    while (
+      e < sorted.size() && std::equal(sorted[e].Sorted, sorted[e].Sorted + 3, sorted[s].Sorted))
       ++e;
     const std::int32_t t = static_cast<std::int32_t>(out.Inner.size());
     const Entry& first = sorted[s];

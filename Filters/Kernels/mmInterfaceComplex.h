@@ -30,12 +30,12 @@ namespace mm
 
 struct InterfaceComplex
 {
-  std::vector<double> Points;          ///< 3 per vertex.
-  std::vector<std::int32_t> Triangles; ///< 3 per triangle.
-  std::vector<std::int32_t> Inner;     ///< Label behind each triangle (Inner < Outer).
-  std::vector<std::int32_t> Outer;     ///< Label in front of each triangle.
+  std::vector<double> Points;           ///< 3 per vertex.
+  std::vector<std::int32_t> Triangles;  ///< 3 per triangle.
+  std::vector<std::int32_t> Inner;      ///< Label behind each triangle (Inner < Outer).
+  std::vector<std::int32_t> Outer;      ///< Label in front of each triangle.
   std::vector<std::uint8_t> LabelCount; ///< Distinct labels meeting at each vertex.
-  int NumberOfLabels = 0;              ///< Labels are in [0, NumberOfLabels) (or -1: exterior).
+  int NumberOfLabels = 0;               ///< Labels are in [0, NumberOfLabels) (or -1: exterior).
 
   std::size_t NumberOfPoints() const { return Points.size() / 3; }
   std::size_t NumberOfTriangles() const { return Triangles.size() / 3; }
@@ -48,9 +48,8 @@ struct InterfaceComplex
  * When the map mirrors (negative determinant) the windings are flipped so normals still point
  * from Inner to Outer in world space.
  */
-void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t background,
-  int numLabels, const LatticeToWorld& map, InterfaceComplex& out,
-  const ProgressFunction& progress = {});
+void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t background, int numLabels,
+  const LatticeToWorld& map, InterfaceComplex& out, const ProgressFunction& progress = {});
 
 /// Per-material view: the triangles of every label, as indices into the complex.
 struct MaterialTriangles
@@ -98,7 +97,8 @@ public:
   /// SetTriangle (several threads may fill distinct indices at once).
   std::size_t AddTriangles(std::size_t count);
   /// Set triangle i (an index from AddTriangles), as AddTriangle would add it.
-  void SetTriangle(std::size_t i, std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t label);
+  void SetTriangle(
+    std::size_t i, std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t label);
   /// Finish: fills triangles, labels and label counts; `points` are the complex vertex coords.
   /// Returns false if a triangle appears more than twice or twice with the same orientation.
   bool Finish(const std::vector<double>& points, int numberOfLabels, InterfaceComplex& out);

@@ -24,9 +24,9 @@ namespace mm
 template <typename T>
 struct CompactLabels
 {
-  std::vector<std::int32_t> Ids; ///< One id per voxel, x fastest.
-  std::vector<T> Values;         ///< Values[id]: the original label; ascending.
-  std::int32_t Background = 0;   ///< Id of the background label (always present in Values).
+  std::vector<std::int32_t> Ids;    ///< One id per voxel, x fastest.
+  std::vector<T> Values;            ///< Values[id]: the original label; ascending.
+  std::int32_t Background = 0;      ///< Id of the background label (always present in Values).
   std::vector<std::int64_t> Counts; ///< Voxels per id (the background's may be 0).
 };
 

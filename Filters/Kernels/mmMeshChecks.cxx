@@ -23,8 +23,8 @@ inline double Orient(const double* a, const double* b, const double* c, const do
 // within `eps` (a volume, 1e-9 edge^3) of zero counts as touching, not crossing, so that
 // the many touching configurations of a voxel complex under rounding (rotated grids) are not
 // taken for intersections.
-bool SegmentCrossesTriangle(const double* p, const double* q, const double* a, const double* b,
-  const double* c, double eps)
+bool SegmentCrossesTriangle(
+  const double* p, const double* q, const double* a, const double* b, const double* c, double eps)
 {
   const double o1 = Orient(a, b, c, p), o2 = Orient(a, b, c, q);
   if (!((o1 > eps && o2 < -eps) || (o1 < -eps && o2 > eps)))
@@ -66,7 +66,8 @@ void SetCorners(const std::vector<double>& points, SearchTriangle& t)
 // up to 30 orientations.
 bool SeparatedByPlanes(const SearchTriangle& t, const SearchTriangle& u, double eps)
 {
-  auto oneSide = [&](const SearchTriangle& plane, const SearchTriangle& tri) {
+  auto oneSide = [&](const SearchTriangle& plane, const SearchTriangle& tri)
+  {
     const double* a = plane.X;
     const double* n = plane.N;
     double lo = 1e300, hi = -1e300;
@@ -129,17 +130,19 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
     const std::int64_t np = static_cast<std::int64_t>(points.size() / 3);
     const int chunks = ParallelChunks(np, 65536);
     std::vector<double> range(6 * static_cast<std::size_t>(chunks));
-    ParallelFor(np, 65536, [&](int chunk, std::int64_t v0, std::int64_t v1) {
-      double l[3] = { 1e300, 1e300, 1e300 }, h[3] = { -1e300, -1e300, -1e300 };
-      for (std::int64_t v = v0; v < v1; ++v)
-        for (int a = 0; a < 3; ++a)
-        {
-          l[a] = std::min(l[a], points[3 * static_cast<std::size_t>(v) + a]);
-          h[a] = std::max(h[a], points[3 * static_cast<std::size_t>(v) + a]);
-        }
-      std::copy_n(l, 3, &range[6 * static_cast<std::size_t>(chunk)]);
-      std::copy_n(h, 3, &range[6 * static_cast<std::size_t>(chunk) + 3]);
-    });
+    ParallelFor(np, 65536,
+      [&](int chunk, std::int64_t v0, std::int64_t v1)
+      {
+        double l[3] = { 1e300, 1e300, 1e300 }, h[3] = { -1e300, -1e300, -1e300 };
+        for (std::int64_t v = v0; v < v1; ++v)
+          for (int a = 0; a < 3; ++a)
+          {
+            l[a] = std::min(l[a], points[3 * static_cast<std::size_t>(v) + a]);
+            h[a] = std::max(h[a], points[3 * static_cast<std::size_t>(v) + a]);
+          }
+        std::copy_n(l, 3, &range[6 * static_cast<std::size_t>(chunk)]);
+        std::copy_n(h, 3, &range[6 * static_cast<std::size_t>(chunk) + 3]);
+      });
     for (int c = 0; c < chunks; ++c)
       for (int a = 0; a < 3; ++a)
       {
@@ -156,28 +159,30 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   const double eps = 1e-9 * edgeLength * edgeLength * edgeLength;
   // Boxes in float, clamped to the float range (monotone, so overlaps are kept); the cells
   // below are computed from these same floats.
-  auto toFloat = [](double x) {
-    return static_cast<float>(std::max(-3.0e38, std::min(3.0e38, x)));
-  };
+  auto toFloat = [](double x)
+  { return static_cast<float>(std::max(-3.0e38, std::min(3.0e38, x))); };
   std::vector<float> box(6 * nt);
-  ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int, std::int64_t t0, std::int64_t t1) {
-    for (std::size_t t = static_cast<std::size_t>(t0); t < static_cast<std::size_t>(t1); ++t)
-      for (int a = 0; a < 3; ++a)
-      {
-        double bl = 1e300, bh = -1e300;
-        for (int k = 0; k < 3; ++k)
+  ParallelFor(static_cast<std::int64_t>(nt), 65536,
+    [&](int, std::int64_t t0, std::int64_t t1)
+    {
+      for (std::size_t t = static_cast<std::size_t>(t0); t < static_cast<std::size_t>(t1); ++t)
+        for (int a = 0; a < 3; ++a)
         {
-          const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
-          bl = std::min(bl, x);
-          bh = std::max(bh, x);
+          double bl = 1e300, bh = -1e300;
+          for (int k = 0; k < 3; ++k)
+          {
+            const double x = points[3 * static_cast<std::size_t>(triangles[3 * t + k]) + a];
+            bl = std::min(bl, x);
+            bh = std::max(bh, x);
+          }
+          box[6 * t + a] = toFloat(bl);
+          box[6 * t + 3 + a] = toFloat(bh);
         }
-        box[6 * t + a] = toFloat(bl);
-        box[6 * t + 3 + a] = toFloat(bh);
-      }
-  });
+    });
   // Cell ranges, computed from the boxes when needed (not stored: memory is page faults).
   double inv = 1.0 / cellSize;
-  auto cellRange = [&](std::size_t t, std::int32_t r[6]) {
+  auto cellRange = [&](std::size_t t, std::int32_t r[6])
+  {
     const float* bx = &box[6 * t];
     for (int a = 0; a < 3; ++a)
     {
@@ -191,16 +196,19 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   {
     const int chunks = ParallelChunks(static_cast<std::int64_t>(nt), 65536);
     std::vector<long double> part(chunks, 0.0L);
-    ParallelFor(static_cast<std::int64_t>(nt), 65536, [&](int chunk, std::int64_t t0, std::int64_t t1) {
-      long double covered = 0;
-      for (std::int64_t t = t0; t < t1; ++t)
+    ParallelFor(static_cast<std::int64_t>(nt), 65536,
+      [&](int chunk, std::int64_t t0, std::int64_t t1)
       {
-        std::int32_t r[6];
-        cellRange(static_cast<std::size_t>(t), r);
-        covered += static_cast<long double>(r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
-      }
-      part[chunk] = covered;
-    });
+        long double covered = 0;
+        for (std::int64_t t = t0; t < t1; ++t)
+        {
+          std::int32_t r[6];
+          cellRange(static_cast<std::size_t>(t), r);
+          covered +=
+            static_cast<long double>(r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1);
+        }
+        part[chunk] = covered;
+      });
     long double covered = 0;
     for (const long double c : part)
       covered += c;
@@ -252,88 +260,91 @@ std::vector<std::pair<std::int32_t, std::int32_t>> FindIntersectingTriangles(
   std::vector<std::vector<Local>> locals(workers);
   std::vector<std::vector<std::pair<std::uint64_t, std::uint32_t>>> entries(workers);
   std::vector<std::vector<CellBox>> cells(workers);
-  ParallelForEach(rows, [&](int w, std::int64_t z) {
-    const std::int64_t s = rowStart[static_cast<std::size_t>(z)];
-    const std::int64_t e = rowStart[static_cast<std::size_t>(z) + 1];
-    if (e - s < 2)
-      return;
-    auto& out = found[w];
-    auto& local = locals[w];
-    auto& ent = entries[w];
-    local.resize(static_cast<std::size_t>(e - s));
-    ent.clear();
-    bool anySelected = !only;
-    for (std::int64_t i = s; i < e; ++i)
+  ParallelForEach(rows,
+    [&](int w, std::int64_t z)
     {
-      Local& l = local[static_cast<std::size_t>(i - s)];
-      const std::size_t t = static_cast<std::size_t>(rowTriangles[static_cast<std::size_t>(i)]);
-      l.T = static_cast<std::int32_t>(t);
-      std::copy_n(&triangles[3 * t], 3, l.V);
-      std::copy_n(&box[6 * t], 6, l.Box);
-      cellRange(t, l.Range);
-      SetCorners(points, l);
-      anySelected = anySelected || (*only)[t];
-      for (std::int32_t y = l.Range[1]; y <= l.Range[4]; ++y)
-        for (std::int32_t x = l.Range[0]; x <= l.Range[3]; ++x)
-          ent.emplace_back((static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x),
-            static_cast<std::uint32_t>(i - s));
-    }
-    if (!anySelected)
-      return;
-    std::sort(ent.begin(), ent.end());
-    const std::size_t k = ent.size();
-    for (std::size_t g = 0; g < k;)
-    {
-      std::size_t h = g + 1;
-      while (h < k && ent[h].first == ent[g].first)
-        ++h;
-      const std::int32_t cx = static_cast<std::int32_t>(ent[g].first & 0xffffffffu);
-      const std::int32_t cy = static_cast<std::int32_t>(ent[g].first >> 32);
-      // The cell's boxes in a small contiguous array sorted by their low x: a sweep over x
-      // meets only the pairs whose x ranges overlap.
-      auto& cell = cells[w];
-      cell.clear();
-      for (std::size_t i = g; i < h; ++i)
+      const std::int64_t s = rowStart[static_cast<std::size_t>(z)];
+      const std::int64_t e = rowStart[static_cast<std::size_t>(z) + 1];
+      if (e - s < 2)
+        return;
+      auto& out = found[w];
+      auto& local = locals[w];
+      auto& ent = entries[w];
+      local.resize(static_cast<std::size_t>(e - s));
+      ent.clear();
+      bool anySelected = !only;
+      for (std::int64_t i = s; i < e; ++i)
       {
-        const Local& l = local[ent[i].second];
-        cell.push_back(CellBox{ l.Box[0], l.Box[3], l.Box[1], l.Box[4], l.Box[2], l.Box[5], ent[i].second });
+        Local& l = local[static_cast<std::size_t>(i - s)];
+        const std::size_t t = static_cast<std::size_t>(rowTriangles[static_cast<std::size_t>(i)]);
+        l.T = static_cast<std::int32_t>(t);
+        std::copy_n(&triangles[3 * t], 3, l.V);
+        std::copy_n(&box[6 * t], 6, l.Box);
+        cellRange(t, l.Range);
+        SetCorners(points, l);
+        anySelected = anySelected || (*only)[t];
+        for (std::int32_t y = l.Range[1]; y <= l.Range[4]; ++y)
+          for (std::int32_t x = l.Range[0]; x <= l.Range[3]; ++x)
+            ent.emplace_back((static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x),
+              static_cast<std::uint32_t>(i - s));
       }
-      std::sort(cell.begin(), cell.end(), [](const CellBox& a, const CellBox& b) {
-        return a.X0 != b.X0 ? a.X0 < b.X0 : a.Index < b.Index;
-      });
-      for (std::size_t i = 0; i < cell.size(); ++i)
+      if (!anySelected)
+        return;
+      std::sort(ent.begin(), ent.end());
+      const std::size_t k = ent.size();
+      for (std::size_t g = 0; g < k;)
       {
-        const CellBox& bt = cell[i];
-        const Local& lt = local[bt.Index];
-        const std::int32_t t = lt.T;
-        for (std::size_t j = i + 1; j < cell.size() && cell[j].X0 <= bt.X1; ++j)
+        std::size_t h = g + 1;
+        while (h < k && ent[h].first == ent[g].first)
+          ++h;
+        const std::int32_t cx = static_cast<std::int32_t>(ent[g].first & 0xffffffffu);
+        const std::int32_t cy = static_cast<std::int32_t>(ent[g].first >> 32);
+        // The cell's boxes in a small contiguous array sorted by their low x: a sweep over x
+        // meets only the pairs whose x ranges overlap.
+        auto& cell = cells[w];
+        cell.clear();
+        for (std::size_t i = g; i < h; ++i)
         {
-          const CellBox& bu = cell[j];
-          if (bt.Y0 > bu.Y1 || bu.Y0 > bt.Y1 || bt.Z0 > bu.Z1 || bu.Z0 > bt.Z1)
-            continue;
-          const Local& lu = local[bu.Index];
-          const std::int32_t u = lu.T;
-          if (only && !(*only)[t] && !(*only)[u])
-            continue;
-          // Test each pair once: in the cell holding the low corner of the boxes' overlap,
-          // whose coordinates are the larger of the two low cell corners.
-          if (std::max(lt.Range[0], lu.Range[0]) != cx || std::max(lt.Range[1], lu.Range[1]) != cy ||
-            std::max(lt.Range[2], lu.Range[2]) != z)
-            continue;
-          const std::int32_t* tt = lt.V;
-          const std::int32_t* uu = lu.V;
-          const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
-            (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
-            (tt[2] == uu[1]) + (tt[2] == uu[2]);
-          if (shared >= 2)
-            continue; // edge neighbours: the fold-over test's business
-          if (!SeparatedByPlanes(lt, lu, eps) && TrianglesIntersect(lt, lu, eps))
-            out.emplace_back(std::min(t, u), std::max(t, u));
+          const Local& l = local[ent[i].second];
+          cell.push_back(
+            CellBox{ l.Box[0], l.Box[3], l.Box[1], l.Box[4], l.Box[2], l.Box[5], ent[i].second });
         }
+        std::sort(cell.begin(), cell.end(),
+          [](const CellBox& a, const CellBox& b)
+          { return a.X0 != b.X0 ? a.X0 < b.X0 : a.Index < b.Index; });
+        for (std::size_t i = 0; i < cell.size(); ++i)
+        {
+          const CellBox& bt = cell[i];
+          const Local& lt = local[bt.Index];
+          const std::int32_t t = lt.T;
+          for (std::size_t j = i + 1; j < cell.size() && cell[j].X0 <= bt.X1; ++j)
+          {
+            const CellBox& bu = cell[j];
+            if (bt.Y0 > bu.Y1 || bu.Y0 > bt.Y1 || bt.Z0 > bu.Z1 || bu.Z0 > bt.Z1)
+              continue;
+            const Local& lu = local[bu.Index];
+            const std::int32_t u = lu.T;
+            if (only && !(*only)[t] && !(*only)[u])
+              continue;
+            // Test each pair once: in the cell holding the low corner of the boxes' overlap,
+            // whose coordinates are the larger of the two low cell corners.
+            if (std::max(lt.Range[0], lu.Range[0]) != cx ||
+              std::max(lt.Range[1], lu.Range[1]) != cy || std::max(lt.Range[2], lu.Range[2]) != z)
+              continue;
+            const std::int32_t* tt = lt.V;
+            const std::int32_t* uu = lu.V;
+            const int shared = (tt[0] == uu[0]) + (tt[0] == uu[1]) + (tt[0] == uu[2]) +
+              (tt[1] == uu[0]) + (tt[1] == uu[1]) + (tt[1] == uu[2]) + (tt[2] == uu[0]) +
+              (tt[2] == uu[1]) + (tt[2] == uu[2]);
+            if (shared >= 2)
+              continue; // edge neighbours: the fold-over test's business
+            if (!SeparatedByPlanes(lt, lu, eps) && TrianglesIntersect(lt, lu, eps))
+              out.emplace_back(std::min(t, u), std::max(t, u));
+          }
+        }
+        g = h;
       }
-      g = h;
-    }
-  });
+    });
   for (const auto& f : found)
     result.insert(result.end(), f.begin(), f.end());
   std::sort(result.begin(), result.end());
@@ -364,7 +375,8 @@ double MinimumAngle(const double a[3], const double b[3], const double c[3])
   // The smallest angle is opposite the shortest edge: one atan2 (of |u x w| and u . w, the
   // well-conditioned form) at the vertex facing it.
   const double* v[3] = { a, b, c };
-  auto len2 = [](const double* p, const double* q) {
+  auto len2 = [](const double* p, const double* q)
+  {
     return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
       (p[2] - q[2]) * (p[2] - q[2]);
   };
@@ -388,7 +400,8 @@ double MinimumAngle(const double a[3], const double b[3], const double c[3])
 
 double RadiusRatio(const double a[3], const double b[3], const double c[3])
 {
-  auto dist = [](const double* p, const double* q) {
+  auto dist = [](const double* p, const double* q)
+  {
     return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
       (p[2] - q[2]) * (p[2] - q[2]));
   };
@@ -546,21 +559,25 @@ MeshTopology AnalyzeTopology(std::size_t np, const std::vector<std::int64_t>& tr
     for (std::int64_t q = off[v]; q < off[v + 1]; ++q)
     {
       const std::int64_t* t = &tris[3 * static_cast<std::size_t>(inc[q] / 3)];
-      const int s = t[0] == static_cast<std::int64_t>(v) ? 0 : (t[1] == static_cast<std::int64_t>(v) ? 1 : 2);
+      const int s =
+        t[0] == static_cast<std::int64_t>(v) ? 0 : (t[1] == static_cast<std::int64_t>(v) ? 1 : 2);
       link.emplace_back(t[(s + 1) % 3], t[(s + 2) % 3]);
       lv.push_back(t[(s + 1) % 3]);
       lv.push_back(t[(s + 2) % 3]);
     }
     std::sort(lv.begin(), lv.end());
-    const std::size_t nlv = static_cast<std::size_t>(std::unique(lv.begin(), lv.end()) - lv.begin());
+    const std::size_t nlv =
+      static_cast<std::size_t>(std::unique(lv.begin(), lv.end()) - lv.begin());
     lv.resize(nlv);
     // Union-find over link vertices; one component and degrees <= 2.
     linked.Reset(nlv);
     deg.assign(nlv, 0);
     for (const auto& e : link)
     {
-      const auto a = static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.first) - lv.begin());
-      const auto b = static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.second) - lv.begin());
+      const auto a =
+        static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.first) - lv.begin());
+      const auto b =
+        static_cast<std::int32_t>(std::lower_bound(lv.begin(), lv.end(), e.second) - lv.begin());
       ++deg[a];
       ++deg[b];
       linked.Unite(a, b);
@@ -588,16 +605,18 @@ std::vector<QualitySummary> SummarizeQualityByLabel(const std::vector<double>& p
 {
   const std::size_t nt = triangles.size() / 3;
   std::vector<double> angle(nt), rr(nt);
-  ParallelFor(static_cast<std::int64_t>(nt), 50000, [&](int, std::int64_t b, std::int64_t e) {
-    for (std::int64_t t = b; t < e; ++t)
+  ParallelFor(static_cast<std::int64_t>(nt), 50000,
+    [&](int, std::int64_t b, std::int64_t e)
     {
-      const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
-      const double* p = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
-      const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
-      angle[t] = MinimumAngle(a, p, c);
-      rr[t] = RadiusRatio(a, p, c);
-    }
-  });
+      for (std::int64_t t = b; t < e; ++t)
+      {
+        const double* a = &points[3 * static_cast<std::size_t>(triangles[3 * t])];
+        const double* p = &points[3 * static_cast<std::size_t>(triangles[3 * t + 1])];
+        const double* c = &points[3 * static_cast<std::size_t>(triangles[3 * t + 2])];
+        angle[t] = MinimumAngle(a, p, c);
+        rr[t] = RadiusRatio(a, p, c);
+      }
+    });
   const std::size_t nl = static_cast<std::size_t>(numberOfLabels) + 1;
   std::vector<QualityAccumulator> labels(nl);
   QualityAccumulator all;

@@ -67,20 +67,21 @@ std::vector<QualitySummary> SummarizeQualityByLabel(const std::vector<double>& p
 /// Topology of one triangle mesh (trusting only its connectivity).
 struct MeshTopology
 {
-  std::int64_t Vertices = 0;  ///< Vertices used by triangles.
+  std::int64_t Vertices = 0; ///< Vertices used by triangles.
   std::int64_t Edges = 0;
-  std::int64_t BoundaryEdges = 0;    ///< Edges with one triangle.
-  std::int64_t NonManifoldEdges = 0; ///< Edges with more than two triangles.
+  std::int64_t BoundaryEdges = 0;       ///< Edges with one triangle.
+  std::int64_t NonManifoldEdges = 0;    ///< Edges with more than two triangles.
   std::int64_t NonManifoldVertices = 0; ///< Vertices whose triangle link is not one cycle/path.
-  std::int64_t MisorientedEdges = 0; ///< Edges used twice in the same direction.
-  std::int64_t Components = 0;       ///< Edge-connected components of triangles.
+  std::int64_t MisorientedEdges = 0;    ///< Edges used twice in the same direction.
+  std::int64_t Components = 0;          ///< Edge-connected components of triangles.
   std::int64_t EulerCharacteristic = 0;
   /// Sum over components of (2 - chi) / 2 (valid for closed orientable components).
   std::int64_t Genus = 0;
   bool Closed() const { return BoundaryEdges == 0 && NonManifoldEdges == 0; }
 };
 /// Topology of the mesh of `numberOfPoints` points and `triangles` (3 ids each).
-MeshTopology AnalyzeTopology(std::size_t numberOfPoints, const std::vector<std::int64_t>& triangles);
+MeshTopology AnalyzeTopology(
+  std::size_t numberOfPoints, const std::vector<std::int64_t>& triangles);
 
 } // namespace mm
 

@@ -47,10 +47,11 @@ int ParallelFor(std::int64_t n, std::int64_t grain, F&& fn)
 template <typename F>
 void ParallelForEach(std::int64_t n, F&& fn)
 {
-  const int threads = static_cast<int>(std::max<std::int64_t>(
-    1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
+  const int threads =
+    static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
   std::atomic<std::int64_t> next{ 0 };
-  auto work = [&](int worker) {
+  auto work = [&](int worker)
+  {
     for (std::int64_t i; (i = next++) < n;)
       fn(worker, i);
   };
@@ -64,7 +65,8 @@ void ParallelForEach(std::int64_t n, F&& fn)
 /// Number of workers ParallelForEach(n, ...) will use.
 inline int ParallelWorkers(std::int64_t n)
 {
-  return static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
+  return static_cast<int>(
+    std::max<std::int64_t>(1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
 }
 /// Number of chunks ParallelFor(n, grain, ...) will use.
 inline int ParallelChunks(std::int64_t n, std::int64_t grain)

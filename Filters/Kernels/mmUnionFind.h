@@ -10,10 +10,10 @@
 #ifndef mmUnionFind_h
 #define mmUnionFind_h
 
-#include <cstddef>  // For std::size_t
-#include <numeric>  // For std::iota
-#include <utility>  // For std::swap
-#include <vector>   // For std::vector
+#include <cstddef> // For std::size_t
+#include <numeric> // For std::iota
+#include <utility> // For std::swap
+#include <vector>  // For std::vector
 
 namespace mm
 {

@@ -37,35 +37,37 @@ void BuildComponents(const std::int32_t* ids, const Dims& d, VoxelSets& uf)
   std::int32_t* size = uf.Size.data();
   const int slabs = ParallelChunks(d.nz, 8);
   std::vector<std::int64_t> firstPlane(static_cast<std::size_t>(slabs), 0);
-  ParallelFor(d.nz, 8, [&](int chunk, std::int64_t k0, std::int64_t k1) {
-    firstPlane[static_cast<std::size_t>(chunk)] = k0;
-    std::int64_t v = k0 * sz;
-    // Find and Unite touch the sets of this slab only: the threads share the arrays, not
-    // their elements.
-    for (std::int64_t k = k0; k < k1; ++k)
-      for (int j = 0; j < d.ny; ++j)
-        for (int i = 0; i < d.nx; ++i, ++v)
-        {
-          const std::int32_t l = ids[v];
-          const bool left = i > 0 && ids[v - 1] == l;
-          if (left)
+  ParallelFor(d.nz, 8,
+    [&](int chunk, std::int64_t k0, std::int64_t k1)
+    {
+      firstPlane[static_cast<std::size_t>(chunk)] = k0;
+      std::int64_t v = k0 * sz;
+      // Find and Unite touch the sets of this slab only: the threads share the arrays, not
+      // their elements.
+      for (std::int64_t k = k0; k < k1; ++k)
+        for (int j = 0; j < d.ny; ++j)
+          for (int i = 0; i < d.nx; ++i, ++v)
           {
-            const std::int32_t r = uf.Find(static_cast<std::int32_t>(v - 1));
-            parent[v] = r;
-            size[v] = 1;
-            ++size[r];
+            const std::int32_t l = ids[v];
+            const bool left = i > 0 && ids[v - 1] == l;
+            if (left)
+            {
+              const std::int32_t r = uf.Find(static_cast<std::int32_t>(v - 1));
+              parent[v] = r;
+              size[v] = 1;
+              ++size[r];
+            }
+            else
+            {
+              parent[v] = static_cast<std::int32_t>(v);
+              size[v] = 1;
+            }
+            if (j > 0 && ids[v - sy] == l && !(left && ids[v - sy - 1] == l))
+              uf.Unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
+            if (k > k0 && ids[v - sz] == l && !(left && ids[v - sz - 1] == l))
+              uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
           }
-          else
-          {
-            parent[v] = static_cast<std::int32_t>(v);
-            size[v] = 1;
-          }
-          if (j > 0 && ids[v - sy] == l && !(left && ids[v - sy - 1] == l))
-            uf.Unite(static_cast<std::int32_t>(v - sy), static_cast<std::int32_t>(v));
-          if (k > k0 && ids[v - sz] == l && !(left && ids[v - sz - 1] == l))
-            uf.Unite(static_cast<std::int32_t>(v - sz), static_cast<std::int32_t>(v));
-        }
-  });
+    });
   // Join the slabs: every voxel of a slab's first plane with its -z neighbour.
   for (int c = 1; c < slabs; ++c)
   {
@@ -108,7 +110,8 @@ struct CubeTables
   // Edges: 0..2 = +x,+y,+z (counted at this vertex), 3..5 = -x,-y,-z.
   CubeTables()
   {
-    auto connected = [](int m) {
+    auto connected = [](int m)
+    {
       if (m == 0)
         return true;
       int first = 0;
@@ -181,8 +184,8 @@ struct CubeState
 };
 
 // Evaluate a cube of 8 labels; badLabels (optional) receives the masks of labels that are bad.
-inline CubeState EvaluateCube(const std::int32_t c[8], std::int32_t* badLabels = nullptr,
-  int* numBadLabels = nullptr)
+inline CubeState EvaluateCube(
+  const std::int32_t c[8], std::int32_t* badLabels = nullptr, int* numBadLabels = nullptr)
 {
   CubeState s;
   if (numBadLabels)
@@ -242,7 +245,8 @@ inline void Gather(const std::int32_t* ids, const Dims& d, int i, int j, int k,
 
 inline std::uint32_t Hash(std::uint32_t a, std::uint32_t b, std::uint32_t c)
 {
-  std::uint32_t h = a * 0x9E3779B1u ^ (b + 0x7F4A7C15u) * 0x85EBCA77u ^ (c + 0x165667B1u) * 0xC2B2AE3Du;
+  std::uint32_t h =
+    a * 0x9E3779B1u ^ (b + 0x7F4A7C15u) * 0x85EBCA77u ^ (c + 0x165667B1u) * 0xC2B2AE3Du;
   h ^= h >> 15;
   h *= 0x2C1B3C6Du;
   h ^= h >> 12;
@@ -292,27 +296,30 @@ static void ScanNonManifold(const std::int32_t* ids, const Dims& d, std::int32_t
   const int slabs = d.Size() < (std::size_t(1) << 20) ? 1 : std::min(d.nz + 1, 64);
   std::vector<NonManifoldCount> counts(static_cast<std::size_t>(slabs));
   std::vector<std::vector<std::int64_t>> lists(static_cast<std::size_t>(slabs));
-  ParallelFor(slabs, 1, [&](int, std::int64_t s0, std::int64_t s1) {
-    for (std::int64_t s = s0; s < s1; ++s)
+  ParallelFor(slabs, 1,
+    [&](int, std::int64_t s0, std::int64_t s1)
     {
-      const int k0 = static_cast<int>(s * (d.nz + 1) / slabs);
-      const int k1 = static_cast<int>((s + 1) * (d.nz + 1) / slabs);
-      std::int32_t c[8];
-      for (int k = k0; k < k1; ++k)
-        for (int j = 0; j <= d.ny; ++j)
-          for (int i = 0; i <= d.nx; ++i)
-          {
-            Gather(ids, d, i, j, k, background, c);
-            const CubeState st = EvaluateCube(c);
-            if (!st.Bad())
-              continue;
-            counts[s].Vertices += st.Vertex ? 1 : 0;
-            counts[s].Edges += __builtin_popcount(st.Edges & 7);
-            if (bad)
-              lists[s].push_back((static_cast<std::int64_t>(k) * (d.ny + 1) + j) * (d.nx + 1) + i);
-          }
-    }
-  });
+      for (std::int64_t s = s0; s < s1; ++s)
+      {
+        const int k0 = static_cast<int>(s * (d.nz + 1) / slabs);
+        const int k1 = static_cast<int>((s + 1) * (d.nz + 1) / slabs);
+        std::int32_t c[8];
+        for (int k = k0; k < k1; ++k)
+          for (int j = 0; j <= d.ny; ++j)
+            for (int i = 0; i <= d.nx; ++i)
+            {
+              Gather(ids, d, i, j, k, background, c);
+              const CubeState st = EvaluateCube(c);
+              if (!st.Bad())
+                continue;
+              counts[s].Vertices += st.Vertex ? 1 : 0;
+              counts[s].Edges += __builtin_popcount(st.Edges & 7);
+              if (bad)
+                lists[s].push_back(
+                  (static_cast<std::int64_t>(k) * (d.ny + 1) + j) * (d.nx + 1) + i);
+            }
+      }
+    });
   for (int s = 0; s < slabs; ++s)
   {
     count.Vertices += counts[s].Vertices;
@@ -401,13 +408,15 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
 
   // Background voxels on the border are connected through the outside: one region.
   std::int32_t outside = -1;
-  auto joinOutside = [&](std::int64_t v) {
+  auto joinOutside = [&](std::int64_t v)
+  {
     if (outside < 0)
       outside = static_cast<std::int32_t>(v);
     else
       uf.Unite(outside, static_cast<std::int32_t>(v));
   };
-  auto onBorder = [&](std::int64_t v) {
+  auto onBorder = [&](std::int64_t v)
+  {
     const int i = static_cast<int>(v % d.nx);
     const int j = static_cast<int>((v / d.nx) % d.ny);
     const int k = static_cast<int>(v / (static_cast<std::int64_t>(d.nx) * d.ny));
@@ -445,150 +454,150 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
     stats.Threshold = threshold;
     for (int pass = 0;; ++pass)
     {
-    // Regions, the current largest of each label (ties: the smallest root), the small ones.
-    // The root list is kept up to date (no scan of the whole volume per pass): stale entries
-    // are dropped, roots made by absorptions were appended; ascending order as a full scan.
-    std::fill(keptRoot.begin(), keptRoot.end(), -1);
-    small.clear();
-    const std::int32_t outsideRoot = outside >= 0 ? uf.Find(outside) : -1;
-    {
-      std::size_t w = 0;
-      for (const std::int32_t r : roots)
-        if (uf.Parent[r] == r)
-          roots[w++] = r;
-      roots.resize(w);
-      std::sort(roots.begin(), roots.end());
-      roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-    }
-    for (const std::int32_t rv : roots)
-    {
-      const std::size_t v = static_cast<std::size_t>(rv);
-      if (pass == 0)
-        ++stats.Regions;
-      const std::int32_t l = ids[v];
-      if (keptRoot[l] < 0 || uf.Size[v] > uf.Size[keptRoot[l]])
-        keptRoot[l] = static_cast<std::int32_t>(v);
-      if (uf.Size[v] < threshold && static_cast<std::int32_t>(v) != outsideRoot)
-        small.push_back(static_cast<std::int32_t>(v));
-    }
-    const std::int64_t removedBefore = stats.RegionsRemoved;
-    for (const std::int32_t seed : small)
-    {
-      const std::int32_t root = uf.Find(seed);
-      const std::int32_t label = ids[root];
-      if (uf.Size[root] >= threshold)
-        continue;
-      if (outside >= 0 && root == uf.Find(outside))
-        continue;
-      if (p.KeepLargestRegion && keptRoot[label] >= 0 && uf.Find(keptRoot[label]) == root)
-        continue;
-      // Flood fill the region (6-connected, same label) from its root.
-      const std::int32_t marker = ~label;
-      region.clear();
-      region.push_back(root);
-      ids[root] = marker;
-      for (std::size_t q = 0; q < region.size(); ++q)
+      // Regions, the current largest of each label (ties: the smallest root), the small ones.
+      // The root list is kept up to date (no scan of the whole volume per pass): stale entries
+      // are dropped, roots made by absorptions were appended; ascending order as a full scan.
+      std::fill(keptRoot.begin(), keptRoot.end(), -1);
+      small.clear();
+      const std::int32_t outsideRoot = outside >= 0 ? uf.Find(outside) : -1;
       {
-        std::int64_t nb[6];
-        const int cnt = FaceNeighbours(d, region[q], nb);
-        for (int a = 0; a < cnt; ++a)
+        std::size_t w = 0;
+        for (const std::int32_t r : roots)
+          if (uf.Parent[r] == r)
+            roots[w++] = r;
+        roots.resize(w);
+        std::sort(roots.begin(), roots.end());
+        roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+      }
+      for (const std::int32_t rv : roots)
+      {
+        const std::size_t v = static_cast<std::size_t>(rv);
+        if (pass == 0)
+          ++stats.Regions;
+        const std::int32_t l = ids[v];
+        if (keptRoot[l] < 0 || uf.Size[v] > uf.Size[keptRoot[l]])
+          keptRoot[l] = static_cast<std::int32_t>(v);
+        if (uf.Size[v] < threshold && static_cast<std::int32_t>(v) != outsideRoot)
+          small.push_back(static_cast<std::int32_t>(v));
+      }
+      const std::int64_t removedBefore = stats.RegionsRemoved;
+      for (const std::int32_t seed : small)
+      {
+        const std::int32_t root = uf.Find(seed);
+        const std::int32_t label = ids[root];
+        if (uf.Size[root] >= threshold)
+          continue;
+        if (outside >= 0 && root == uf.Find(outside))
+          continue;
+        if (p.KeepLargestRegion && keptRoot[label] >= 0 && uf.Find(keptRoot[label]) == root)
+          continue;
+        // Flood fill the region (6-connected, same label) from its root.
+        const std::int32_t marker = ~label;
+        region.clear();
+        region.push_back(root);
+        ids[root] = marker;
+        for (std::size_t q = 0; q < region.size(); ++q)
         {
-          if (ids[nb[a]] == label)
+          std::int64_t nb[6];
+          const int cnt = FaceNeighbours(d, region[q], nb);
+          for (int a = 0; a < cnt; ++a)
           {
-            ids[nb[a]] = marker;
-            region.push_back(static_cast<std::int32_t>(nb[a]));
+            if (ids[nb[a]] == label)
+            {
+              ids[nb[a]] = marker;
+              region.push_back(static_cast<std::int32_t>(nb[a]));
+            }
           }
         }
-      }
-      // Peel: every layer of voxels with a neighbour outside the region takes the most frequent
-      // outside label (ties: smallest id); relabelled voxels count as outside for the next layer.
-      pending = region;
-      bool absorbed = true;
-      while (!pending.empty())
-      {
-        layer.clear();
-        for (const std::int32_t v : pending)
+        // Peel: every layer of voxels with a neighbour outside the region takes the most frequent
+        // outside label (ties: smallest id); relabelled voxels count as outside for the next layer.
+        pending = region;
+        bool absorbed = true;
+        while (!pending.empty())
+        {
+          layer.clear();
+          for (const std::int32_t v : pending)
+          {
+            std::int64_t nb[6];
+            const int cnt = FaceNeighbours(d, v, nb);
+            std::int32_t lab[6];
+            int num[6];
+            int distinct = 0;
+            for (int a = 0; a < cnt; ++a)
+            {
+              const std::int32_t u = static_cast<std::int32_t>(nb[a]);
+              if (ids[u] == marker)
+                continue; // still part of the region
+              const std::int32_t l = ids[u];
+              int b = 0;
+              while (b < distinct && lab[b] != l)
+                ++b;
+              if (b == distinct)
+              {
+                lab[distinct] = l;
+                num[distinct++] = 0;
+              }
+              ++num[b];
+            }
+            if (distinct == 0)
+              continue;
+            int best = 0;
+            for (int b = 1; b < distinct; ++b)
+            {
+              if (num[b] > num[best] || (num[b] == num[best] && lab[b] < lab[best]))
+                best = b;
+            }
+            layer.emplace_back(v, lab[best]);
+          }
+          if (layer.empty())
+          {
+            absorbed = false; // the region has no neighbour at all: the image is this region
+            break;
+          }
+          for (const auto& a : layer)
+            ids[a.first] = a.second;
+          std::size_t w = 0;
+          for (const std::int32_t v : pending)
+          {
+            if (ids[v] == marker)
+              pending[w++] = v;
+          }
+          pending.resize(w);
+        }
+        if (!absorbed)
+        {
+          for (const std::int32_t v : region)
+            ids[v] = label;
+          continue;
+        }
+        // Rebuild the union-find for the relabelled voxels: singletons, then join equal neighbours.
+        for (const std::int32_t v : region)
+        {
+          uf.Parent[v] = v;
+          uf.Size[v] = 1;
+        }
+        for (const std::int32_t v : region)
         {
           std::int64_t nb[6];
           const int cnt = FaceNeighbours(d, v, nb);
-          std::int32_t lab[6];
-          int num[6];
-          int distinct = 0;
           for (int a = 0; a < cnt; ++a)
           {
-            const std::int32_t u = static_cast<std::int32_t>(nb[a]);
-            if (ids[u] == marker)
-              continue; // still part of the region
-            const std::int32_t l = ids[u];
-            int b = 0;
-            while (b < distinct && lab[b] != l)
-              ++b;
-            if (b == distinct)
-            {
-              lab[distinct] = l;
-              num[distinct++] = 0;
-            }
-            ++num[b];
+            if (ids[nb[a]] == ids[v])
+              uf.Unite(v, static_cast<std::int32_t>(nb[a]));
           }
-          if (distinct == 0)
-            continue;
-          int best = 0;
-          for (int b = 1; b < distinct; ++b)
-          {
-            if (num[b] > num[best] || (num[b] == num[best] && lab[b] < lab[best]))
-              best = b;
-          }
-          layer.emplace_back(v, lab[best]);
         }
-        if (layer.empty())
-        {
-          absorbed = false; // the region has no neighbour at all: the image is this region
-          break;
-        }
-        for (const auto& a : layer)
-          ids[a.first] = a.second;
-        std::size_t w = 0;
-        for (const std::int32_t v : pending)
-        {
-          if (ids[v] == marker)
-            pending[w++] = v;
-        }
-        pending.resize(w);
-      }
-      if (!absorbed)
-      {
+        if (p.Background >= 0)
+          for (const std::int32_t v : region)
+            if (ids[v] == p.Background && onBorder(v))
+              joinOutside(v);
         for (const std::int32_t v : region)
-          ids[v] = label;
-        continue;
+          if (uf.Parent[v] == v)
+            roots.push_back(v);
+        ++stats.RegionsRemoved;
+        stats.VoxelsRelabelled += static_cast<std::int64_t>(region.size());
       }
-      // Rebuild the union-find for the relabelled voxels: singletons, then join equal neighbours.
-      for (const std::int32_t v : region)
-      {
-        uf.Parent[v] = v;
-        uf.Size[v] = 1;
-      }
-      for (const std::int32_t v : region)
-      {
-        std::int64_t nb[6];
-        const int cnt = FaceNeighbours(d, v, nb);
-        for (int a = 0; a < cnt; ++a)
-        {
-          if (ids[nb[a]] == ids[v])
-            uf.Unite(v, static_cast<std::int32_t>(nb[a]));
-        }
-      }
-      if (p.Background >= 0)
-        for (const std::int32_t v : region)
-          if (ids[v] == p.Background && onBorder(v))
-            joinOutside(v);
-      for (const std::int32_t v : region)
-        if (uf.Parent[v] == v)
-          roots.push_back(v);
-      ++stats.RegionsRemoved;
-      stats.VoxelsRelabelled += static_cast<std::int64_t>(region.size());
-    }
-    if (stats.RegionsRemoved == removedBefore)
-      break; // a pass that removed nothing: only kept regions are below the threshold
+      if (stats.RegionsRemoved == removedBefore)
+        break; // a pass that removed nothing: only kept regions are below the threshold
     }
     result.VoxelsRelabelled += stats.VoxelsRelabelled;
     result.Loops.push_back(stats);
@@ -620,13 +629,15 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
     ++count[ids[v]];
   std::vector<std::int32_t> order(static_cast<std::size_t>(numLabels));
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
-    if ((a == background) != (b == background))
-      return b == background;
-    if (count[a] != count[b])
-      return count[a] < count[b];
-    return a < b;
-  });
+  std::sort(order.begin(), order.end(),
+    [&](std::int32_t a, std::int32_t b)
+    {
+      if ((a == background) != (b == background))
+        return b == background;
+      if (count[a] != count[b])
+        return count[a] < count[b];
+      return a < b;
+    });
   std::vector<std::int32_t> priority(static_cast<std::size_t>(numLabels));
   for (std::size_t r = 0; r < order.size(); ++r)
     priority[order[r]] = static_cast<std::int32_t>(r);
@@ -637,7 +648,8 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
   std::vector<std::int64_t> bad;
   std::vector<std::int64_t> changed;
 
-  auto scoreAroundVoxel = [&](int vi, int vj, int vk) {
+  auto scoreAroundVoxel = [&](int vi, int vj, int vk)
+  {
     int s = 0;
     std::int32_t c[8];
     for (int q = 0; q < 8; ++q)
@@ -666,7 +678,8 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
     NonManifoldLoop stats;
     bad.clear();
     std::int32_t c[8];
-    auto visit = [&](std::int64_t lv, int i, int j, int k) {
+    auto visit = [&](std::int64_t lv, int i, int j, int k)
+    {
       Gather(ids, d, i, j, k, background, c);
       const CubeState s = EvaluateCube(c);
       if (s.Bad())
@@ -841,9 +854,8 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
     input32.assign(ids, ids + n);
   // MM_CURE_TIMING=1 prints the time of each phase to stderr (for benchmarks).
   PhaseTimer timer("cure", "MM_CURE_TIMING");
-  auto lap = [&timer](const char* what, int it) {
-    timer.Lap("iteration " + std::to_string(it) + " " + what);
-  };
+  auto lap = [&timer](const char* what, int it)
+  { timer.Lap("iteration " + std::to_string(it) + " " + what); };
   for (int it = 0; it < p.MaximumIterations; ++it)
   {
     const double base = it == 0 ? 0.0 : 0.5 + 0.5 * (1.0 - 1.0 / (it + 1));
@@ -878,8 +890,8 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
       {
         result.Remaining = iteration.NonManifold.Remaining;
         result.Error = "non-manifold cure did not converge within " +
-          std::to_string(p.NonManifold.MaximumLoops) + " loops: " +
-          std::to_string(result.Remaining.Vertices) + " vertices and " +
+          std::to_string(p.NonManifold.MaximumLoops) +
+          " loops: " + std::to_string(result.Remaining.Vertices) + " vertices and " +
           std::to_string(result.Remaining.Edges) + " edges remain";
         return result;
       }
@@ -904,8 +916,8 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
   for (std::size_t v = 0; v < n; ++v)
   {
     const std::int32_t before = !input8.empty() ? input8[v]
-      : !input16.empty()                      ? input16[v]
-                                              : input32[v];
+      : !input16.empty()                        ? input16[v]
+                                                : input32[v];
     result.VoxelsRelabelled += ids[v] != before ? 1 : 0;
   }
   result.FinalRegions = CountRegions(ids, d, numLabels).Regions;

@@ -31,7 +31,8 @@ struct RegionCount
 {
   std::int64_t Regions = 0;
   std::int64_t SmallestSize = 0;
-  std::int64_t SmallestUnkeptSize = 0; ///< Smallest size among regions that are not the largest of their label.
+  std::int64_t SmallestUnkeptSize =
+    0; ///< Smallest size among regions that are not the largest of their label.
 };
 RegionCount CountRegions(const std::int32_t* ids, const Dims& d, int numLabels);
 

@@ -142,17 +142,18 @@ void ExpectErrorEverywhere(vtkImageData* image, const std::string& reason)
 //------------------------------------------------------------------------------ CORRECT
 struct Correct
 {
-  int Blocks = -1;              ///< Blocks of the partition of the input as given (-1: not stated).
-  int CuredBlocks = -1;         ///< Blocks after vtkNonManifoldCure (-1: not stated).
+  int Blocks = -1;      ///< Blocks of the partition of the input as given (-1: not stated).
+  int CuredBlocks = -1; ///< Blocks after vtkNonManifoldCure (-1: not stated).
   long long MinimumRegionSize = 8;
-  long long Background = 0;     ///< BackgroundLabel of every filter.
-  int Iterations = 4;           ///< Flow iterations.
+  long long Background = 0; ///< BackgroundLabel of every filter.
+  int Iterations = 4;       ///< Flow iterations.
   bool CellData = false;
   bool SameLabelsAfterCure = false; ///< The cures must not change any voxel.
 };
 
 /// Compact ids of a label array (test-side) and the id of the background value.
-mmtest::CompactVolume Compacted(vtkDataArray* a, const int dims[3], long long background, std::int32_t& bg)
+mmtest::CompactVolume Compacted(
+  vtkDataArray* a, const int dims[3], long long background, std::int32_t& bg)
 {
   mmtest::CompactVolume c;
   EXPECT_TRUE(mmtest::ToCompactVolume(a, dims, c));
@@ -177,7 +178,8 @@ void CheckFlow(vtkMultiBlockDataSet* before, vtkConstrainedGeometricFlow* flow,
 {
   vtkMultiBlockDataSet* after = flow->GetOutput();
   const double h = std::cbrt(e.VoxelVolume);
-  EXPECT_EQ(mmtest::CheckMaterials(after, e, 0.005), std::vector<std::string>()) << "after the flow";
+  EXPECT_EQ(mmtest::CheckMaterials(after, e, 0.005), std::vector<std::string>())
+    << "after the flow";
   EXPECT_EQ(mmtest::CheckFlowMotion(before, after, flow->GetMaximumDisplacement() * h),
     std::vector<std::string>());
   EXPECT_EQ(mmcheck::CountIntersections(mmtest::MeshesOf(after), h), 0);
@@ -211,8 +213,8 @@ void ExpectCorrect(vtkImageData* image, const ImageGeometry& g, const Correct& s
       EXPECT_EQ(o->Warnings, 0) << o->WarningText;
     }
     const mmtest::ExpectedMaterials e = mmtest::ExpectedFromLabels(input, vv, bgText);
-    EXPECT_EQ(mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9, inputManifold),
-      std::vector<std::string>());
+    EXPECT_EQ(
+      mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9, inputManifold), std::vector<std::string>());
     if (s.Blocks >= 0)
     {
       EXPECT_EQ(p->GetOutput(0)->GetNumberOfBlocks(), static_cast<unsigned>(s.Blocks));
@@ -250,8 +252,8 @@ void ExpectCorrect(vtkImageData* image, const ImageGeometry& g, const Correct& s
   f->SetInputConnection(p->GetOutputPort(0));
   f->SetNumberOfIterations(s.Iterations);
   f->SetBackgroundLabel(s.Background);
-  for (vtkAlgorithm* a : { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p),
-         static_cast<vtkAlgorithm*>(f) })
+  for (vtkAlgorithm* a :
+    { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p), static_cast<vtkAlgorithm*>(f) })
     Watch(a, o);
   f->Update();
   EXPECT_EQ(o->Errors, 0) << o->ErrorText;
@@ -346,17 +348,20 @@ TEST(BadInput, FloatLabels)
   {
     SCOPED_TRACE("float, integer values");
     std::vector<float> f = Map(v, std::vector<float>{ 0, 1, 2, 3, 4 });
-    ExpectErrorEverywhere(mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkFloatArray>(f)), "integral");
+    ExpectErrorEverywhere(
+      mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkFloatArray>(f)), "integral");
   }
   {
     SCOPED_TRACE("double, integer values");
     std::vector<double> d = Map(v, std::vector<double>{ 0, 1, 2, 3, 4 });
-    ExpectErrorEverywhere(mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkDoubleArray>(d)), "integral");
+    ExpectErrorEverywhere(
+      mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkDoubleArray>(d)), "integral");
   }
   {
     SCOPED_TRACE("float, fractional values");
     std::vector<float> f = Map(v, std::vector<float>{ 0, 0.5f, 1.25f, 2.75f, -3.5f });
-    ExpectErrorEverywhere(mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkFloatArray>(f)), "integral");
+    ExpectErrorEverywhere(
+      mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkFloatArray>(f)), "integral");
   }
   {
     SCOPED_TRACE("double, cell data, fractional values");
@@ -374,7 +379,8 @@ TEST(BadInput, TwoComponentLabels)
   std::vector<int> two;
   for (std::int32_t l : v.Labels)
     two.insert(two.end(), { l, 1 });
-  ExpectErrorEverywhere(mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkIntArray>(two, 2)), "components");
+  ExpectErrorEverywhere(
+    mmtest::MakeImage(v.Dims, ImageGeometry(), Labels<vtkIntArray>(two, 2)), "components");
 }
 
 // ERROR: a label array shorter than the image.
@@ -412,8 +418,9 @@ TEST(BadInput, EmptyImage)
   t->SetInputData(image);
   vtkNew<vtkMultiMaterialMesh> m;
   m->SetInputData(image);
-  for (vtkAlgorithm* a : { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p),
-         static_cast<vtkAlgorithm*>(f), static_cast<vtkAlgorithm*>(t), static_cast<vtkAlgorithm*>(m) })
+  for (vtkAlgorithm* a :
+    { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p), static_cast<vtkAlgorithm*>(f),
+      static_cast<vtkAlgorithm*>(t), static_cast<vtkAlgorithm*>(m) })
   {
     Watch(a, o);
     a->Update();
@@ -454,8 +461,8 @@ TEST(BadInput, LabelsAbove2To31)
   }
   {
     SCOPED_TRACE("uint64");
-    const std::vector<std::uint64_t> values = { 0, 4294967296ULL, 1ULL << 63,
-      (1ULL << 63) + 12345, 18446744073709551615ULL };
+    const std::vector<std::uint64_t> values = { 0, 4294967296ULL, 1ULL << 63, (1ULL << 63) + 12345,
+      18446744073709551615ULL };
     ExpectCorrect(Image<vtkTypeUInt64Array>(v, values, ImageGeometry()), ImageGeometry(), s);
   }
 }
@@ -481,7 +488,8 @@ TEST(BadInput, AdjacentLabelsAbove2To53)
   }
   {
     SCOPED_TRACE("uint64 2^64 - 2, 2^64 - 1");
-    const std::vector<std::uint64_t> values = { 0, 18446744073709551614ULL, 18446744073709551615ULL };
+    const std::vector<std::uint64_t> values = { 0, 18446744073709551614ULL,
+      18446744073709551615ULL };
     ExpectCorrect(Image<vtkTypeUInt64Array>(v, values, ImageGeometry()), ImageGeometry(), s);
   }
 }
@@ -552,7 +560,8 @@ TEST(BadInput, OneVoxel)
   s = Correct();
   s.Blocks = 0;
   s.CuredBlocks = 0;
-  ExpectCorrect(Image<vtkIntArray>(v, std::vector<int>{ 0, 0 }, ImageGeometry()), ImageGeometry(), s);
+  ExpectCorrect(
+    Image<vtkIntArray>(v, std::vector<int>{ 0, 0 }, ImageGeometry()), ImageGeometry(), s);
 }
 
 // CORRECT: one-voxel-thick plates inside a 12^3 image: label 1 the plane k = 5, label 2 the
@@ -691,14 +700,14 @@ TEST(BadInput, ExtremeAnisotropicSpacing)
   p->SetInputConnection(n->GetOutputPort());
   vtkNew<vtkConstrainedGeometricFlow> f;
   f->SetInputConnection(p->GetOutputPort(0));
-  for (vtkAlgorithm* a : { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p),
-         static_cast<vtkAlgorithm*>(f) })
+  for (vtkAlgorithm* a :
+    { static_cast<vtkAlgorithm*>(n), static_cast<vtkAlgorithm*>(p), static_cast<vtkAlgorithm*>(f) })
     Watch(a, o);
   f->Update();
   EXPECT_EQ(o->Errors, 0) << o->ErrorText;
   EXPECT_EQ(o->Warnings, 0) << o->WarningText;
-  const mmtest::ExpectedMaterials e = mmtest::ExpectedFromLabels(
-    LabelArray(n->GetOutput(), false), mmtest::VoxelVolumeOf(g), "0");
+  const mmtest::ExpectedMaterials e =
+    mmtest::ExpectedFromLabels(LabelArray(n->GetOutput(), false), mmtest::VoxelVolumeOf(g), "0");
   EXPECT_EQ(mmtest::CheckMaterials(p->GetOutput(0), e, 1e-9), std::vector<std::string>());
   EXPECT_EQ(mmtest::CheckMaterials(f->GetOutput(), e, 0.005), std::vector<std::string>());
   EXPECT_GT(f->GetOutput()->GetNumberOfBlocks(), 1u);

@@ -23,6 +23,7 @@
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
 
+#include "vtkCellArray.h"
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkExecutive.h"
@@ -33,7 +34,6 @@
 #include "vtkNonManifoldCure.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
-#include "vtkCellArray.h"
 #include "vtkXMLImageDataWriter.h"
 
 #include <gtest/gtest.h>
@@ -77,9 +77,9 @@ struct FuzzCase
   int Dims[3] = { 1, 1, 1 };
   int Labels = 1;
   Pattern Kind = Pattern::Blobs;
-  double Density = 0.5;  // noise
-  double Radius = 3;     // blobs
-  int Cell = 2;          // checkerboard
+  double Density = 0.5; // noise
+  double Radius = 3;    // blobs
+  int Cell = 2;         // checkerboard
   mmtest::ImageGeometry Geometry;
   bool Rotated = false;
   long long MinimumRegionSize = 1;
@@ -90,9 +90,9 @@ struct FuzzCase
     std::ostringstream s;
     s << "seed " << Seed << ": " << Dims[0] << "x" << Dims[1] << "x" << Dims[2] << " "
       << PatternName(Kind) << ", " << Labels << " labels, spacing " << Geometry.Spacing[0] << " "
-      << Geometry.Spacing[1] << " " << Geometry.Spacing[2] << (Geometry.CellData ? ", cell data" : "")
-      << (Rotated ? ", rotated" : "") << ", MinimumRegionSize " << MinimumRegionSize
-      << ", flow iterations " << Iterations;
+      << Geometry.Spacing[1] << " " << Geometry.Spacing[2]
+      << (Geometry.CellData ? ", cell data" : "") << (Rotated ? ", rotated" : "")
+      << ", MinimumRegionSize " << MinimumRegionSize << ", flow iterations " << Iterations;
     return s.str();
   }
 };
@@ -130,7 +130,8 @@ mmdata::LabelVolume Generate(const FuzzCase& c)
 {
   const int nx = c.Dims[0], ny = c.Dims[1], nz = c.Dims[2];
   const std::uint64_t s = c.Seed * 7919 + 1;
-  auto checker = [&](mmdata::LabelVolume& v, int i0, int i1, int j0, int j1, int k0, int k1) {
+  auto checker = [&](mmdata::LabelVolume& v, int i0, int i1, int j0, int j1, int k0, int k1)
+  {
     // Labels 0..L cycling, so the background takes part.
     for (int k = k0; k < k1; ++k)
       for (int j = j0; j < j1; ++j)
@@ -276,8 +277,9 @@ Outcome RunVolume(const mmdata::LabelVolume& v, const FuzzCase& c,
     out.Add("flow", "warning: " + of->WarningText);
   out.Add("flow", mmtest::CheckMaterials(flow->GetOutput(), e, 0.005));
   const double h = std::cbrt(vv);
-  out.Add("flow", mmtest::CheckFlowMotion(
-    part->GetOutput(0), flow->GetOutput(), flow->GetMaximumDisplacement() * h));
+  out.Add("flow",
+    mmtest::CheckFlowMotion(
+      part->GetOutput(0), flow->GetOutput(), flow->GetMaximumDisplacement() * h));
   const long long crossings = mmcheck::CountIntersections(mmtest::MeshesOf(flow->GetOutput()), h);
   if (crossings)
     out.Add("flow", std::to_string(crossings) + " intersecting triangle pairs (test-side check)");
@@ -460,7 +462,8 @@ TEST(ChainFuzz, RandomVolumes)
   }
   const double seconds =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("fuzz: seeds %d..%d, %lld voxels, %.1f s\n", first, first + count - 1, voxels, seconds);
+  std::printf(
+    "fuzz: seeds %d..%d, %lld voxels, %.1f s\n", first, first + count - 1, voxels, seconds);
   for (const auto& b : byCategory)
     std::printf("fuzz:   %-24s %8lld violations in %6lld volumes\n", b.first.c_str(), b.second,
       volumesByCategory[b.first]);

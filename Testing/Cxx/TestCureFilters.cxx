@@ -45,9 +45,9 @@ namespace
 {
 enum class Which
 {
-  Tiny,         // vtkTinyRegionCure, MinimumRegionSize 8
-  NonManifold,  // vtkNonManifoldCure, no tiny-region cure
-  Both          // vtkNonManifoldCure, MinimumRegionSize 8
+  Tiny,        // vtkTinyRegionCure, MinimumRegionSize 8
+  NonManifold, // vtkNonManifoldCure, no tiny-region cure
+  Both         // vtkNonManifoldCure, MinimumRegionSize 8
 };
 
 const char* Name(Which w)
@@ -90,8 +90,8 @@ std::vector<std::int32_t> KernelReference(
   p.CureNonManifold = w != Which::Tiny;
   p.Tiny.MinimumRegionSize = 8;
   const int numLabels = static_cast<int>(c.Names.size());
-  const mm::CureResult r =
-    mm::CureLabels(ids.data(), mm::Dims{ c.Dims[0], c.Dims[1], c.Dims[2] }, background, numLabels, p);
+  const mm::CureResult r = mm::CureLabels(
+    ids.data(), mm::Dims{ c.Dims[0], c.Dims[1], c.Dims[2] }, background, numLabels, p);
   EXPECT_TRUE(r.Error.empty()) << r.Error;
   return ids;
 }
@@ -222,7 +222,8 @@ void CheckType(int vtkType, Which w, bool cellData, const mmtest::ImageGeometry&
   ASSERT_TRUE(mmtest::ToCompactVolume(cured, volume.Dims, c));
   if (w != Which::Tiny)
   {
-    const mmcheck::VoxelSurfaceReport r = mmcheck::CheckVoxelSurfaces(c.Ids.data(), c.Dims, c.Background);
+    const mmcheck::VoxelSurfaceReport r =
+      mmcheck::CheckVoxelSurfaces(c.Ids.data(), c.Dims, c.Background);
     EXPECT_TRUE(r.Ok());
     EXPECT_TRUE(r.BadVertices.empty());
     EXPECT_TRUE(r.BadEdges.empty());
@@ -240,7 +241,8 @@ void CheckType(int vtkType, Which w, bool cellData, const mmtest::ImageGeometry&
     EXPECT_EQ(thr->GetTuple1(0), 2);
     vtkDataArray* regions = fd->GetArray("TinyRegionRegions");
     ASSERT_NE(regions, nullptr);
-    EXPECT_EQ(regions->GetTuple1(0), static_cast<double>(mmtest::Regions6(in.Ids.data(), in.Dims).size()));
+    EXPECT_EQ(
+      regions->GetTuple1(0), static_cast<double>(mmtest::Regions6(in.Ids.data(), in.Dims).size()));
   }
   if (w != Which::Tiny)
   {
@@ -307,7 +309,8 @@ mmtest::ImageGeometry SkewGeometry(bool mirror)
 }
 
 /// Run a filter expecting an error; returns the observer's text.
-std::string ExpectError(Which w, vtkImageData* image, const std::function<void(vtkImageAlgorithm*)>& setup = {})
+std::string ExpectError(
+  Which w, vtkImageData* image, const std::function<void(vtkImageAlgorithm*)>& setup = {})
 {
   vtkNew<mmtest::ErrorObserver> obs;
   auto filter = MakeFilter(w, obs);
@@ -331,18 +334,54 @@ bool Exists(const std::string& path)
 } // namespace
 
 //------------------------------------------------------------------------------ types
-TEST(CureFilters, Char) { CheckTypeAllModes<char>(VTK_CHAR); }
-TEST(CureFilters, SignedChar) { CheckTypeAllModes<signed char>(VTK_SIGNED_CHAR); }
-TEST(CureFilters, UnsignedChar) { CheckTypeAllModes<unsigned char>(VTK_UNSIGNED_CHAR); }
-TEST(CureFilters, Short) { CheckTypeAllModes<short>(VTK_SHORT); }
-TEST(CureFilters, UnsignedShort) { CheckTypeAllModes<unsigned short>(VTK_UNSIGNED_SHORT); }
-TEST(CureFilters, Int) { CheckTypeAllModes<int>(VTK_INT); }
-TEST(CureFilters, UnsignedInt) { CheckTypeAllModes<unsigned int>(VTK_UNSIGNED_INT); }
-TEST(CureFilters, Long) { CheckTypeAllModes<long>(VTK_LONG); }
-TEST(CureFilters, UnsignedLong) { CheckTypeAllModes<unsigned long>(VTK_UNSIGNED_LONG); }
-TEST(CureFilters, LongLong) { CheckTypeAllModes<long long>(VTK_LONG_LONG); }
-TEST(CureFilters, UnsignedLongLong) { CheckTypeAllModes<unsigned long long>(VTK_UNSIGNED_LONG_LONG); }
-TEST(CureFilters, IdType) { CheckTypeAllModes<vtkIdType>(VTK_ID_TYPE); }
+TEST(CureFilters, Char)
+{
+  CheckTypeAllModes<char>(VTK_CHAR);
+}
+TEST(CureFilters, SignedChar)
+{
+  CheckTypeAllModes<signed char>(VTK_SIGNED_CHAR);
+}
+TEST(CureFilters, UnsignedChar)
+{
+  CheckTypeAllModes<unsigned char>(VTK_UNSIGNED_CHAR);
+}
+TEST(CureFilters, Short)
+{
+  CheckTypeAllModes<short>(VTK_SHORT);
+}
+TEST(CureFilters, UnsignedShort)
+{
+  CheckTypeAllModes<unsigned short>(VTK_UNSIGNED_SHORT);
+}
+TEST(CureFilters, Int)
+{
+  CheckTypeAllModes<int>(VTK_INT);
+}
+TEST(CureFilters, UnsignedInt)
+{
+  CheckTypeAllModes<unsigned int>(VTK_UNSIGNED_INT);
+}
+TEST(CureFilters, Long)
+{
+  CheckTypeAllModes<long>(VTK_LONG);
+}
+TEST(CureFilters, UnsignedLong)
+{
+  CheckTypeAllModes<unsigned long>(VTK_UNSIGNED_LONG);
+}
+TEST(CureFilters, LongLong)
+{
+  CheckTypeAllModes<long long>(VTK_LONG_LONG);
+}
+TEST(CureFilters, UnsignedLongLong)
+{
+  CheckTypeAllModes<unsigned long long>(VTK_UNSIGNED_LONG_LONG);
+}
+TEST(CureFilters, IdType)
+{
+  CheckTypeAllModes<vtkIdType>(VTK_ID_TYPE);
+}
 
 //------------------------------------------------------------------------------ geometry
 TEST(CureFilters, SpacingOriginDirectionExtentKept)
@@ -424,9 +463,8 @@ TEST(CureFilters, BackgroundLabel)
   std::vector<unsigned char> values = { 0, 1, 2, 3 };
   auto uc = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(),
     mmtest::MakeTypedLabels<unsigned char>(VTK_UNSIGNED_CHAR, v, values, "labels"));
-  const std::string e = ExpectError(Which::NonManifold, uc, [](vtkImageAlgorithm* a) {
-    vtkNonManifoldCure::SafeDownCast(a)->SetBackgroundLabel(-1);
-  });
+  const std::string e = ExpectError(Which::NonManifold, uc,
+    [](vtkImageAlgorithm* a) { vtkNonManifoldCure::SafeDownCast(a)->SetBackgroundLabel(-1); });
   EXPECT_NE(e.find("BackgroundLabel"), std::string::npos) << e;
 }
 
@@ -519,7 +557,8 @@ TEST(CureFilters, OneVoxel)
         ASSERT_EQ(f->GetExecutive()->Update(), 1) << obs->ErrorText;
         EXPECT_EQ(obs->Errors, 0);
         vtkImageData* out = vtkImageData::SafeDownCast(f->GetOutputDataObject(0));
-        vtkDataArray* a = cell ? out->GetCellData()->GetScalars() : out->GetPointData()->GetScalars();
+        vtkDataArray* a =
+          cell ? out->GetCellData()->GetScalars() : out->GetPointData()->GetScalars();
         ASSERT_NE(a, nullptr);
         ASSERT_EQ(a->GetNumberOfTuples(), 1);
         EXPECT_EQ(a->GetTuple1(0), label);
@@ -590,9 +629,9 @@ TEST(CureFilters, MissingNamedArrayIsAnError)
   for (const Which w : { Which::Tiny, Which::NonManifold })
   {
     auto labelled = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), mmtest::MakeIntLabels(v));
-    ExpectError(w, labelled, [](vtkImageAlgorithm* f) {
-      f->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "nope");
-    });
+    ExpectError(w, labelled,
+      [](vtkImageAlgorithm* f)
+      { f->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "nope"); });
   }
 }
 
@@ -619,9 +658,8 @@ TEST(CureFilters, MaximumLoopsReachedIsAnError)
 {
   const mmdata::LabelVolume v = mmdata::Checkerboard(8, 2, 2); // non-manifold everywhere
   auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), mmtest::MakeIntLabels(v));
-  const std::string e = ExpectError(Which::NonManifold, image, [](vtkImageAlgorithm* f) {
-    vtkNonManifoldCure::SafeDownCast(f)->SetMaximumLoops(1);
-  });
+  const std::string e = ExpectError(Which::NonManifold, image,
+    [](vtkImageAlgorithm* f) { vtkNonManifoldCure::SafeDownCast(f)->SetMaximumLoops(1); });
   EXPECT_NE(e.find("did not converge"), std::string::npos) << e;
 }
 
@@ -706,7 +744,8 @@ TEST(CureFilters, BrodmannTable1)
   EXPECT_EQ(mmtest::Regions6(in.Ids.data(), dims).size(), 993u);
   std::cout << "Brodmann, MinimumRegionSize 64: " << cure->GetNumberOfIterations()
             << " iterations, " << cure->GetNumberOfVoxelsRelabelled() << " voxels relabelled, "
-            << seconds << " s\nTiny-region loops (Iteration Loop Threshold Regions RegionsRemoved "
+            << seconds
+            << " s\nTiny-region loops (Iteration Loop Threshold Regions RegionsRemoved "
                "VoxelsRelabelled):\n";
   for (vtkIdType r = 0; r < tiny->GetNumberOfRows(); ++r)
   {
@@ -727,7 +766,8 @@ TEST(CureFilters, BrodmannTable1)
   // The result, by the checker: every label's voxel surface is a closed 2-manifold.
   mmtest::CompactVolume out;
   ASSERT_TRUE(mmtest::ToCompactVolume(cure->GetOutput()->GetPointData()->GetScalars(), dims, out));
-  const mmcheck::VoxelSurfaceReport r = mmcheck::CheckVoxelSurfaces(out.Ids.data(), dims, out.Background);
+  const mmcheck::VoxelSurfaceReport r =
+    mmcheck::CheckVoxelSurfaces(out.Ids.data(), dims, out.Background);
   EXPECT_EQ(r.BadVertices.size(), 0u);
   EXPECT_EQ(r.BadEdges.size(), 0u);
   EXPECT_TRUE(r.Ok());
@@ -740,14 +780,19 @@ TEST(CureFilters, BrodmannTable1)
   tinyOnly->SetInputConnection(reader->GetOutputPort());
   tinyOnly->Update();
   mmtest::CompactVolume afterTiny;
-  ASSERT_TRUE(mmtest::ToCompactVolume(tinyOnly->GetOutput()->GetPointData()->GetScalars(), dims, afterTiny));
+  ASSERT_TRUE(
+    mmtest::ToCompactVolume(tinyOnly->GetOutput()->GetPointData()->GetScalars(), dims, afterTiny));
   const mmcheck::VoxelSurfaceReport rt =
     mmcheck::CheckVoxelSurfaces(afterTiny.Ids.data(), dims, afterTiny.Background);
-  EXPECT_EQ(nm->GetValueByName(0, "NonManifoldVertices").ToInt(), static_cast<int>(rt.BadVertices.size()));
-  EXPECT_EQ(nm->GetValueByName(0, "NonManifoldEdges").ToInt(), static_cast<int>(rt.BadEdges.size()));
+  EXPECT_EQ(
+    nm->GetValueByName(0, "NonManifoldVertices").ToInt(), static_cast<int>(rt.BadVertices.size()));
+  EXPECT_EQ(
+    nm->GetValueByName(0, "NonManifoldEdges").ToInt(), static_cast<int>(rt.BadEdges.size()));
   vtkTable* t1 = tinyOnly->GetLoopStatistics();
   for (vtkIdType row = 0; row < t1->GetNumberOfRows(); ++row)
     for (const char* col : { "Threshold", "Regions", "RegionsRemoved", "VoxelsRelabelled" })
-      EXPECT_EQ(t1->GetValueByName(row, col).ToInt(), tiny->GetValueByName(row, col).ToInt()) << col;
-  EXPECT_EQ(mmtest::CheckMinimumRegionSize(afterTiny.Ids.data(), dims, 64, true, afterTiny.Background), "");
+      EXPECT_EQ(t1->GetValueByName(row, col).ToInt(), tiny->GetValueByName(row, col).ToInt())
+        << col;
+  EXPECT_EQ(
+    mmtest::CheckMinimumRegionSize(afterTiny.Ids.data(), dims, 64, true, afterTiny.Background), "");
 }

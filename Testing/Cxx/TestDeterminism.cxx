@@ -120,7 +120,8 @@ TEST(Determinism, PhantomChain)
 TEST(Determinism, PhantomMultiMaterialMesh)
 {
   auto image = Phantom();
-  ExpectDeterministic([&]() { return RunMesh(nullptr, image); }, "vtkMultiMaterialMesh on the phantom");
+  ExpectDeterministic(
+    [&]() { return RunMesh(nullptr, image); }, "vtkMultiMaterialMesh on the phantom");
 }
 
 TEST(Determinism, Capsid72Chain)

@@ -12,9 +12,8 @@
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
-#include "vtkExecutive.h"
-#include "vtkPoints.h"
 #include "vtkDataArray.h"
+#include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMultiBlockDataSet.h"
@@ -24,6 +23,7 @@
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkTable.h"
@@ -93,14 +93,15 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
     EXPECT_EQ(r.Surface.OrientationErrors, 0);
     EXPECT_EQ(r.Surface.DegenerateFaces, 0);
     EXPECT_EQ(r.CoincidentPoints, 0);
-    vtkDataArray* vv = vtkPolyData::SafeDownCast(after->GetBlock(b))->GetFieldData()->GetArray("VoxelVolume");
+    vtkDataArray* vv =
+      vtkPolyData::SafeDownCast(after->GetBlock(b))->GetFieldData()->GetArray("VoxelVolume");
     ASSERT_NE(vv, nullptr);
     EXPECT_LT(std::fabs(r.SignedVolume - vv->GetComponent(0, 0)) / vv->GetComponent(0, 0), 0.005);
     // The voxel band (per axis), no normal flipped against its start.
     for (std::size_t p = 0; p < m1[b].NumberOfPoints(); ++p)
       for (int a = 0; a < 3; ++a)
-        EXPECT_LE(std::fabs(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a]),
-          band * voxel * (1 + 1e-9));
+        EXPECT_LE(
+          std::fabs(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a]), band * voxel * (1 + 1e-9));
     for (std::size_t t = 0; t < m1[b].NumberOfTriangles(); ++t)
     {
       double n[2][3];
@@ -124,7 +125,9 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
   std::map<long long, std::size_t> blockOfLabel;
   for (std::size_t b = 0; b < m1.size(); ++b)
     blockOfLabel[static_cast<long long>(vtkPolyData::SafeDownCast(after->GetBlock(b))
-        ->GetFieldData()->GetArray("Label")->GetComponent(0, 0))] = b;
+                                          ->GetFieldData()
+                                          ->GetArray("Label")
+                                          ->GetComponent(0, 0))] = b;
   for (std::size_t b = 0; b < m1.size(); ++b)
   {
     vtkPolyData* pd = vtkPolyData::SafeDownCast(after->GetBlock(b));
@@ -137,12 +140,14 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
       if (it != blockOfLabel.end())
         ++expected[it->second];
     }
-    const auto kb = mmcheck::TriangleKeys(m1[b].Points.data(), m1[b].Triangles.data(), m1[b].NumberOfTriangles(), false);
+    const auto kb = mmcheck::TriangleKeys(
+      m1[b].Points.data(), m1[b].Triangles.data(), m1[b].NumberOfTriangles(), false);
     for (const auto& e : expected)
     {
       const auto ko = mmcheck::TriangleKeys(m1[e.first].Points.data(), m1[e.first].Triangles.data(),
         m1[e.first].NumberOfTriangles(), false);
-      EXPECT_EQ(mmcheck::CompareTriangles(kb, ko).Opposite, e.second) << "interface " << b << "/" << e.first;
+      EXPECT_EQ(mmcheck::CompareTriangles(kb, ko).Opposite, e.second)
+        << "interface " << b << "/" << e.first;
     }
   }
   if (checkIntersections)
@@ -163,7 +168,8 @@ TEST(Flow, SphereGetsRounderAndKeepsVolume)
   vtkMultiBlockDataSet* after = c.Flow->GetOutput();
   CheckFlowOutput(before, after, 1.0, c.Flow->GetBandHalfWidth(), true);
   // Rounder: the spread of the vertices' distances to the centre drops.
-  auto spread = [](vtkPolyData* pd) {
+  auto spread = [](vtkPolyData* pd)
+  {
     double ctr[3] = { 0, 0, 0 };
     for (vtkIdType p = 0; p < pd->GetNumberOfPoints(); ++p)
       for (int a = 0; a < 3; ++a)
@@ -172,7 +178,8 @@ TEST(Flow, SphereGetsRounderAndKeepsVolume)
     for (vtkIdType p = 0; p < pd->GetNumberOfPoints(); ++p)
     {
       const double* x = pd->GetPoint(p);
-      const double r = std::sqrt(std::pow(x[0] - ctr[0], 2) + std::pow(x[1] - ctr[1], 2) + std::pow(x[2] - ctr[2], 2));
+      const double r = std::sqrt(
+        std::pow(x[0] - ctr[0], 2) + std::pow(x[1] - ctr[1], 2) + std::pow(x[2] - ctr[2], 2));
       s += r;
       s2 += r * r;
     }
@@ -409,7 +416,8 @@ TEST(Flow, BadInput)
     h->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, e3);
     h->Update();
     EXPECT_GT(e3->Errors, 0);
-    EXPECT_NE(e3->ErrorText.find("point the block does not have"), std::string::npos) << e3->ErrorText;
+    EXPECT_NE(e3->ErrorText.find("point the block does not have"), std::string::npos)
+      << e3->ErrorText;
   }
   // Empty multiblock: empty output, no error.
   vtkNew<vtkMultiBlockDataSet> empty;
@@ -443,7 +451,8 @@ double WindingNumber(const Mesh& m, const double* q)
     const double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
       a[2] * (b[0] * c[1] - b[1] * c[0]);
     const double den = la * lb * lc + (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) * lc +
-      (b[0] * c[0] + b[1] * c[1] + b[2] * c[2]) * la + (c[0] * a[0] + c[1] * a[1] + c[2] * a[2]) * lb;
+      (b[0] * c[0] + b[1] * c[1] + b[2] * c[2]) * la +
+      (c[0] * a[0] + c[1] * a[1] + c[2] * a[2]) * lb;
     sum += 2 * std::atan2(det, den);
   }
   return sum / (4 * M_PI);
@@ -457,7 +466,8 @@ TEST(Flow, VoxelCentresStayInTheirMaterial)
   for (int which = 0; which < 2; ++which)
   {
     SCOPED_TRACE(which ? "blobs" : "sphere");
-    mmdata::LabelVolume v = which ? mmdata::RandomBlobs(16, 16, 16, 4, 11) : mmdata::Sphere(16, 5.3);
+    mmdata::LabelVolume v =
+      which ? mmdata::RandomBlobs(16, 16, 16, 4, 11) : mmdata::Sphere(16, 5.3);
     auto img = ToImage(v, 0.8);
     Chain c(img);
     c.Flow->Update();
@@ -467,7 +477,9 @@ TEST(Flow, VoxelCentresStayInTheirMaterial)
     std::vector<long long> labelOfBlock;
     for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
       labelOfBlock.push_back(static_cast<long long>(vtkPolyData::SafeDownCast(out->GetBlock(b))
-          ->GetFieldData()->GetArray("Label")->GetComponent(0, 0)));
+                                                      ->GetFieldData()
+                                                      ->GetArray("Label")
+                                                      ->GetComponent(0, 0)));
     vtkDataArray* labels = cured->GetPointData()->GetScalars();
     long long wrong = 0, tested = 0;
     double maxMoved = 0;

@@ -156,8 +156,8 @@ TEST(Read, OneLineRefusals)
   EXPECT_EQ(error, "cannot read '" + (dir / "missing.vti") + "': no such file");
   std::ofstream(dir / "x.txt") << "labels";
   EXPECT_EQ(mmReadLabelVolume(dir / "x.txt", error), nullptr);
-  EXPECT_EQ(error,
-    "unsupported input '" + (dir / "x.txt") + "' (use .nii .nii.gz .mha .mhd .vti .nrrd)");
+  EXPECT_EQ(
+    error, "unsupported input '" + (dir / "x.txt") + "' (use .nii .nii.gz .mha .mhd .vti .nrrd)");
   std::ofstream(dir / "bad.nii") << std::string(400, 'x');
   EXPECT_EQ(mmReadLabelVolume(dir / "bad.nii", error), nullptr);
   EXPECT_EQ(error.rfind("cannot read '" + (dir / "bad.nii") + "': not a NIfTI file", 0), 0u)
@@ -186,13 +186,15 @@ TEST(Read, ExtentLimitsBeforeReading)
   mmReadLimits limits;
   limits.MaximumPoints = 5759;
   EXPECT_EQ(mmReadLabelVolume(dir / "a.nii.gz", error, limits), nullptr);
-  EXPECT_EQ(error, "cannot read '" + (dir / "a.nii.gz") +
+  EXPECT_EQ(error,
+    "cannot read '" + (dir / "a.nii.gz") +
       "': its header claims 5760 voxels (more than 5759); the file is corrupt or too large");
   limits.MaximumPoints = 5760;
   EXPECT_NE(mmReadLabelVolume(dir / "a.nii.gz", error, limits), nullptr) << error;
   limits.MaximumAxis = 19;
   EXPECT_EQ(mmReadLabelVolume(dir / "a.nii.gz", error, limits), nullptr);
-  EXPECT_EQ(error, "cannot read '" + (dir / "a.nii.gz") +
+  EXPECT_EQ(error,
+    "cannot read '" + (dir / "a.nii.gz") +
       "': its header claims 20 points along an axis (more than 19)");
   limits.MaximumAxis = 20;
   EXPECT_NE(mmReadLabelVolume(dir / "a.nii.gz", error, limits), nullptr) << error;
@@ -204,8 +206,10 @@ TEST(Read, ExtentLimitsBeforeReading)
   w->SetFileName((dir / "huge.vti").c_str());
   w->Write();
   EXPECT_EQ(mmReadLabelVolume(dir / "huge.vti", error), nullptr);
-  EXPECT_EQ(error, "cannot read '" + (dir / "huge.vti") +
-      "': its header claims 4294967296 voxels (more than 2^31-1); the file is corrupt or too large");
+  EXPECT_EQ(error,
+    "cannot read '" + (dir / "huge.vti") +
+      "': its header claims 4294967296 voxels (more than 2^31-1); the file is corrupt or too "
+      "large");
 }
 
 // The parallel .vtm writer writes the files VTK's multiblock writer writes with the same
@@ -278,8 +282,8 @@ TEST(Write, EveryFormatOneFilePerMaterial)
   EXPECT_FALSE(mmWriteMeshes(meshes, dir / "m.vtm", "stl", error));
   std::ofstream(dir / "afile") << "x";
   EXPECT_FALSE(mmWriteMeshes(meshes, dir / "afile", "", error));
-  EXPECT_EQ(error, "'" + (dir / "afile") +
-      "' exists and is not a directory (use a .vtm name or a directory)");
+  EXPECT_EQ(error,
+    "'" + (dir / "afile") + "' exists and is not a directory (use a .vtm name or a directory)");
   EXPECT_FALSE(mmWriteLabelVolume(Phantom(), dir / "afile/x.vti", error));
   EXPECT_EQ(error, "cannot write '" + (dir / "afile/x.vti") + "'");
   EXPECT_FALSE(mmIsLabelVolumeOutput("x.mha"));

@@ -32,7 +32,8 @@ mm::FairingGraph Chain(int n, bool closed)
 }
 
 // Dense reference: (M + tau B^T M^-1 B) x = M y - tau B^T M^-1 b, Gaussian elimination.
-std::vector<double> DenseSolve(const mm::FairingGraph& g, const std::vector<double>& points, double tau)
+std::vector<double> DenseSolve(
+  const mm::FairingGraph& g, const std::vector<double>& points, double tau)
 {
   const std::size_t n = g.Rows.size(), nv = points.size() / 3;
   std::vector<int> rowOf(nv, -1);

@@ -32,7 +32,8 @@ void AddTetrahedron(Tris& t, std::int64_t o)
 Tris Torus(int n)
 {
   Tris t;
-  auto id = [n](int i, int j) { return static_cast<std::int64_t>(((i + n) % n) * n + (j + n) % n); };
+  auto id = [n](int i, int j)
+  { return static_cast<std::int64_t>(((i + n) % n) * n + (j + n) % n); };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
     {
@@ -165,9 +166,8 @@ TEST(MeshChecks, TopologyMatchesReferenceOnRandomMeshes)
 namespace
 {
 // Every pair on its own: the search's pair test without its grid.
-std::vector<std::pair<std::int32_t, std::int32_t>> PairwiseReference(
-  const std::vector<double>& pts, const std::vector<std::int32_t>& tris, double h,
-  const std::vector<std::uint8_t>* only)
+std::vector<std::pair<std::int32_t, std::int32_t>> PairwiseReference(const std::vector<double>& pts,
+  const std::vector<std::int32_t>& tris, double h, const std::vector<std::uint8_t>* only)
 {
   std::vector<std::pair<std::int32_t, std::int32_t>> r;
   const std::int32_t nt = static_cast<std::int32_t>(tris.size() / 3);

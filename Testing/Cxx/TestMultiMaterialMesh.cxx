@@ -132,11 +132,13 @@ TEST(MultiMaterialMesh, StageParametersByComposition)
 {
   auto image = Phantom();
   ChainSetup s;
-  s.CureSetup = [](vtkNonManifoldCure* c) {
+  s.CureSetup = [](vtkNonManifoldCure* c)
+  {
     c->SetSeed(7);
     c->SetMinimumRegionSize(16);
   };
-  s.FlowSetup = [](vtkConstrainedGeometricFlow* f) {
+  s.FlowSetup = [](vtkConstrainedGeometricFlow* f)
+  {
     f->SetTimeStep(0.01);
     f->SetMinimumAngle(20);
     f->SetNumberOfIterations(5);
@@ -177,9 +179,8 @@ TEST(MultiMaterialMesh, CellLabelsByNameNoCureNoFlow)
   {
     SCOPED_TRACE(variant);
     ChainSetup s;
-    s.Select = [](vtkAlgorithm* a) {
-      a->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "materials");
-    };
+    s.Select = [](vtkAlgorithm* a)
+    { a->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "materials"); };
     s.Cure = variant != 1;
     s.Smooth = variant != 2;
     const Snapshot chain = Chain(image, s);
@@ -239,7 +240,6 @@ TEST(MultiMaterialMesh, QualityLabelsExact)
   for (vtkIdType r = 0; r < 2; ++r)
   {
     EXPECT_EQ(t->GetValueByName(r, "Label").ToTypeInt64(), values[r + 1]);
-    EXPECT_EQ(t->GetValueByName(r, "SharesWith").ToString(),
-      "0 " + std::to_string(values[2 - r]));
+    EXPECT_EQ(t->GetValueByName(r, "SharesWith").ToString(), "0 " + std::to_string(values[2 - r]));
   }
 }

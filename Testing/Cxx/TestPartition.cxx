@@ -34,8 +34,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -81,7 +81,8 @@ struct WorldMap
     Inv[7] = (A[1] * A[6] - A[0] * A[7]) / det;
     Inv[8] = (A[0] * A[4] - A[1] * A[3]) / det;
     VoxelVolume = std::fabs(det);
-    MinSpacing = std::min({ std::fabs(g.Spacing[0]), std::fabs(g.Spacing[1]), std::fabs(g.Spacing[2]) });
+    MinSpacing =
+      std::min({ std::fabs(g.Spacing[0]), std::fabs(g.Spacing[1]), std::fabs(g.Spacing[2]) });
   }
   void ToLattice(const double x[3], double u[3]) const
   {
@@ -99,7 +100,7 @@ struct VoxelTruth
   std::int32_t Background = 0;
   std::vector<std::int32_t> Labels; ///< Present labels and the background, ascending.
   std::map<std::int32_t, std::int64_t> Count;
-  std::map<LabelPair, std::int64_t> Faces;          ///< (a < b): voxel faces between a and b.
+  std::map<LabelPair, std::int64_t> Faces;               ///< (a < b): voxel faces between a and b.
   std::set<LabelPair> TouchFace, TouchEdge, TouchVertex; ///< (a < b) voxels meeting so.
   mmcheck::VoxelSurfaceReport Surfaces;
 
@@ -185,7 +186,7 @@ std::string BlockName(vtkMultiBlockDataSet* mb, unsigned int b)
 {
   vtkInformation* info = mb->HasMetaData(b) ? mb->GetMetaData(b) : nullptr;
   return info && info->Has(vtkCompositeDataSet::NAME()) ? info->Get(vtkCompositeDataSet::NAME())
-                                                         : std::string();
+                                                        : std::string();
 }
 
 /// Lattice-coordinate triangle probe: the labels just behind and just in front of triangle t.
@@ -213,7 +214,8 @@ void Probe(const VoxelTruth& T, const WorldMap& W, const mmtest::Mesh& m, std::s
 }
 
 /// Components a voxel quad surface becomes once each quad is split into two triangles.
-std::vector<mmcheck::ComponentTopology> Triangulated(const std::vector<mmcheck::ComponentTopology>& q)
+std::vector<mmcheck::ComponentTopology> Triangulated(
+  const std::vector<mmcheck::ComponentTopology>& q)
 {
   std::vector<mmcheck::ComponentTopology> t;
   for (const mmcheck::ComponentTopology& c : q)
@@ -244,8 +246,8 @@ struct PartitionStats
 /**
  * All checks of one partition output. Failures are reported with gtest; returns statistics.
  */
-PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBlockDataSet* materials,
-  vtkMultiBlockDataSet* patches, bool includeBackground)
+PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W,
+  vtkMultiBlockDataSet* materials, vtkMultiBlockDataSet* patches, bool includeBackground)
 {
   PartitionStats stats;
   // Expected blocks: the labels present with a surface, in order.
@@ -284,7 +286,8 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
       const double inside = T.Count.count(B.Label) ? static_cast<double>(T.Count.at(B.Label)) : 0.0;
       EXPECT_NEAR(vv->GetTuple1(0), inside * W.VoxelVolume, 1e-12 * inside * W.VoxelVolume);
     }
-    EXPECT_TRUE(mmtest::ExtractTriangles(B.Data, B.Mesh)) << "block " << B.Name << " is not all triangles";
+    EXPECT_TRUE(mmtest::ExtractTriangles(B.Data, B.Mesh))
+      << "block " << B.Name << " is not all triangles";
     vtkDataArray* bl = B.Data->GetCellData()->GetArray("BoundaryLabels");
     EXPECT_NE(bl, nullptr);
     if (!bl)
@@ -337,8 +340,9 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
     const std::int64_t backgroundInside =
       T.Count.count(T.Background) ? T.Count.at(T.Background) : 0;
     const double expectedVolume = W.VoxelVolume *
-      (B.Label == T.Background ? -static_cast<double>(static_cast<std::int64_t>(T.V.Size()) - backgroundInside)
-                               : static_cast<double>(T.Count.at(B.Label)));
+      (B.Label == T.Background
+          ? -static_cast<double>(static_cast<std::int64_t>(T.V.Size()) - backgroundInside)
+          : static_cast<double>(T.Count.at(B.Label)));
     EXPECT_NEAR(r.SignedVolume, expectedVolume, 1e-9 * std::fabs(expectedVolume));
     // Every triangle lies between its block's label (behind) and BoundaryLabels[1] (in front).
     std::int64_t wrongBehind = 0, wrongFront = 0;
@@ -366,8 +370,10 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
       }
       std::set<std::int32_t> around;
       for (int c = 0; c < 8; ++c)
-        around.insert(T.V.Get(q[0] - 1 + (c & 1), q[1] - 1 + ((c >> 1) & 1), q[2] - 1 + ((c >> 2) & 1)));
-      wrongCount += static_cast<std::size_t>(lc->GetTuple1(static_cast<vtkIdType>(p))) != around.size();
+        around.insert(
+          T.V.Get(q[0] - 1 + (c & 1), q[1] - 1 + ((c >> 1) & 1), q[2] - 1 + ((c >> 2) & 1)));
+      wrongCount +=
+        static_cast<std::size_t>(lc->GetTuple1(static_cast<vtkIdType>(p))) != around.size();
     }
     EXPECT_EQ(offLattice, 0) << "vertices not on voxel corners";
     EXPECT_EQ(wrongCount, 0) << "LabelCount differs from the labels around the vertex";
@@ -377,7 +383,8 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
   std::map<long long, mmcheck::PointKey> idToPoint;
   std::map<mmcheck::PointKey, long long> pointToId;
   std::int64_t idConflicts = 0;
-  auto addIds = [&](vtkPolyData* pd) {
+  auto addIds = [&](vtkPolyData* pd)
+  {
     vtkDataArray* g = pd->GetPointData()->GetGlobalIds();
     if (!g)
       return;
@@ -423,9 +430,9 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
       entries.push_back(e);
     }
   }
-  std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
-    return x.Unoriented < y.Unoriented || (x.Unoriented == y.Unoriented && x.Block < y.Block);
-  });
+  std::sort(entries.begin(), entries.end(),
+    [](const Entry& x, const Entry& y)
+    { return x.Unoriented < y.Unoriented || (x.Unoriented == y.Unoriented && x.Block < y.Block); });
   std::int64_t unmatched = 0, sameOrientation = 0, wrongPairs = 0, overused = 0;
   std::set<LabelPair> shareTriangle;
   const bool backgroundBlock = includeBackground;
@@ -463,7 +470,8 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
     {
       const mmtest::Mesh& m = blocks[b].Mesh;
       for (std::size_t p = 0; p < m.NumberOfPoints(); ++p)
-        vertices.emplace_back(mmcheck::MakePointKey(&m.Points[3 * p]), static_cast<std::int32_t>(b));
+        vertices.emplace_back(
+          mmcheck::MakePointKey(&m.Points[3 * p]), static_cast<std::int32_t>(b));
       for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
         for (int c = 0; c < 3; ++c)
         {
@@ -475,7 +483,8 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
           edges.push_back({ { k0, k1 }, static_cast<std::int32_t>(b) });
         }
     }
-    auto pairs = [&](auto& v, std::set<LabelPair>& out) {
+    auto pairs = [&](auto& v, std::set<LabelPair>& out)
+    {
       std::sort(v.begin(), v.end());
       v.erase(std::unique(v.begin(), v.end()), v.end());
       for (std::size_t s = 0; s < v.size();)
@@ -496,9 +505,8 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
     pairs(vertices, shareVertex);
   }
   std::set<LabelPair> face, faceEdge, all;
-  auto hasBlock = [&](std::int32_t l) {
-    return std::binary_search(expected.begin(), expected.end(), l);
-  };
+  auto hasBlock = [&](std::int32_t l)
+  { return std::binary_search(expected.begin(), expected.end(), l); };
   for (const auto* s : { &T.TouchFace, &T.TouchEdge, &T.TouchVertex })
     for (const LabelPair& p : *s)
       if (hasBlock(p.first) && hasBlock(p.second))
@@ -530,7 +538,8 @@ PartitionStats CheckPartition(const VoxelTruth& T, const WorldMap& W, vtkMultiBl
         break;
       const std::int32_t a = f.first.first, b = f.first.second;
       SCOPED_TRACE("patch " + std::to_string(a) + "_" + std::to_string(b));
-      EXPECT_EQ(BlockName(patches, static_cast<unsigned>(q)), std::to_string(a) + "_" + std::to_string(b));
+      EXPECT_EQ(
+        BlockName(patches, static_cast<unsigned>(q)), std::to_string(a) + "_" + std::to_string(b));
       vtkPolyData* pd = vtkPolyData::SafeDownCast(patches->GetBlock(static_cast<unsigned>(q)));
       ++q;
       EXPECT_NE(pd, nullptr);
@@ -629,7 +638,8 @@ PartitionStats RunAndCheck(const mmdata::LabelVolume& v, const mmtest::ImageGeom
     EXPECT_TRUE(manifold && T.Surfaces.Ok()) << "the cured input is not manifold";
   }
   EXPECT_EQ(obs->Warnings > 0, !manifold) << "a non-manifold input must be warned about, only it";
-  EXPECT_EQ(p->GetNumberOfNonManifoldVertices(), static_cast<vtkIdType>(T.Surfaces.BadVertices.size()));
+  EXPECT_EQ(
+    p->GetNumberOfNonManifoldVertices(), static_cast<vtkIdType>(T.Surfaces.BadVertices.size()));
   EXPECT_EQ(p->GetNumberOfNonManifoldEdges(), static_cast<vtkIdType>(T.Surfaces.BadEdges.size()));
   if (warnings)
     *warnings = obs->Warnings;
@@ -683,15 +693,15 @@ mmdata::LabelVolume Cured(const mmdata::LabelVolume& v, std::int64_t minimumRegi
   mm::CureParameters p;
   p.CureTinyRegions = minimumRegionSize > 1;
   p.Tiny.MinimumRegionSize = minimumRegionSize;
-  mm::CureResult r = mm::CureLabels(c.Labels.data(), mm::Dims{ v.Dims[0], v.Dims[1], v.Dims[2] },
-    v.Background, numLabels, p);
+  mm::CureResult r = mm::CureLabels(
+    c.Labels.data(), mm::Dims{ v.Dims[0], v.Dims[1], v.Dims[2] }, v.Background, numLabels, p);
   if (!r.Error.empty())
   {
     // The alternation may not settle (see TestVoxelCures); the non-manifold cure alone does.
     c = v;
     p.CureTinyRegions = false;
-    r = mm::CureLabels(c.Labels.data(), mm::Dims{ v.Dims[0], v.Dims[1], v.Dims[2] }, v.Background,
-      numLabels, p);
+    r = mm::CureLabels(
+      c.Labels.data(), mm::Dims{ v.Dims[0], v.Dims[1], v.Dims[2] }, v.Background, numLabels, p);
   }
   EXPECT_TRUE(r.Error.empty()) << r.Error;
   return c;
@@ -734,7 +744,8 @@ void CheckAtlas(const std::string& file, std::size_t expectedBlocks)
   mmtest::ImageGeometry g;
   cured->GetOrigin(g.Origin);
   cured->GetSpacing(g.Spacing);
-  std::copy(cured->GetDirectionMatrix()->GetData(), cured->GetDirectionMatrix()->GetData() + 9, g.Direction);
+  std::copy(cured->GetDirectionMatrix()->GetData(), cured->GetDirectionMatrix()->GetData() + 9,
+    g.Direction);
   int ext[6];
   cured->GetExtent(ext);
   g.ExtentStart[0] = ext[0];
@@ -743,9 +754,9 @@ void CheckAtlas(const std::string& file, std::size_t expectedBlocks)
   const VoxelTruth T(v);
   EXPECT_TRUE(T.Surfaces.BadVertices.empty());
   EXPECT_TRUE(T.Surfaces.BadEdges.empty());
-  const PartitionStats s = CheckPartition(T, WorldMap(g),
-    vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(0)),
-    vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(1)), false);
+  const PartitionStats s =
+    CheckPartition(T, WorldMap(g), vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(0)),
+      vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(1)), false);
   EXPECT_EQ(s.Blocks, expectedBlocks);
   const double totalSeconds =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -789,64 +800,100 @@ TEST(Partition, ChecksCatchDefects)
   vtkMultiBlockDataSet* patches = vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(1));
   ASSERT_GE(materials->GetNumberOfBlocks(), 2u);
   auto run = [&](const std::function<void(vtkMultiBlockDataSet*, vtkMultiBlockDataSet*)>& plant,
-               const VoxelTruth& truth, const WorldMap& w) {
+               const VoxelTruth& truth, const WorldMap& w)
+  {
     vtkNew<vtkMultiBlockDataSet> m, q;
     m->DeepCopy(materials);
     q->DeepCopy(patches);
     plant(m, q);
     return CountFailures([&]() { CheckPartition(truth, w, m, q, false); });
   };
-  auto block = [](vtkMultiBlockDataSet* mb, unsigned b) {
-    return vtkPolyData::SafeDownCast(mb->GetBlock(b));
-  };
+  auto block = [](vtkMultiBlockDataSet* mb, unsigned b)
+  { return vtkPolyData::SafeDownCast(mb->GetBlock(b)); };
   const WorldMap W(g);
   EXPECT_EQ(run([](vtkMultiBlockDataSet*, vtkMultiBlockDataSet*) {}, T, W), 0) << "clean output";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    vtkPolyData* pd = block(m, 0); // one triangle flipped
-    vtkIdType n;
-    const vtkIdType* pts;
-    pd->GetPolys()->GetCellAtId(0, n, pts);
-    const vtkIdType flipped[3] = { pts[0], pts[2], pts[1] };
-    pd->GetPolys()->ReplaceCellAtId(0, 3, flipped);
-  }, T, W), 0) << "flipped triangle";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    vtkPolyData* pd = block(m, 1); // one point moved by one ulp
-    double x[3];
-    pd->GetPoint(0, x);
-    x[0] = std::nextafter(x[0], 1e300);
-    pd->GetPoints()->SetPoint(0, x);
-  }, T, W), 0) << "moved point";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    vtkDataArray* gid = block(m, 0)->GetPointData()->GetGlobalIds(); // two ids swapped
-    const double a = gid->GetTuple1(0), b = gid->GetTuple1(1);
-    gid->SetTuple1(0, b);
-    gid->SetTuple1(1, a);
-  }, T, W), 0) << "swapped GlobalIds";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    m->GetMetaData(1u)->Set(vtkCompositeDataSet::NAME(), "wrong");
-  }, T, W), 0) << "block name";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    vtkPolyData* pd = block(m, 0); // a triangle replaced by a copy of another one
-    vtkIdType n;
-    const vtkIdType* pts;
-    pd->GetPolys()->GetCellAtId(1, n, pts);
-    const vtkIdType copy[3] = { pts[0], pts[1], pts[2] };
-    pd->GetPolys()->ReplaceCellAtId(0, 3, copy);
-  }, T, W), 0) << "duplicated triangle";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    vtkDataArray* lc = block(m, 0)->GetPointData()->GetArray("LabelCount");
-    lc->SetTuple1(3, lc->GetTuple1(3) + 1);
-  }, T, W), 0) << "LabelCount";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*) {
-    vtkDataArray* bl = block(m, 1)->GetCellData()->GetArray("BoundaryLabels");
-    bl->SetComponent(5, 1, bl->GetComponent(5, 1) + 1);
-  }, T, W), 0) << "BoundaryLabels";
-  EXPECT_GT(run([&](vtkMultiBlockDataSet*, vtkMultiBlockDataSet* q) {
-    q->SetNumberOfBlocks(q->GetNumberOfBlocks() - 1);
-  }, T, W), 0) << "missing patch";
-  EXPECT_GT(run([](vtkMultiBlockDataSet*, vtkMultiBlockDataSet*) {}, T, WorldMap(Geometry(3, false))), 0)
+  EXPECT_GT(run(
+              [&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              {
+                vtkPolyData* pd = block(m, 0); // one triangle flipped
+                vtkIdType n;
+                const vtkIdType* pts;
+                pd->GetPolys()->GetCellAtId(0, n, pts);
+                const vtkIdType flipped[3] = { pts[0], pts[2], pts[1] };
+                pd->GetPolys()->ReplaceCellAtId(0, 3, flipped);
+              },
+              T, W),
+    0)
+    << "flipped triangle";
+  EXPECT_GT(run(
+              [&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              {
+                vtkPolyData* pd = block(m, 1); // one point moved by one ulp
+                double x[3];
+                pd->GetPoint(0, x);
+                x[0] = std::nextafter(x[0], 1e300);
+                pd->GetPoints()->SetPoint(0, x);
+              },
+              T, W),
+    0)
+    << "moved point";
+  EXPECT_GT(run(
+              [&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              {
+                vtkDataArray* gid = block(m, 0)->GetPointData()->GetGlobalIds(); // two ids swapped
+                const double a = gid->GetTuple1(0), b = gid->GetTuple1(1);
+                gid->SetTuple1(0, b);
+                gid->SetTuple1(1, a);
+              },
+              T, W),
+    0)
+    << "swapped GlobalIds";
+  EXPECT_GT(run([&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              { m->GetMetaData(1u)->Set(vtkCompositeDataSet::NAME(), "wrong"); },
+              T, W),
+    0)
+    << "block name";
+  EXPECT_GT(run(
+              [&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              {
+                vtkPolyData* pd = block(m, 0); // a triangle replaced by a copy of another one
+                vtkIdType n;
+                const vtkIdType* pts;
+                pd->GetPolys()->GetCellAtId(1, n, pts);
+                const vtkIdType copy[3] = { pts[0], pts[1], pts[2] };
+                pd->GetPolys()->ReplaceCellAtId(0, 3, copy);
+              },
+              T, W),
+    0)
+    << "duplicated triangle";
+  EXPECT_GT(run(
+              [&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              {
+                vtkDataArray* lc = block(m, 0)->GetPointData()->GetArray("LabelCount");
+                lc->SetTuple1(3, lc->GetTuple1(3) + 1);
+              },
+              T, W),
+    0)
+    << "LabelCount";
+  EXPECT_GT(run(
+              [&](vtkMultiBlockDataSet* m, vtkMultiBlockDataSet*)
+              {
+                vtkDataArray* bl = block(m, 1)->GetCellData()->GetArray("BoundaryLabels");
+                bl->SetComponent(5, 1, bl->GetComponent(5, 1) + 1);
+              },
+              T, W),
+    0)
+    << "BoundaryLabels";
+  EXPECT_GT(run([&](vtkMultiBlockDataSet*, vtkMultiBlockDataSet* q)
+              { q->SetNumberOfBlocks(q->GetNumberOfBlocks() - 1); },
+              T, W),
+    0)
+    << "missing patch";
+  EXPECT_GT(
+    run([](vtkMultiBlockDataSet*, vtkMultiBlockDataSet*) {}, T, WorldMap(Geometry(3, false))), 0)
     << "mirrored geometry";
-  EXPECT_GT(run([](vtkMultiBlockDataSet*, vtkMultiBlockDataSet*) {}, T, WorldMap(Geometry(2, true))), 0)
+  EXPECT_GT(
+    run([](vtkMultiBlockDataSet*, vtkMultiBlockDataSet*) {}, T, WorldMap(Geometry(2, true))), 0)
     << "cell instead of point convention";
   mmdata::LabelVolume w = v;
   w.Labels[w.Index(4, 3, 3)] = w.Labels[w.Index(4, 3, 3)] == 1 ? 2 : 1;
@@ -881,8 +928,8 @@ TEST(Partition, TwoCubesSharingAFace)
         ASSERT_TRUE(mmtest::ExtractTriangles(vtkPolyData::SafeDownCast(m->GetBlock(b)), mesh));
         EXPECT_EQ(mesh.NumberOfTriangles(), 192u); // 6 sides of 4x4 faces, 2 triangles each
         EXPECT_EQ(mesh.NumberOfPoints(), 98u);     // 6 n^2 + 2 lattice points on a cube of side n
-        const mmcheck::TriangleMeshReport r = mmcheck::CheckTriangleMesh(
-          mesh.Points.data(), mesh.NumberOfPoints(), mesh.Triangles.data(), mesh.NumberOfTriangles());
+        const mmcheck::TriangleMeshReport r = mmcheck::CheckTriangleMesh(mesh.Points.data(),
+          mesh.NumberOfPoints(), mesh.Triangles.data(), mesh.NumberOfTriangles());
         EXPECT_TRUE(r.Ok());
         ASSERT_EQ(r.Surface.Components.size(), 1u);
         EXPECT_EQ(r.Surface.Components[0].Euler(), 2);
@@ -975,7 +1022,8 @@ TEST(Partition, LabelTypesAndNames)
   // Extreme label values keep their exact value in names, Label and BoundaryLabels.
   const mmdata::LabelVolume v = mmdata::TwoCubes(mmdata::Contact::Face, 2);
   {
-    const std::vector<unsigned long long> values = { 0, 18446744073709551615ull, 9007199254740993ull };
+    const std::vector<unsigned long long> values = { 0, 18446744073709551615ull,
+      9007199254740993ull };
     auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(),
       mmtest::MakeTypedLabels<unsigned long long>(VTK_UNSIGNED_LONG_LONG, v, values, "labels"));
     vtkNew<vtkMultiMaterialPartition> p;

@@ -31,8 +31,8 @@ mmdata::Vec3 Apply(const mmdata::Mat3& m, const mmdata::Vec3& v)
 
 double Distance(const mmdata::Vec3& a, const mmdata::Vec3& b)
 {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-    (a[2] - b[2]) * (a[2] - b[2]));
+  return std::sqrt(
+    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 double MinimumPairDistance(const std::vector<mmdata::Vec3>& v)
@@ -264,7 +264,8 @@ TEST(Phantoms, SimpleShapes)
 {
   const double pi = std::acos(-1.0);
   const mmdata::LabelVolume s = mmdata::Sphere(40, 15.0);
-  EXPECT_NEAR(static_cast<double>(s.Count(1)), 4.0 / 3.0 * pi * 15 * 15 * 15, 0.02 * 4.0 / 3.0 * pi * 15 * 15 * 15);
+  EXPECT_NEAR(static_cast<double>(s.Count(1)), 4.0 / 3.0 * pi * 15 * 15 * 15,
+    0.02 * 4.0 / 3.0 * pi * 15 * 15 * 15);
   EXPECT_EQ(s.Count(1) + s.Count(0), s.Size());
   const mmdata::LabelVolume n = mmdata::NestedShells(30, 3);
   EXPECT_EQ(n.DistinctLabels(), (std::vector<std::int32_t>{ 0, 1, 2, 3 }));

@@ -148,10 +148,10 @@ struct Embedding
 
 const Embedding Embeddings[] = {
   { "padded", { 4, 4, 4 }, { 1, 1, 1 }, false },
-  { "alone", { 2, 2, 2 }, { 0, 0, 0 }, false },       // every voxel touches the border
-  { "corner", { 3, 3, 3 }, { 0, 0, 0 }, false },      // touches three faces of the border
-  { "slab", { 4, 2, 3 }, { 1, 0, 1 }, false },        // touches two opposite faces
-  { "surrounded", { 4, 4, 4 }, { 1, 1, 1 }, true },   // in a material, not background
+  { "alone", { 2, 2, 2 }, { 0, 0, 0 }, false },     // every voxel touches the border
+  { "corner", { 3, 3, 3 }, { 0, 0, 0 }, false },    // touches three faces of the border
+  { "slab", { 4, 2, 3 }, { 1, 0, 1 }, false },      // touches two opposite faces
+  { "surrounded", { 4, 4, 4 }, { 1, 1, 1 }, true }, // in a material, not background
 };
 
 void Embed(const std::int32_t cube[8], const Embedding& e, std::int32_t surround,
@@ -199,11 +199,12 @@ void RunAllCubes(int labels, const std::vector<const Embedding*>& embeddings)
           failures.Add(what + "IsNonManifoldVertexCube disagrees with the checker");
         int plus = 0;
         for (const std::int64_t other : { centre + 1, centre + 5, centre + 25 })
-          plus += std::binary_search(r.BadEdges.begin(), r.BadEdges.end(),
-            std::make_pair(centre, other));
+          plus +=
+            std::binary_search(r.BadEdges.begin(), r.BadEdges.end(), std::make_pair(centre, other));
         if (plus != mm::NonManifoldPlusEdges(cube))
-          failures.Add(what + "NonManifoldPlusEdges " + std::to_string(mm::NonManifoldPlusEdges(cube)) +
-            " but the checker finds " + std::to_string(plus));
+          failures.Add(what + "NonManifoldPlusEdges " +
+            std::to_string(mm::NonManifoldPlusEdges(cube)) + " but the checker finds " +
+            std::to_string(plus));
       }
       for (int variant = 0; variant < 2; ++variant)
       {
@@ -334,8 +335,8 @@ TEST(TriangleChecker, KnownMeshes)
   // geometry says the vertex is non-manifold even though the indices differ.
   const double two[] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, -1, 0, 0, 0, -1, 0, 0, 0,
     -1 };
-  const std::int64_t tets[] = { 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 4, 5, 6, 4, 7, 5, 4, 6, 7, 5,
-    7, 6 };
+  const std::int64_t tets[] = { 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 4, 5, 6, 4, 7, 5, 4, 6, 7, 5, 7,
+    6 };
   r = mmcheck::CheckTriangleMesh(two, 8, tets, 8);
   EXPECT_EQ(r.CoincidentPoints, 1);
   EXPECT_EQ(r.Surface.NonManifoldVertices, 1);
@@ -382,8 +383,7 @@ TEST(VoxelCures, DetectionOnPhantoms)
   };
   for (const Case& c : cases)
   {
-    const mm::NonManifoldCount k =
-      mm::CountNonManifold(c.V.Labels.data(), ToDims(c.V.Dims), 0);
+    const mm::NonManifoldCount k = mm::CountNonManifold(c.V.Labels.data(), ToDims(c.V.Dims), 0);
     EXPECT_EQ(k.Vertices, c.Vertices);
     EXPECT_EQ(k.Edges, c.Edges);
     EXPECT_EQ(CompareDetection(c.V.Labels, c.V.Dims, 0), "");
@@ -392,7 +392,8 @@ TEST(VoxelCures, DetectionOnPhantoms)
   for (const std::string name : { "checkerboard", "capsid60", "capsid72", "blobs", "noise" })
   {
     mmdata::LabelVolume v;
-    ASSERT_TRUE(mmdata::MakePhantom(name, name == "capsid72" ? 32 : (name == "capsid60" ? 24 : 12), v));
+    ASSERT_TRUE(
+      mmdata::MakePhantom(name, name == "capsid72" ? 32 : (name == "capsid60" ? 24 : 12), v));
     EXPECT_EQ(CompareDetection(v.Labels, v.Dims, 0), "") << name;
     EXPECT_GT(mm::CountNonManifold(v.Labels.data(), ToDims(v.Dims), 0).Total(), 0) << name;
   }
@@ -474,7 +475,8 @@ TEST(VoxelCures, TinyRegionCureAlone)
       const int nl = materials + 1;
       const mm::TinyRegionResult r = mm::CureTinyRegions(ids.data(), ToDims(d), nl, p);
       const std::string what = "seed " + std::to_string(seed) + (keep ? " keep" : "") + ": ";
-      const std::string t = mmtest::CheckMinimumRegionSize(ids.data(), d, p.MinimumRegionSize, keep);
+      const std::string t =
+        mmtest::CheckMinimumRegionSize(ids.data(), d, p.MinimumRegionSize, keep);
       if (!t.empty())
         failures.Add(what + t);
       const auto before = mmtest::Regions6(v.Labels.data(), d);
@@ -487,8 +489,8 @@ TEST(VoxelCures, TinyRegionCureAlone)
         failures.Add(what + "first loop's region count wrong");
       std::set<std::int32_t> labelsBefore(v.Labels.begin(), v.Labels.end()),
         labelsAfter(ids.begin(), ids.end());
-      if (!std::includes(labelsBefore.begin(), labelsBefore.end(), labelsAfter.begin(),
-            labelsAfter.end()))
+      if (!std::includes(
+            labelsBefore.begin(), labelsBefore.end(), labelsAfter.begin(), labelsAfter.end()))
         failures.Add(what + "a label was invented");
       if (keep && labelsAfter != labelsBefore)
         failures.Add(what + "a label disappeared although its largest region is kept");
@@ -572,10 +574,12 @@ TEST(VoxelCures, ProgressAndAbort)
   mm::CureParameters p;
   p.Tiny.MinimumRegionSize = 8;
   std::vector<double> reported;
-  const mm::CureResult r = mm::CureLabels(ids.data(), ToDims(v.Dims), 0, 4, p, [&](double f) {
-    reported.push_back(f);
-    return true;
-  });
+  const mm::CureResult r = mm::CureLabels(ids.data(), ToDims(v.Dims), 0, 4, p,
+    [&](double f)
+    {
+      reported.push_back(f);
+      return true;
+    });
   EXPECT_TRUE(r.Converged);
   ASSERT_FALSE(reported.empty());
   EXPECT_EQ(reported.back(), 1.0);
@@ -612,7 +616,8 @@ TEST(VoxelCures, RandomVolumesProperty)
         v = mmdata::RandomBlobs(d[0], d[1], d[2], materials, rng.Next(), 0, 1 + 3 * rng.Uniform());
         break;
       case 1:
-        v = mmdata::RandomNoise(d[0], d[1], d[2], materials, 0.05 + 0.9 * rng.Uniform(), rng.Next());
+        v =
+          mmdata::RandomNoise(d[0], d[1], d[2], materials, 0.05 + 0.9 * rng.Uniform(), rng.Next());
         break;
       case 2:
       {

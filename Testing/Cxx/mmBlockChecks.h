@@ -77,7 +77,8 @@ inline std::string ValueText(vtkDataArray* a, vtkIdType i)
     {
       std::ostringstream s;
       s.precision(17);
-      s << a->GetComponent(i / a->GetNumberOfComponents(), static_cast<int>(i % a->GetNumberOfComponents()));
+      s << a->GetComponent(
+        i / a->GetNumberOfComponents(), static_cast<int>(i % a->GetNumberOfComponents()));
       return s.str();
     }
   }
@@ -142,11 +143,12 @@ inline double VoxelVolumeOf(const ImageGeometry& g)
  * The blocks of a material multiblock against `e` (see the file documentation). When
  * `manifold` is false only closedness, orientation and volume are judged (an uncured input).
  */
-inline std::vector<std::string> CheckMaterials(vtkMultiBlockDataSet* mb,
-  const ExpectedMaterials& e, double volumeTolerance, bool manifold = true)
+inline std::vector<std::string> CheckMaterials(vtkMultiBlockDataSet* mb, const ExpectedMaterials& e,
+  double volumeTolerance, bool manifold = true)
 {
   std::vector<std::string> bad;
-  auto fail = [&](const std::string& s) {
+  auto fail = [&](const std::string& s)
+  {
     if (bad.size() < 20)
       bad.push_back(s);
   };
@@ -182,8 +184,9 @@ inline std::vector<std::string> CheckMaterials(vtkMultiBlockDataSet* mb,
       it == e.Voxels.end() ? 0.0 : static_cast<double>(it->second) * e.VoxelVolume;
     vtkDataArray* vv = pd->GetFieldData()->GetArray("VoxelVolume");
     if (!vv || std::fabs(vv->GetComponent(0, 0) - expectedVolume) > 1e-9 * expectedVolume)
-      fail(where + "field data VoxelVolume " + (vv ? std::to_string(vv->GetComponent(0, 0)) : "none") +
-        ", expected " + std::to_string(expectedVolume));
+      fail(where + "field data VoxelVolume " +
+        (vv ? std::to_string(vv->GetComponent(0, 0)) : "none") + ", expected " +
+        std::to_string(expectedVolume));
     if (!ExtractTriangles(pd, meshes[b]))
     {
       fail(where + "holds cells other than triangles");
@@ -212,8 +215,8 @@ inline std::vector<std::string> CheckMaterials(vtkMultiBlockDataSet* mb,
   // Interfaces: BoundaryLabels and shared triangles.
   std::vector<std::vector<mmcheck::TriangleKey>> keys(nb);
   for (unsigned b = 0; b < nb; ++b)
-    keys[b] = mmcheck::TriangleKeys(meshes[b].Points.data(), meshes[b].Triangles.data(),
-      meshes[b].NumberOfTriangles(), false);
+    keys[b] = mmcheck::TriangleKeys(
+      meshes[b].Points.data(), meshes[b].Triangles.data(), meshes[b].NumberOfTriangles(), false);
   for (unsigned b = 0; b < nb; ++b)
   {
     vtkPolyData* pd = vtkPolyData::SafeDownCast(mb->GetBlock(b));
@@ -250,8 +253,8 @@ inline std::vector<std::string> CheckMaterials(vtkMultiBlockDataSet* mb,
     {
       const auto s = mmcheck::CompareTriangles(keys[b], keys[f.first]);
       if (s.Opposite != f.second)
-        fail("interface '" + name + "'/'" + BlockName(mb, f.first) + "': " +
-          std::to_string(f.second) + " triangles face it, " + std::to_string(s.Opposite) +
+        fail("interface '" + name + "'/'" + BlockName(mb, f.first) +
+          "': " + std::to_string(f.second) + " triangles face it, " + std::to_string(s.Opposite) +
           " are shared reversed");
     }
   }
@@ -346,12 +349,14 @@ inline std::vector<std::string> CheckRegionRule(
   std::vector<std::int64_t> size;
   std::vector<std::int32_t> labelOf;
   std::vector<std::int64_t> queue;
-  auto coords = [&](std::int64_t v, int& i, int& j, int& k) {
+  auto coords = [&](std::int64_t v, int& i, int& j, int& k)
+  {
     i = static_cast<int>(v % nx);
     j = static_cast<int>((v / nx) % ny);
     k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
   };
-  auto border = [&](std::int64_t v) {
+  auto border = [&](std::int64_t v)
+  {
     int i, j, k;
     coords(v, i, j, k);
     return i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1;

@@ -34,22 +34,20 @@ namespace mmcheck
 /// Coplanar case: segment (p, q) and triangle (a, b, c) in one plane of normal n; true when the
 /// segment enters the triangle's interior (an endpoint strictly inside, or an edge crossed
 /// properly), with tolerances relative to `length2` (a squared length of the configuration).
-inline bool CoplanarSegmentHits(const double* p, const double* q, const double* a,
-  const double* b, const double* c, const double n[3], double length2)
+inline bool CoplanarSegmentHits(const double* p, const double* q, const double* a, const double* b,
+  const double* c, const double n[3], double length2)
 {
   int drop = 0;
   for (int k = 1; k < 3; ++k)
     if (std::fabs(n[k]) > std::fabs(n[drop]))
       drop = k;
   const int x = drop == 0 ? 1 : 0, y = drop == 2 ? 1 : 2;
-  auto orient = [&](const double* u, const double* v, const double* w) {
-    return (v[x] - u[x]) * (w[y] - u[y]) - (v[y] - u[y]) * (w[x] - u[x]);
-  };
+  auto orient = [&](const double* u, const double* v, const double* w)
+  { return (v[x] - u[x]) * (w[y] - u[y]) - (v[y] - u[y]) * (w[x] - u[x]); };
   const double eps = 1e-9 * length2;
   const double s = orient(a, b, c) > 0 ? 1.0 : -1.0;
-  auto inside = [&](const double* w) {
-    return s * orient(a, b, w) > eps && s * orient(b, c, w) > eps && s * orient(c, a, w) > eps;
-  };
+  auto inside = [&](const double* w)
+  { return s * orient(a, b, w) > eps && s * orient(b, c, w) > eps && s * orient(c, a, w) > eps; };
   if (inside(p) || inside(q))
     return true;
   const double* tri[3] = { a, b, c };

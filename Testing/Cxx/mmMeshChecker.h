@@ -55,8 +55,8 @@ struct ComponentTopology
 
 inline std::ostream& operator<<(std::ostream& os, const ComponentTopology& c)
 {
-  return os << "{V " << c.Vertices << " E " << c.Edges << " F " << c.Faces << " chi "
-            << c.Euler() << "}";
+  return os << "{V " << c.Vertices << " E " << c.Edges << " F " << c.Faces << " chi " << c.Euler()
+            << "}";
 }
 
 struct SurfaceReport
@@ -64,12 +64,12 @@ struct SurfaceReport
   std::int64_t Faces = 0;
   std::int64_t Vertices = 0;
   std::int64_t Edges = 0;
-  std::int64_t BoundaryEdges = 0;       ///< Used by one face.
-  std::int64_t NonManifoldEdges = 0;    ///< Used by more than two faces.
-  std::int64_t NonManifoldVertices = 0; ///< Link is not a single cycle.
-  std::int64_t OrientationErrors = 0;   ///< Edges used by two faces in the same direction
-                                        ///< (edges with more than two faces are not judged).
-  std::int64_t DegenerateFaces = 0;     ///< A vertex repeated in a face.
+  std::int64_t BoundaryEdges = 0;            ///< Used by one face.
+  std::int64_t NonManifoldEdges = 0;         ///< Used by more than two faces.
+  std::int64_t NonManifoldVertices = 0;      ///< Link is not a single cycle.
+  std::int64_t OrientationErrors = 0;        ///< Edges used by two faces in the same direction
+                                             ///< (edges with more than two faces are not judged).
+  std::int64_t DegenerateFaces = 0;          ///< A vertex repeated in a face.
   std::vector<ComponentTopology> Components; ///< Sorted.
 
   std::int64_t Euler() const { return Vertices - Edges + Faces; }
@@ -85,9 +85,8 @@ inline std::ostream& operator<<(std::ostream& os, const SurfaceReport& r)
 {
   return os << "faces " << r.Faces << " vertices " << r.Vertices << " edges " << r.Edges
             << " boundary " << r.BoundaryEdges << " nm-edges " << r.NonManifoldEdges
-            << " nm-vertices " << r.NonManifoldVertices << " orientation "
-            << r.OrientationErrors << " degenerate " << r.DegenerateFaces << " components "
-            << r.Components.size();
+            << " nm-vertices " << r.NonManifoldVertices << " orientation " << r.OrientationErrors
+            << " degenerate " << r.DegenerateFaces << " components " << r.Components.size();
 }
 
 namespace detail
@@ -151,12 +150,11 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
         degenerate = degenerate || f[a] == f[b];
     r.DegenerateFaces += degenerate ? 1 : 0;
     for (int c = 0; c < k; ++c)
-      corners.push_back(Corner{ f[c], f[(c + k - 1) % k], f[(c + 1) % k],
-        static_cast<std::int64_t>(p) });
+      corners.push_back(
+        Corner{ f[c], f[(c + k - 1) % k], f[(c + 1) % k], static_cast<std::int64_t>(p) });
   }
-  std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
-    return a.V < b.V || (a.V == b.V && a.Poly < b.Poly);
-  });
+  std::sort(corners.begin(), corners.end(),
+    [](const Corner& a, const Corner& b) { return a.V < b.V || (a.V == b.V && a.Poly < b.Poly); });
   detail::UnionFind uf(numPolygons);
   std::vector<std::int64_t> nodes;
   std::vector<int> degree;
@@ -217,8 +215,8 @@ inline SurfaceReport CheckPolygons(const std::int64_t* ids, std::size_t numPolyg
     for (int c = 0; c < k; ++c)
     {
       const std::int64_t a = f[c], b = f[(c + 1) % k];
-      edges.push_back(Edge{ std::min(a, b), std::max(a, b), a < b ? 1 : 0,
-        static_cast<std::int64_t>(p) });
+      edges.push_back(
+        Edge{ std::min(a, b), std::max(a, b), a < b ? 1 : 0, static_cast<std::int64_t>(p) });
     }
   }
   std::sort(edges.begin(), edges.end(),
@@ -319,7 +317,8 @@ inline VoxelSurfaceReport CheckVoxelSurfaces(
   if (nx <= 0 || ny <= 0 || nz <= 0)
     return out;
   const std::int64_t Lx = nx + 1, Ly = ny + 1;
-  auto at = [&](int i, int j, int k) -> std::int32_t {
+  auto at = [&](int i, int j, int k) -> std::int32_t
+  {
     if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz)
       return background;
     return labels[(static_cast<std::int64_t>(k) * ny + j) * nx + i];
@@ -331,8 +330,9 @@ inline VoxelSurfaceReport CheckVoxelSurfaces(
     std::int64_t V[4];
   };
   std::vector<Quad> quads;
-  auto emit = [&](std::int32_t a, std::int32_t b, std::int64_t v0, std::int64_t v1,
-                std::int64_t v2, std::int64_t v3) {
+  auto emit = [&](std::int32_t a, std::int32_t b, std::int64_t v0, std::int64_t v1, std::int64_t v2,
+                std::int64_t v3)
+  {
     // v0..v3 has its normal from a to b: outward for a, reversed for b.
     quads.push_back(Quad{ a, { v0, v1, v2, v3 } });
     quads.push_back(Quad{ b, { v0, v3, v2, v1 } });
@@ -368,7 +368,8 @@ inline VoxelSurfaceReport CheckVoxelSurfaces(
   std::sort(present.begin(), present.end());
   std::vector<std::int64_t> ids;
   std::size_t s = 0;
-  auto voxelCount = [&](std::int32_t l) {
+  auto voxelCount = [&](std::int32_t l)
+  {
     return static_cast<std::int64_t>(std::upper_bound(present.begin(), present.end(), l) -
       std::lower_bound(present.begin(), present.end(), l));
   };
@@ -422,8 +423,8 @@ inline std::vector<std::int64_t> GeometricPointIds(
   std::vector<PointKey> keys(numPoints);
   for (std::size_t p = 0; p < numPoints; ++p)
     keys[p] = MakePointKey(points + 3 * p);
-  std::sort(order.begin(), order.end(),
-    [&](std::int64_t a, std::int64_t b) { return keys[a] < keys[b]; });
+  std::sort(
+    order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) { return keys[a] < keys[b]; });
   std::vector<std::int64_t> id(numPoints, -1);
   std::int64_t next = -1;
   for (std::size_t q = 0; q < numPoints; ++q)
@@ -440,7 +441,7 @@ inline std::vector<std::int64_t> GeometricPointIds(
 struct TriangleMeshReport
 {
   SurfaceReport Surface;
-  double SignedVolume = 0;          ///< Positive for a closed mesh oriented outward.
+  double SignedVolume = 0;           ///< Positive for a closed mesh oriented outward.
   std::int64_t CoincidentPoints = 0; ///< Points with the coordinates of an earlier point.
   std::int64_t UnusedPoints = 0;     ///< Points no triangle uses.
   bool Ok() const { return Surface.Ok() && CoincidentPoints == 0 && UnusedPoints == 0; }

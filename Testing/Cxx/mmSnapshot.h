@@ -9,13 +9,13 @@
 #define mmSnapshot_h
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkPointData.h"
-#include "vtkCellData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 

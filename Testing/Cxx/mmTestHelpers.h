@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file mmTestHelpers.h
- * @brief Test-side helpers: error observer and Watch, progress recorder, label images of every integral type, label arrays
- * back to int32 volumes, triangles of a vtkPolyData (and, from mmVoxelTestHelpers.h,
- * 6-connected regions). No project code here.
+ * @brief Test-side helpers: error observer and Watch, progress recorder, label images of every
+ * integral type, label arrays back to int32 volumes, triangles of a vtkPolyData (and, from
+ * mmVoxelTestHelpers.h, 6-connected regions). No project code here.
  */
 #ifndef mmTestHelpers_h
 #define mmTestHelpers_h
@@ -11,14 +11,14 @@
 #include "mmPhantoms.h"
 #include "mmVoxelTestHelpers.h" // EnvInt, Regions6, CheckMinimumRegionSize
 
-#include "vtkCellArray.h"
 #include "vtkAlgorithm.h"
+#include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
-#include "vtkImageData.h"
 #include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -106,7 +106,6 @@ inline mmdata::LabelVolume NoisyBlobs(
   return v;
 }
 
-
 /// Geometry of a test image.
 struct ImageGeometry
 {
@@ -157,13 +156,14 @@ std::vector<T> SpreadValues(int count, int& zeroIndex)
 }
 
 /// An image holding `array` as point or cell data (active scalars unless `asScalars` is off).
-inline vtkSmartPointer<vtkImageData> MakeImage(const int dims[3], const ImageGeometry& g,
-  vtkDataArray* array, bool asScalars = true)
+inline vtkSmartPointer<vtkImageData> MakeImage(
+  const int dims[3], const ImageGeometry& g, vtkDataArray* array, bool asScalars = true)
 {
   auto image = vtkSmartPointer<vtkImageData>::New();
   const int extra = g.CellData ? 1 : 0;
   image->SetExtent(g.ExtentStart[0], g.ExtentStart[0] + dims[0] - 1 + extra, g.ExtentStart[1],
-    g.ExtentStart[1] + dims[1] - 1 + extra, g.ExtentStart[2], g.ExtentStart[2] + dims[2] - 1 + extra);
+    g.ExtentStart[1] + dims[1] - 1 + extra, g.ExtentStart[2],
+    g.ExtentStart[2] + dims[2] - 1 + extra);
   image->SetSpacing(g.Spacing[0], g.Spacing[1], g.Spacing[2]);
   image->SetOrigin(g.Origin[0], g.Origin[1], g.Origin[2]);
   image->SetDirectionMatrix(g.Direction);

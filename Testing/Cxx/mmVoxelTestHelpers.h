@@ -91,7 +91,8 @@ inline std::vector<Region> Regions6(const std::int32_t* labels, const int dims[3
       continue;
     queue.assign(1, v0);
     seen[v0] = 1;
-    Grow6(labels, dims, labels[v0], queue, seen, char(0), char(1), [](std::int64_t) { return true; });
+    Grow6(
+      labels, dims, labels[v0], queue, seen, char(0), char(1), [](std::int64_t) { return true; });
     regions.push_back(Region{ labels[v0], static_cast<std::int64_t>(queue.size()), v0 });
   }
   return regions;
@@ -104,11 +105,13 @@ inline bool TouchesBorder(const std::int32_t* labels, const int dims[3], std::in
   std::vector<char> seen(static_cast<std::size_t>(nx) * ny * nz, 0);
   std::vector<std::int64_t> queue{ v0 };
   seen[v0] = 1;
-  return !Grow6(labels, dims, labels[v0], queue, seen, char(0), char(1), [&](std::int64_t v) {
-    const int i = static_cast<int>(v % nx), j = static_cast<int>((v / nx) % ny),
-              k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
-    return !(i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1);
-  });
+  return !Grow6(labels, dims, labels[v0], queue, seen, char(0), char(1),
+    [&](std::int64_t v)
+    {
+      const int i = static_cast<int>(v % nx), j = static_cast<int>((v / nx) % ny),
+                k = static_cast<int>(v / (static_cast<std::int64_t>(nx) * ny));
+      return !(i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1);
+    });
 }
 
 /**
@@ -136,8 +139,8 @@ inline std::string CheckMinimumRegionSize(const std::int32_t* labels, const int 
     if (keepLargest && perLabel[r.Label] == 1)
       continue;
     return "label " + std::to_string(r.Label) + " has a region of " + std::to_string(r.Size) +
-      " voxels (< " + std::to_string(minimumSize) + ") and " +
-      std::to_string(perLabel[r.Label]) + " regions";
+      " voxels (< " + std::to_string(minimumSize) + ") and " + std::to_string(perLabel[r.Label]) +
+      " regions";
   }
   return std::string();
 }

@@ -63,7 +63,8 @@ void Pipeline(vtkImageData* image, int minRegion, bool cells)
   vtkDataArray* scalars =
     cells ? image->GetCellData()->GetScalars() : image->GetPointData()->GetScalars();
   const char* name = scalars && scalars->GetName() ? scalars->GetName() : nullptr;
-  auto select = [&](vtkAlgorithm* a) {
+  auto select = [&](vtkAlgorithm* a)
+  {
     if (name)
       a->SetInputArrayToProcess(0, 0, 0, association, name);
   };
@@ -107,8 +108,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   else
   {
-    const std::string file = "/tmp/mmFuzzRead-" + std::to_string(getpid()) +
-      ((mode & 2) ? ".nii.gz" : ".nii");
+    const std::string file =
+      "/tmp/mmFuzzRead-" + std::to_string(getpid()) + ((mode & 2) ? ".nii.gz" : ".nii");
     if (FILE* f = std::fopen(file.c_str(), "wb"))
     {
       std::fwrite(bytes.data(), 1, bytes.size(), f);
