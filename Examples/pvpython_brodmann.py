@@ -27,7 +27,7 @@ cure = NonManifoldCure(Input=atlas, MinimumRegionSize=64)   # alternates with th
 cure.Labels = ['POINTS', 'NIFTI']
 partition = MultiMaterialPartition(Input=cure)
 partition.Labels = ['POINTS', 'NIFTI']
-flow = ConstrainedGeometricFlow(Input=partition, NumberOfIterations=16)
+flow = ConstrainedGeometricFlow(Input=partition, NumberOfIterations=8)
 quality = MultiMaterialMeshQuality(Input=flow)
 
 SaveData(os.path.join(out, 'brodmann-pv.vtm'), proxy=flow)
