@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <malloc.h>
@@ -114,6 +115,20 @@ struct Options
   std::string Format, LabelsFile, StatsFile, Input, Output;
 };
 
+/// True when path `out` names the file `in` (after resolving links, `..` and the like): writing
+/// it would destroy the input.
+bool SameFile(const std::string& in, const std::string& out)
+{
+  std::error_code ec;
+  if (std::filesystem::equivalent(in, out, ec))
+    return true;
+  const auto a = std::filesystem::weakly_canonical(in, ec);
+  if (ec)
+    return false;
+  const auto b = std::filesystem::weakly_canonical(out, ec);
+  return !ec && a == b;
+}
+
 /// Parse the command line into `o`: -1 to go on, else the exit status (0 after --help).
 int Parse(int argc, char* argv[], Options& o)
 {
@@ -172,6 +187,12 @@ int Parse(int argc, char* argv[], Options& o)
     return Fail(2, "expected INPUT and OUTPUT (see --help)");
   o.Input = positional[0];
   o.Output = positional[1];
+  // One rule for every output: none may be the input.
+  for (const auto& out : { std::make_pair("OUTPUT", o.Output),
+         std::make_pair("--write-labels", o.LabelsFile), std::make_pair("--stats", o.StatsFile) })
+    if (!out.second.empty() && SameFile(o.Input, out.second))
+      return Fail(2,
+        std::string(out.first) + " " + out.second + " is the input file: refusing to overwrite it");
   if (!o.Format.empty() && !mmIsMeshFormat(o.Format))
     return Fail(2, "--format must be " + mmMeshFormatList());
   if (mmEndsWith(o.Output, ".vtm") && !o.Format.empty())

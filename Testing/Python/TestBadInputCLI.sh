@@ -260,6 +260,18 @@ good --stats "$W/bg.json" --write-labels "$W/bg-cured.vti" "$W/bg.vti" "$W/bg.vt
 readback "$W/bg.vtm" 0
 good "$W/bg.vti" "$W/bgdir"
 [ -d "$W/bgdir" ] && [ -z "$(ls -A "$W/bgdir")" ] || fail "all background: bgdir should be an empty directory"
+# No output may be the input, also through a symbolic link or a detour: exit 2, input intact.
+vti keep.vti Int32 "0 1 0 1 0 1" "1 1 2 2 1 1 2 2"
+ln -sf "$W/keep.vti" "$W/keep-link.vti"
+sum0=$(md5sum < "$W/keep.vti")
+expect2 --write-labels "$W/keep.vti" "$W/keep.vti" "$W/keep.vtm"
+expect2 --write-labels "$W/keep-link.vti" "$W/keep.vti" "$W/keep.vtm"
+expect2 --write-labels "$W/../$(basename "$W")/keep.vti" "$W/keep.vti" "$W/keep.vtm"
+expect2 --stats "$W/keep.vti" "$W/keep.vti" "$W/keep.vtm"
+expect2 --no-smooth "$W/keep.vti" "$W/keep-link.vti"
+[ "$(md5sum < "$W/keep.vti")" = "$sum0" ] || fail "an output overwrote the input keep.vti"
+[ ! -e "$W/keep.vtm" ] || fail "a refused run wrote keep.vtm"
+good --write-labels "$W/keep-cured.vti" "$W/keep.vti" "$W/keep.vtm"
 if [ $FAILS -ne 0 ]; then
   echo "BAD INPUT CLI: $FAILS failure(s)"
   exit 1
