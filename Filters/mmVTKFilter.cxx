@@ -10,6 +10,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkSetGet.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
@@ -70,4 +71,18 @@ int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
   }
   mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
   return 2;
+}
+
+int mmRequestWholeInputExtent(vtkInformationVector** inputVector)
+{
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  if (!in || !in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    return 1;
+  int whole[6];
+  in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  return 1;
 }

@@ -35,6 +35,12 @@ vtkTable* vtkNonManifoldCure::GetTinyRegionStatistics()
   return this->TinyRegionStatistics;
 }
 
+int vtkNonManifoldCure::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return mmRequestWholeInputExtent(inputVector);
+}
+
 int vtkNonManifoldCure::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {

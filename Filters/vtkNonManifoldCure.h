@@ -103,6 +103,8 @@ protected:
   ~vtkNonManifoldCure() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The cure is global: the whole input extent, whatever piece or extent is asked for.
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   unsigned int Seed = 0;
   int JoinLoops = 16;

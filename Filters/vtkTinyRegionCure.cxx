@@ -30,6 +30,12 @@ vtkTable* vtkTinyRegionCure::GetLoopStatistics()
   return this->LoopStatistics;
 }
 
+int vtkTinyRegionCure::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return mmRequestWholeInputExtent(inputVector);
+}
+
 int vtkTinyRegionCure::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {

@@ -76,6 +76,8 @@ protected:
   ~vtkTinyRegionCure() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The cure is global: the whole input extent, whatever piece or extent is asked for.
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   vtkIdType MinimumRegionSize = 64;
   bool KeepLargestRegion = true;

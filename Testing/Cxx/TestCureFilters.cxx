@@ -15,6 +15,7 @@
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
+#include "vtkImageAlgorithm.h"
 #include "vtkImageData.h"
 #include "vtkIntArray.h"
 #include "vtkLongArray.h"
@@ -32,14 +33,18 @@
 #include "vtkUnsignedLongArray.h"
 #include "vtkUnsignedLongLongArray.h"
 #include "vtkUnsignedShortArray.h"
+#include "vtkXMLImageDataReader.h"
+#include "vtkXMLImageDataWriter.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <unistd.h>
 
 namespace
 {
@@ -795,4 +800,71 @@ TEST(CureFilters, BrodmannTable1)
         << col;
   EXPECT_EQ(
     mmtest::CheckMinimumRegionSize(afterTiny.Ids.data(), dims, 64, true, afterTiny.Background), "");
+}
+
+//------------------------------------------------------------------------------ piece requests
+// The cures are global: a consumer that asks for a sub-extent gets the labels of the whole
+// volume's cure there, not those of a cure of the sub-volume (the reader honours extents, so
+// the cure must ask it for the whole).
+TEST(CureFilters, SubExtentRequestGivesTheWholeVolumesLabels)
+{
+  mmdata::LabelVolume v = mmdata::RandomBlobs(24, 20, 18, 5, 3);
+  vtkSmartPointer<vtkImageData> image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(v.Dims[0], v.Dims[1], v.Dims[2]);
+  image->GetPointData()->SetScalars(mmtest::MakeIntLabels(v));
+  char dir[] = "/tmp/mmTestCureFilters-XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/subextent.vti";
+  vtkNew<vtkXMLImageDataWriter> w;
+  w->SetFileName(path.c_str());
+  w->SetInputData(image);
+  ASSERT_EQ(w->Write(), 1);
+  for (int which = 0; which < 2; ++which)
+  {
+    SCOPED_TRACE(which ? "vtkNonManifoldCure" : "vtkTinyRegionCure");
+    auto run = [&](const int* extent)
+    {
+      vtkNew<vtkXMLImageDataReader> r;
+      r->SetFileName(path.c_str());
+      vtkSmartPointer<vtkImageAlgorithm> cure;
+      if (which)
+      {
+        auto c = vtkSmartPointer<vtkNonManifoldCure>::New();
+        c->SetMinimumRegionSize(32);
+        cure = c;
+      }
+      else
+      {
+        auto c = vtkSmartPointer<vtkTinyRegionCure>::New();
+        c->SetMinimumRegionSize(32);
+        cure = c;
+      }
+      cure->SetInputConnection(r->GetOutputPort());
+      if (extent)
+        cure->UpdateExtent(extent);
+      else
+        cure->Update();
+      auto out = vtkSmartPointer<vtkImageData>::New();
+      out->DeepCopy(cure->GetOutput());
+      return out;
+    };
+    vtkSmartPointer<vtkImageData> whole = run(nullptr);
+    const int sub[6] = { 0, 9, 2, 15, 0, 17 };
+    vtkSmartPointer<vtkImageData> part = run(sub);
+    long long differ = 0, compared = 0;
+    for (int k = sub[4]; k <= sub[5]; ++k)
+      for (int j = sub[2]; j <= sub[3]; ++j)
+        for (int i = sub[0]; i <= sub[1]; ++i)
+        {
+          int ijk[3] = { i, j, k };
+          const vtkIdType pw = whole->ComputePointId(ijk), pp = part->ComputePointId(ijk);
+          ASSERT_GE(pp, 0);
+          differ += whole->GetPointData()->GetScalars()->GetComponent(pw, 0) !=
+            part->GetPointData()->GetScalars()->GetComponent(pp, 0);
+          ++compared;
+        }
+    EXPECT_EQ(differ, 0) << "of " << compared << " voxels of the sub-extent";
+  }
+  std::remove(path.c_str());
+  rmdir(dir);
 }
