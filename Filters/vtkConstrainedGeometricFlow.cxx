@@ -3,7 +3,9 @@
 
 #include "Kernels/mmGeometricFlow.h"
 #include "Kernels/mmMeshChecks.h"
+#include "Kernels/mmTiming.h"
 #include "mmVTKComplex.h"
+#include "mmVTKFilter.h"
 #include "mmVTKStatistics.h"
 
 #include "vtkDataObjectTreeIterator.h"
@@ -20,9 +22,6 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 vtkStandardNewMacro(vtkConstrainedGeometricFlow);
 
@@ -64,17 +63,7 @@ int vtkConstrainedGeometricFlow::RequestData(
     return 0;
   }
   // MM_FLOW_TIMING=1 prints the filter's own phases (conversions, quality) to stderr.
-  const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
-  auto clock0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what)
-  {
-    if (!timing)
-      return;
-    const auto now = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "flow filter: %s %.3f s\n", what,
-      std::chrono::duration<double>(now - clock0).count());
-    clock0 = now;
-  };
+  mm::PhaseTimer timer("flow filter", "MM_FLOW_TIMING");
   mm::InterfaceComplex complex;
   mmComplexMapping mapping;
   std::string error;
@@ -83,7 +72,7 @@ int vtkConstrainedGeometricFlow::RequestData(
     vtkErrorMacro(<< error);
     return 0;
   }
-  lap("blocks to complex");
+  timer.Lap("blocks to complex");
   // Output: same structure; every leaf a shallow copy that will get new points.
   output->CopyStructure(input);
   std::vector<vtkSmartPointer<vtkPolyData>> outBlocks;
@@ -129,14 +118,9 @@ int vtkConstrainedGeometricFlow::RequestData(
   mm::QualitySummary before;
   const std::vector<mm::QualitySummary> blockBefore = mm::SummarizeQualityByLabel(complex.Points,
     complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, before);
-  lap("quality before");
-  const mm::FlowResult r = mm::RunGeometricFlow(complex, p,
-    [this](double f)
-    {
-      this->UpdateProgress(f);
-      return !this->GetAbortExecute();
-    });
-  lap("flow kernel");
+  timer.Lap("quality before");
+  const mm::FlowResult r = mm::RunGeometricFlow(complex, p, mmProgress(this));
+  timer.Lap("flow kernel");
   if (r.Aborted)
   {
     output->Initialize();
@@ -160,7 +144,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   mm::QualitySummary after;
   const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(
     complex.Points, complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
-  lap("quality after");
+  timer.Lap("quality after");
   // New points: each block's points from the one complex position of their vertex.
   for (std::size_t b = 0; b < outBlocks.size(); ++b)
   {
@@ -182,7 +166,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   AddQuality(fd, before, "Before");
   AddQuality(fd, after, "After");
   mmAddFlowFigures(fd, r);
-  lap("complex to blocks");
+  timer.Lap("complex to blocks");
   return 1;
 }
 

@@ -5,13 +5,12 @@
 #include "mmImplicitFairing.h"
 #include "mmMeshChecks.h"
 #include "mmParallel.h"
+#include "mmTiming.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 
 namespace mm
 {
@@ -90,10 +89,8 @@ void Flow::UpdateDirections()
           for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
           {
             const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])];
-            double e1[3], e2[3], c[3];
-            Sub(X(tri[1]), X(tri[0]), e1);
-            Sub(X(tri[2]), X(tri[0]), e2);
-            Cross(e1, e2, c);
+            double e1[3], e2[3], e3[3], c[3];
+            Edges(tri, e1, e2, e3, c);
             for (int k = 0; k < 3; ++k)
               n[k] += c[k];
           }
@@ -108,7 +105,7 @@ void Flow::UpdateDirections()
 
 double Flow::Step()
 {
-  const auto t0 = std::chrono::steady_clock::now();
+  PhaseTimer stopwatch("flow step", nullptr);
   std::vector<double>& x = Work;
   x = C.Points;
   // The curves' umbrella works in edge lengths (about h), the patches' cotangent operator in
@@ -179,11 +176,9 @@ double Flow::Step()
   for (std::size_t v = 0; v < np; ++v)
     if (Class[v] != Fixed && VT.Offsets[v] != VT.Offsets[v + 1])
       MarkMoved(static_cast<std::int32_t>(v));
-  const auto t1 = std::chrono::steady_clock::now();
+  ProposeSeconds += stopwatch.Lap("propose");
   const double m = Apply();
-  const auto t2 = std::chrono::steady_clock::now();
-  ProposeSeconds += std::chrono::duration<double>(t1 - t0).count();
-  ApplySeconds += std::chrono::duration<double>(t2 - t1).count();
+  ApplySeconds += stopwatch.Lap("step control");
   return m;
 }
 
@@ -202,20 +197,13 @@ FlowResult RunGeometricFlow(
     return r;
   // MM_FLOW_TIMING=1 prints the time of each phase to stderr (for benchmarks).
   const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
-  auto clock0 = std::chrono::steady_clock::now();
-  auto lap = [&]()
-  {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - clock0).count();
-    clock0 = now;
-    return s;
-  };
+  PhaseTimer stopwatch("flow", nullptr); // summed up in one line below
   Flow f(c, p, r);
   f.Classify();
   f.Start();
   f.SetUpBand();
   f.BuildGraphs();
-  const double tSetup = lap();
+  const double tSetup = stopwatch.Lap("setup");
   const int n = std::max(0, p.NumberOfIterations);
   for (int it = 0; it < n; ++it)
   {
@@ -229,7 +217,7 @@ FlowResult RunGeometricFlow(
     if (moved < p.ConvergenceTolerance * f.H)
       break;
   }
-  const double tSteps = lap();
+  const double tSteps = stopwatch.Lap("steps");
   r.SolverIterations = f.SolverIterations;
   // The end phase. The volume correction first (through the step control), then until all hold
   // at once: no intersecting pair, every kept volume within 0.1 %, no triangle folded or below
@@ -264,7 +252,7 @@ FlowResult RunGeometricFlow(
     if (!changed)
       break;
   }
-  const double tEnd = lap();
+  const double tEnd = stopwatch.Lap("end");
   if (timing)
     std::fprintf(stderr,
       "flow: setup %.3f steps %.3f end %.3f s; %lld solver iterations; step control %lld rounds, "
