@@ -80,14 +80,13 @@ class ProgressBar : public vtkCommand
 {
 public:
   static ProgressBar* New() { return new ProgressBar; }
-  /// A bar for `stage`, ended by a new line when the stage ends.
-  static vtkSmartPointer<ProgressBar> On(vtkAlgorithm* stage, const char* name)
+  /// A bar for `stage`, ended by a new line when the stage ends (the stage keeps it alive).
+  static void On(vtkAlgorithm* stage, const char* name)
   {
-    auto bar = vtkSmartPointer<ProgressBar>::New();
+    vtkNew<ProgressBar> bar;
     bar->Stage = name;
     stage->AddObserver(vtkCommand::ProgressEvent, bar);
     stage->AddObserver(vtkCommand::EndEvent, bar);
-    return bar;
   }
   void Execute(vtkObject*, unsigned long event, void* data) override
   {
@@ -224,16 +223,14 @@ void Configure(vtkMultiMaterialMesh* mesh, const Options& o)
 }
 
 /// A progress bar per stage on a terminal (none with --quiet).
-std::vector<vtkSmartPointer<ProgressBar>> ProgressBars(vtkMultiMaterialMesh* mesh, const Options& o)
+void ProgressBars(vtkMultiMaterialMesh* mesh, const Options& o)
 {
-  std::vector<vtkSmartPointer<ProgressBar>> bars;
   if (!o.Quiet && isatty(2))
   {
-    bars.push_back(ProgressBar::On(mesh->GetCureFilter(), "cures (tiny regions, non-manifold)"));
-    bars.push_back(ProgressBar::On(mesh->GetPartitionFilter(), "partition (shared interfaces)"));
-    bars.push_back(ProgressBar::On(mesh->GetFlowFilter(), "constrained geometric flow"));
+    ProgressBar::On(mesh->GetCureFilter(), "cures (tiny regions, non-manifold)");
+    ProgressBar::On(mesh->GetPartitionFilter(), "partition (shared interfaces)");
+    ProgressBar::On(mesh->GetFlowFilter(), "constrained geometric flow");
   }
-  return bars;
 }
 } // namespace
 
@@ -265,7 +262,7 @@ int Run(int argc, char* argv[])
   vtkNew<mmErrorCatcher> errors, flowErrors;
   errors->Watch(mesh);
   flowErrors->Watch(mesh->GetFlowFilter()); // a failing flow exits 1, bad input 2
-  const auto bars = ProgressBars(mesh, o);
+  ProgressBars(mesh, o);
   mesh->Update();
   if (!errors->Message.empty())
     return Fail(flowErrors->Message.empty() ? 2 : 1, errors->Message);

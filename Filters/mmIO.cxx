@@ -187,6 +187,22 @@ const LabelWriterRow LabelWriters[] = {
   { ".nii.gz", WriteNifti },
 };
 
+const ReaderRow* FindReader(const std::string& file)
+{
+  for (const auto& row : Readers)
+    if (mmEndsWith(file, row.Extension))
+      return &row;
+  return nullptr;
+}
+
+const MeshFormatRow* FindMeshFormat(const std::string& name)
+{
+  for (const auto& row : MeshFormats)
+    if (name == row.Name)
+      return &row;
+  return nullptr;
+}
+
 const LabelWriterRow* FindLabelWriter(const std::string& file)
 {
   for (const auto& row : LabelWriters)
@@ -369,10 +385,7 @@ vtkSmartPointer<vtkImageData> mmReadLabelVolume(
     error = "cannot read '" + file + "': no such file";
     return nullptr;
   }
-  const ReaderRow* row = nullptr;
-  for (const auto& r : Readers)
-    if (mmEndsWith(file, r.Extension))
-      row = &r;
+  const ReaderRow* row = FindReader(file);
   if (!row)
   {
     error = "unsupported input '" + file + "' (use " + mmLabelVolumeExtensions() + ")";
@@ -476,10 +489,7 @@ void mmSetXMLWriterDefaults(vtkXMLWriter* w)
 
 bool mmIsMeshFormat(const std::string& format)
 {
-  for (const auto& row : MeshFormats)
-    if (format == row.Name)
-      return true;
-  return false;
+  return FindMeshFormat(format) != nullptr;
 }
 
 std::string mmMeshFormatList()
@@ -534,10 +544,8 @@ bool mmWriteMeshes(vtkMultiBlockDataSet* meshes, const std::string& output,
     }
     return mmWriteVtm(meshes, output, error);
   }
-  const std::string name = format.empty() ? "vtp" : format;
-  for (const auto& row : MeshFormats)
-    if (name == row.Name)
-      return WriteDirectory(meshes, output, row, error);
+  if (const MeshFormatRow* row = FindMeshFormat(format.empty() ? "vtp" : format))
+    return WriteDirectory(meshes, output, *row, error);
   error = "--format must be " + mmMeshFormatList();
   return false;
 }

@@ -38,6 +38,13 @@ mm::ProgressFunction mmProgress(
   vtkAlgorithm* self, double lo = 0.0, double hi = 1.0, bool* aborted = nullptr);
 
 /**
+ * For a global step on an image input: ask the input (port 0) for its whole extent, whatever
+ * piece or sub-extent the consumer asked for, so that the result does not depend on the request.
+ * The output keeps the whole extent (the executive hands the consumer what it asked for).
+ */
+int mmRequestWholeInputExtent(vtkInformationVector** inputVector);
+
+/**
  * The cure filters' RequestData up to their statistics: the output image (port 0) becomes a
  * shallow copy of the input with the labels chosen by `array` / `association` (what
  * `self->GetInputArrayToProcess(0, inputVector, association)` returned) cured by
@@ -45,13 +52,6 @@ mm::ProgressFunction mmProgress(
  * invalid input or a failed cure as `self`'s error (output emptied), 1 when there is nothing
  * more to do (an empty image, an abort: output emptied), 2 when `result` is a finished cure.
  */
-/**
- * For a global step on an image input: ask the input (port 0) for its whole extent, whatever
- * piece or sub-extent the consumer asked for, so that the result does not depend on the request.
- * The output keeps the whole extent (the executive hands the consumer what it asked for).
- */
-int mmRequestWholeInputExtent(vtkInformationVector** inputVector);
-
 int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,
   const mm::CureParameters& p, const char* progressText, mm::CureResult& result);
