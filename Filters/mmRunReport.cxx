@@ -5,10 +5,12 @@
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkImageData.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkStringArray.h"
 #include "vtkTable.h"
+#include "vtkVariant.h"
 #include "vtk_jsoncpp.h"
 
 #include <algorithm>
@@ -116,6 +118,19 @@ std::string mmRunReportJson(const mmRunReport& r)
     root["tinyRegionLoops"] = TableRows(r.Cure->GetTinyRegionStatistics());
     root["nonManifoldLoops"] = TableRows(r.Cure->GetNonManifoldStatistics());
     root["voxelsRelabelled"] = Json::Int64(r.Cure->GetNumberOfVoxelsRelabelled());
+    Json::Value vanished(Json::arrayValue);
+    vtkFieldData* fd = r.Cure->GetOutput() ? r.Cure->GetOutput()->GetFieldData() : nullptr;
+    vtkDataArray* values = fd ? fd->GetArray("VanishedLabels") : nullptr;
+    vtkStringArray* reasons =
+      fd ? vtkStringArray::SafeDownCast(fd->GetAbstractArray("VanishedLabelReasons")) : nullptr;
+    for (vtkIdType i = 0; values && i < values->GetNumberOfTuples(); ++i)
+    {
+      Json::Value one(Json::objectValue);
+      one["label"] = Json::Int64(values->GetVariantValue(i).ToTypeInt64());
+      one["reason"] = reasons && i < reasons->GetNumberOfValues() ? reasons->GetValue(i) : "";
+      vanished.append(one);
+    }
+    root["vanishedLabels"] = vanished;
   }
   if (r.Flow)
   {

@@ -6,11 +6,15 @@
 #include "vtkAlgorithm.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
+#include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkNew.h"
 #include "vtkSetGet.h"
+#include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
 
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
@@ -70,6 +74,37 @@ int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
     return 0;
   }
   mmReplaceLabelArray(output, field, mmMakeLabelArray(field, field.Ids.data()));
+  if (!result.VanishedLabels.empty())
+  {
+    // Named, never silent: the label values (input type) and why, in the output's field data
+    // and as warnings.
+    vtkSmartPointer<vtkDataArray> values =
+      vtkSmartPointer<vtkDataArray>::Take(field.Values->NewInstance());
+    values->SetName("VanishedLabels");
+    vtkNew<vtkStringArray> reasons;
+    reasons->SetName("VanishedLabelReasons");
+    const std::size_t shown = 20;
+    for (std::size_t i = 0; i < result.VanishedLabels.size(); ++i)
+    {
+      const mm::CureResult::Vanished& x = result.VanishedLabels[i];
+      values->InsertNextTuple(x.Label, field.Values);
+      reasons->InsertNextValue(x.Reason);
+      if (i < shown)
+      {
+        vtkWarningWithObjectMacro(
+          self, << "label " << mmLabelText(field, x.Label)
+                << " has no voxel left after the cures and gets no mesh: " << x.Reason);
+      }
+    }
+    if (result.VanishedLabels.size() > shown)
+    {
+      vtkWarningWithObjectMacro(self, << (result.VanishedLabels.size() - shown)
+                                      << " more labels have no voxel left (field data "
+                                         "VanishedLabels names them all)");
+    }
+    output->GetFieldData()->AddArray(values);
+    output->GetFieldData()->AddArray(reasons);
+  }
   return 2;
 }
 

@@ -51,6 +51,9 @@ int mmRequestWholeInputExtent(vtkInformationVector** inputVector);
  * mm::CureLabels(p), with progress (named `progressText`) and abort. Returns 0 after reporting
  * invalid input or a failed cure as `self`'s error (output emptied), 1 when there is nothing
  * more to do (an empty image, an abort: output emptied), 2 when `result` is a finished cure.
+ * Labels of the input left with no voxel (mm::CureResult::VanishedLabels) are named in
+ * warnings and in the output's field data: `VanishedLabels` (their values, the label array's
+ * type) and `VanishedLabelReasons` (one line each).
  */
 int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkInformationVector** inputVector, vtkInformationVector* outputVector, long long background,

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <functional>
 #include <numeric>
 
 namespace mm
@@ -623,21 +624,26 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
   const Lattice lat(d);
   const std::size_t n = d.Size();
 
-  // Priority of the monotone phase: background highest, then larger labels (by voxel count).
+  // Voxels per label, kept current: a material's last voxel is never moved while another cure
+  // of its cube exists, so no material vanishes (KeepLargestRegion's promise).
   std::vector<std::int64_t> count(static_cast<std::size_t>(numLabels), 0);
   for (std::size_t v = 0; v < n; ++v)
     ++count[ids[v]];
+  // Priority of the monotone phase, fixed at the start: smaller labels higher (by voxel count,
+  // then id), so the monotone phase grows small labels instead of eating them, and a relabelled
+  // voxel costs the least in relative volume. Any fixed order bounds the moves per voxel.
   std::vector<std::int32_t> order(static_cast<std::size_t>(numLabels));
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
     [&](std::int32_t a, std::int32_t b)
     {
-      if ((a == background) != (b == background))
-        return b == background;
       if (count[a] != count[b])
-        return count[a] < count[b];
+        return count[a] > count[b];
       return a < b;
     });
+  // Rescues left: fallback moves that are not raises, allowed only to save a material's last
+  // voxel; the budget keeps the number of moves finite.
+  std::int64_t rescues = numLabels;
   std::vector<std::int32_t> priority(static_cast<std::size_t>(numLabels));
   for (std::size_t r = 0; r < order.size(); ++r)
     priority[order[r]] = static_cast<std::int32_t>(r);
@@ -746,6 +752,8 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
           continue;
         const std::int64_t v = d.Index(vi, vj, vk);
         const std::int32_t old = ids[v];
+        if (count[old] == 1 && old != background)
+          continue; // the label's last voxel (the outside keeps the background alive)
         const int scoreBefore = scoreAroundVoxel(vi, vj, vk);
         for (int b = 0; b < nd; ++b)
         {
@@ -781,26 +789,174 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
         const int vi = i - 1 + (bestQ & 1), vj = j - 1 + ((bestQ >> 1) & 1),
                   vk = k - 1 + ((bestQ >> 2) & 1);
         const std::int64_t v = d.Index(vi, vj, vk);
+        --count[ids[v]];
+        ++count[bestL];
         ids[v] = bestL;
         changed.push_back(v);
       }
       else if (monotone)
       {
-        // No single raise helps: raise every voxel of the cube to the cube's top label. The
-        // outside is background, the top priority, so the cube becomes uniform.
+        // No single raise helps: raise the cube's voxels to its top label. Inside voxels all
+        // of one label and outside ones background split the cube into two boxes, which is
+        // manifold, so the cube is cured. A material whose voxels all lie in this cube keeps
+        // one of them: the first choice (in cube order) that leaves the cube manifold. Only
+        // when no choice does are they raised too, and those materials are lost.
         std::int32_t top = c[0];
         for (int q = 1; q < 8; ++q)
           if (priority[c[q]] > priority[top])
             top = c[q];
+        bool inside[8];
+        int endangered[8]; // per voxel: index of its endangered label, or -1
+        int choices[8], numEndangered = 0;
+        std::int32_t endangeredLabel[8];
         for (int q = 0; q < 8; ++q)
         {
-          const int vi = i - 1 + (q & 1), vj = j - 1 + ((q >> 1) & 1), vk = k - 1 + ((q >> 2) & 1);
-          if (d.Inside(vi, vj, vk) && c[q] != top)
+          inside[q] = d.Inside(i - 1 + (q & 1), j - 1 + ((q >> 1) & 1), k - 1 + ((q >> 2) & 1));
+          endangered[q] = -1;
+        }
+        for (int q = 0; q < 8; ++q)
+        {
+          const std::int32_t l = c[q];
+          if (!inside[q] || l == background)
+            continue;
+          int here = 0, first = -1;
+          for (int r = 0; r < 8; ++r)
+            if (inside[r] && c[r] == l)
+            {
+              here++;
+              first = first < 0 ? r : first;
+            }
+          if (count[l] != here || first != q)
+            continue;
+          for (int r = 0; r < 8; ++r)
+            if (inside[r] && c[r] == l)
+              endangered[r] = numEndangered;
+          endangeredLabel[numEndangered] = l;
+          choices[numEndangered++] = here;
+        }
+        // First, the smallest set of 2 or 3 raises (each voxel to a higher label of the cube)
+        // that cures the cube and empties no material, in a fixed order.
+        std::int32_t trial[8];
+        std::memcpy(trial, c, sizeof(trial));
+        int found = 0;
+        std::function<bool(int, int)> raise = [&](int from, int todo) -> bool
+        {
+          if (todo == 0)
+            return !EvaluateCube(trial).Bad();
+          for (int q = from; q < 8; ++q)
           {
-            const std::int64_t v = d.Index(vi, vj, vk);
-            ids[v] = top;
-            changed.push_back(v);
+            const std::int32_t old = c[q];
+            if (!inside[q])
+              continue;
+            int raised = 0; // voxels of `old` already raised in this trial
+            for (int r = 0; r < q; ++r)
+              raised += c[r] == old && trial[r] != old ? 1 : 0;
+            if (old != background && count[old] - raised <= 1)
+              continue;
+            for (int b = 0; b < nd; ++b)
+            {
+              const std::int32_t l = distinct[b];
+              if (priority[l] <= priority[old])
+                continue;
+              trial[q] = l;
+              if (raise(q + 1, todo - 1))
+                return true;
+            }
+            trial[q] = old;
           }
+          return false;
+        };
+        for (int size = 2; size <= 3 && !found; ++size)
+          found = raise(0, size) ? size : 0;
+        // Then the top label. Mixed-radix enumeration: digit e picks which voxel of endangered
+        // label e stays, or (digit == choices[e]) none. The good combination with the fewest
+        // labels lost wins; all lost always works (the cube becomes two boxes).
+        if (!found)
+        {
+          int combinations = 1;
+          for (int e = 0; e < numEndangered; ++e)
+            combinations *= choices[e] + 1;
+          // The good combination with the fewest losses when the cube's voxels go to `t`.
+          auto search = [&](std::int32_t t, int& bestOut)
+          {
+            int bestLost = 9;
+            for (int comb = 0; comb < combinations && bestLost > 0; ++comb)
+            {
+              int digit[8], rest = comb, seen[8] = { 0 }, lost = 0;
+              for (int e = 0; e < numEndangered; ++e)
+              {
+                digit[e] = rest % (choices[e] + 1);
+                rest /= choices[e] + 1;
+                lost += digit[e] == choices[e] && endangeredLabel[e] != t ? 1 : 0;
+              }
+              if (lost >= bestLost)
+                continue;
+              for (int q = 0; q < 8; ++q)
+              {
+                trial[q] = c[q];
+                const int e = inside[q] && c[q] != t ? endangered[q] : -2;
+                if (e == -2)
+                  continue;
+                if (e < 0 || seen[e]++ != digit[e])
+                  trial[q] = t;
+              }
+              if (!EvaluateCube(trial).Bad())
+              {
+                bestOut = comb;
+                bestLost = lost;
+              }
+            }
+            return bestLost;
+          };
+          int best = -1;
+          int bestLost = search(top, best);
+          // A loss is the last resort: first a bounded number of rescues, which give the cube
+          // to a lower label of it (not a raise; the budget keeps the cure finite).
+          for (int b = 0; b < nd && bestLost > 0 && rescues > 0; ++b)
+          {
+            const std::int32_t t = distinct[b];
+            int comb = -1;
+            if (t != top && search(t, comb) == 0)
+            {
+              top = t;
+              best = comb;
+              bestLost = 0;
+              --rescues;
+            }
+          }
+          int rest = best, seen[8] = { 0 };
+          for (int e = 0; e < numEndangered; ++e)
+          {
+            const int digit = rest % (choices[e] + 1);
+            rest /= choices[e] + 1;
+            for (int q = 0; q < 8; ++q)
+              if (inside[q] && endangered[q] == e && endangeredLabel[e] != top &&
+                seen[e]++ == (digit == choices[e] ? 0 : -1))
+                result.Lost.push_back({ endangeredLabel[e], i - 1 + (q & 1), j - 1 + ((q >> 1) & 1),
+                  k - 1 + ((q >> 2) & 1) });
+            seen[e] = 0;
+            for (int q = 0; q < 8; ++q)
+            {
+              if (!inside[q] || c[q] == top)
+                trial[q] = c[q];
+              else if (endangered[q] == e)
+                trial[q] = seen[e]++ == digit ? c[q] : top;
+            }
+          }
+          for (int q = 0; q < 8; ++q)
+            if (inside[q] && c[q] != top && endangered[q] < 0)
+              trial[q] = top;
+        }
+        for (int q = 0; q < 8; ++q)
+        {
+          if (trial[q] == c[q])
+            continue;
+          const std::int64_t v =
+            d.Index(i - 1 + (q & 1), j - 1 + ((q >> 1) & 1), k - 1 + ((q >> 2) & 1));
+          --count[c[q]];
+          ++count[trial[q]];
+          ids[v] = trial[q];
+          changed.push_back(v);
         }
       }
     }
@@ -913,12 +1069,34 @@ CureResult CureLabels(std::int32_t* ids, const Dims& d, std::int32_t background,
     result.Error = "the tiny-region and non-manifold cures did not settle within " +
       std::to_string(p.MaximumIterations) + " iterations";
   }
+  std::vector<std::int64_t> countBefore(static_cast<std::size_t>(numLabels), 0);
+  std::vector<std::int64_t> countAfter(static_cast<std::size_t>(numLabels), 0);
   for (std::size_t v = 0; v < n; ++v)
   {
     const std::int32_t before = !input8.empty() ? input8[v]
       : !input16.empty()                        ? input16[v]
                                                 : input32[v];
     result.VoxelsRelabelled += ids[v] != before ? 1 : 0;
+    ++countBefore[before];
+    ++countAfter[ids[v]];
+  }
+  for (std::int32_t l = 0; l < numLabels; ++l)
+  {
+    if (l == background || countBefore[l] == 0 || countAfter[l] != 0)
+      continue;
+    CureResult::Vanished lost;
+    lost.Label = l;
+    for (const CureIteration& it : result.Iterations)
+      for (const LostLabel& x : it.NonManifold.Lost)
+        if (x.Label == l)
+          lost.Reason = "the non-manifold cure found no cure of the 2x2x2 cube at voxel (" +
+            std::to_string(x.I) + ", " + std::to_string(x.J) + ", " + std::to_string(x.K) +
+            ") that keeps its last voxel";
+    if (lost.Reason.empty())
+      lost.Reason = p.Tiny.KeepLargestRegion
+        ? "its voxels were relabelled by the cures"
+        : "all its regions were smaller than MinimumRegionSize (KeepLargestRegion is off)";
+    result.VanishedLabels.push_back(lost);
   }
   result.FinalRegions = CountRegions(ids, d, numLabels).Regions;
   lap("final count", static_cast<int>(result.Iterations.size()));

@@ -113,9 +113,23 @@ struct NonManifoldLoop
   std::int64_t VoxelsRelabelled = 0;
 };
 
+/// A label whose last voxel a cure relabelled: the label is gone from the volume.
+struct LostLabel
+{
+  std::int32_t Label = -1; ///< Compact id.
+  int I = 0, J = 0, K = 0; ///< Its last voxel.
+};
+
 struct NonManifoldResult
 {
   std::vector<NonManifoldLoop> Loops; ///< The last loop found nothing (0, 0).
+  /**
+   * Labels whose last voxel had to go: only when a cube stays non-manifold with every label's
+   * last voxel kept and no move of the monotone phase cures it otherwise (for instance
+   * three single-voxel labels diagonally placed in one 2x2x2 cube at the image border). Empty
+   * on every atlas and test volume we know of; the filters name such labels in a warning.
+   */
+  std::vector<LostLabel> Lost;
   std::int64_t VoxelsRelabelled = 0;
   NonManifoldCount Remaining; ///< After the cure (0 unless aborted or capped).
   bool Converged = false;
@@ -126,8 +140,9 @@ struct NonManifoldResult
  * Non-manifold cure, in place. Phase 1 (JoinLoops loops) gives a voxel of each bad configuration
  * the label that joins the disconnected pair (the paper's rule), choosing deterministically
  * from `Seed` among equally good moves. Phase 2 only moves a voxel to a label of higher priority
- * (the background first, then by voxel count), which bounds the number of changes per voxel and
- * so guarantees termination.
+ * (smaller labels higher, by voxel count at the start), which bounds the number of changes per
+ * voxel and so guarantees termination. Neither phase moves the last voxel of a label while
+ * another move cures its cube (see NonManifoldResult::Lost), so labels do not vanish.
  */
 NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t background,
   int numLabels, const NonManifoldParameters& p, const ProgressFunction& progress = {});
@@ -158,6 +173,15 @@ struct CureResult
   bool Converged = false;
   bool Aborted = false;
   std::string Error; ///< Non-empty when the cure failed (cap reached).
+  /// A label of the input that has no voxel left, and why.
+  struct Vanished
+  {
+    std::int32_t Label = -1; ///< Compact id.
+    std::string Reason;      ///< One line, without the label's name.
+  };
+  /// Labels of the input (background excluded) with no voxel after the cures, ascending. Empty
+  /// unless KeepLargestRegion is off or NonManifoldResult::Lost names the label.
+  std::vector<Vanished> VanishedLabels;
 };
 
 /// The paper's alternation of both cures until no tiny region and no non-manifold element remain.

@@ -12,6 +12,7 @@
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
+#include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
@@ -19,6 +20,7 @@
 #include "vtkMultiMaterialPartition.h"
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
+#include "vtkPolyData.h"
 #include "vtkTable.h"
 
 #include <gtest/gtest.h>
@@ -241,5 +243,60 @@ TEST(MultiMaterialMesh, QualityLabelsExact)
   {
     EXPECT_EQ(t->GetValueByName(r, "Label").ToTypeInt64(), values[r + 1]);
     EXPECT_EQ(t->GetValueByName(r, "SharesWith").ToString(), "0 " + std::to_string(values[2 - r]));
+  }
+}
+
+// Issue 16 item 3: single-voxel labels touching each other only at edges and corners (a 3D
+// checkerboard of distinct labels in background, and in a material) each get a non-empty
+// block: the cures relabel around them, never their last voxel. With KeepLargestRegion off the
+// tiny-region cure removes them, and the cure names every one of them (field data and warning).
+TEST(MultiMaterialMesh, EveryLabelGetsABlock)
+{
+  for (const int surround : { 0, 1 })
+  {
+    SCOPED_TRACE(surround);
+    mmdata::LabelVolume v;
+    v.Dims[0] = 7;
+    v.Dims[1] = 6;
+    v.Dims[2] = 5;
+    v.Labels.assign(v.Size(), surround);
+    int labels = surround; // the material around the singles counts
+    for (int k = 0; k < v.Dims[2]; ++k)
+      for (int j = 0; j < v.Dims[1]; ++j)
+        for (int i = 0; i < v.Dims[0]; ++i)
+          if ((i + j + k) % 2 == 0)
+            v.Labels[i + v.Dims[0] * (j + v.Dims[1] * k)] = 2 + labels++ - surround;
+    auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), mmtest::MakeIntLabels(v, "m"));
+    vtkNew<vtkMultiMaterialMesh> mesh;
+    mesh->SetInputData(image);
+    vtkNew<mmtest::ErrorObserver> obs;
+    mmtest::Watch(mesh->GetCureFilter(), obs);
+    mesh->Update();
+    vtkMultiBlockDataSet* out = mesh->GetOutput();
+    ASSERT_EQ(static_cast<int>(out->GetNumberOfBlocks()), labels);
+    for (unsigned int b = 0; b < out->GetNumberOfBlocks(); ++b)
+    {
+      vtkPolyData* pd = vtkPolyData::SafeDownCast(out->GetBlock(b));
+      ASSERT_NE(pd, nullptr);
+      EXPECT_GE(pd->GetNumberOfCells(), 12) << "block " << b; // a cube at least
+    }
+    EXPECT_EQ(obs->Warnings, 0) << obs->WarningText;
+    EXPECT_EQ(
+      mesh->GetCureFilter()->GetOutput()->GetFieldData()->GetArray("VanishedLabels"), nullptr);
+
+    // KeepLargestRegion off: every single is a tiny region and goes; each one is named.
+    mesh->GetCureFilter()->SetKeepLargestRegion(false);
+    mesh->Update();
+    const int singles = labels - surround;
+    vtkDataArray* vanished =
+      mesh->GetCureFilter()->GetOutput()->GetFieldData()->GetArray("VanishedLabels");
+    ASSERT_NE(vanished, nullptr);
+    EXPECT_EQ(vanished->GetNumberOfTuples(), singles);
+    EXPECT_EQ(vanished->GetTuple1(0), 2);
+    EXPECT_EQ(static_cast<int>(mesh->GetOutput()->GetNumberOfBlocks()), surround);
+    EXPECT_EQ(obs->Warnings, 21) << obs->WarningText; // 20 named, then "N more"
+    EXPECT_NE(obs->WarningText.find("label 2 has no voxel left after the cures"), std::string::npos)
+      << obs->WarningText;
+    EXPECT_NE(obs->WarningText.find("KeepLargestRegion is off"), std::string::npos);
   }
 }

@@ -123,6 +123,24 @@ std::string CureAndCheck(std::vector<std::int32_t> ids, const int d[3], std::int
   const std::vector<mmtest::Region> regions = mmtest::Regions6(ids.data(), d);
   if (result.FinalRegions != static_cast<std::int64_t>(regions.size()))
     s << "FinalRegions " << result.FinalRegions << " but " << regions.size() << " regions; ";
+  // No label of the input disappears unless the tiny-region cure may drop it, and
+  // VanishedLabels names exactly the labels that disappeared.
+  {
+    std::set<std::int32_t> after(ids.begin(), ids.end());
+    std::vector<std::int32_t> gone;
+    for (const std::int32_t l : before)
+      if (l != background && !after.count(l) && std::count(input.begin(), input.end(), l) > 0)
+        gone.push_back(l);
+    std::vector<std::int32_t> reported;
+    for (const auto& x : result.VanishedLabels)
+      reported.push_back(x.Label);
+    if (gone != reported)
+      s << gone.size() << " labels gone but " << reported.size() << " reported; ";
+    const bool mayDrop = p.CureTinyRegions && !p.Tiny.KeepLargestRegion;
+    if (!mayDrop && !gone.empty())
+      s << gone.size() << " labels vanished (first " << gone.front() << ": "
+        << result.VanishedLabels.front().Reason << "); ";
+  }
   if (p.CureTinyRegions && p.Tiny.MinimumRegionSize > 1)
   {
     const std::string t = mmtest::CheckMinimumRegionSize(
@@ -552,6 +570,79 @@ TEST(VoxelCures, NonManifoldPhantoms)
     EXPECT_EQ(r.VoxelsRelabelled, 0) << name;
     EXPECT_EQ(cured, v.Labels) << name;
   }
+}
+
+// Single-voxel labels that touch each other only at edges and corners: every configuration
+// around them is non-manifold for the label that surrounds them, and the cheapest cure is to
+// relabel them. None may vanish (KeepLargestRegion's promise).
+TEST(VoxelCures, OneVoxelLabelsNeverVanish)
+{
+  Failures failures;
+  int volumes = 0;
+  std::int64_t singles = 0;
+  for (int n = 2; n <= 9; ++n)
+  {
+    for (int pattern = 0; pattern < 4; ++pattern)
+    {
+      const int d[3] = { n, n + (pattern & 1), n };
+      std::vector<std::int32_t> ids(static_cast<std::size_t>(d[0]) * d[1] * d[2], 0);
+      std::int32_t next = 2;
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i)
+          {
+            const std::size_t v = i + static_cast<std::size_t>(d[0]) * (j + d[1] * k);
+            const bool even = (i + j + k) % 2 == 0;
+            // 0, 1: a 3D checkerboard of distinct labels in background (0) or a material (2);
+            // 2, 3: the same on every third voxel along diagonals only (corners touch).
+            const bool single = pattern < 2 ? even
+                                            : (i % 2 == 0 && j % 2 == 0 && k % 2 == 0) ||
+                (i % 2 == 1 && j % 2 == 1 && k % 2 == 1);
+            ids[v] = single ? next++ : (pattern % 2 == 1 ? 1 : 0);
+          }
+      singles += next - 2;
+      for (const int joins : { 0, 16 })
+        for (const bool tiny : { false, true })
+        {
+          mm::CureParameters p;
+          p.CureTinyRegions = tiny;
+          p.Tiny.MinimumRegionSize = 8;
+          p.NonManifold.JoinLoops = joins;
+          ++volumes;
+          const std::string problems = CureAndCheck(ids, d, 0, p);
+          if (!problems.empty())
+            failures.Add(std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
+              std::to_string(d[2]) + " pattern " + std::to_string(pattern) + " joins " +
+              std::to_string(joins) + (tiny ? " tiny" : "") + ": " + problems);
+        }
+    }
+  }
+  // Random sparse single voxels of distinct labels in blobs.
+  for (int seed = 0; seed < 300; ++seed)
+  {
+    mmdata::Random rng(0xD15A0000ull + static_cast<std::uint64_t>(seed));
+    const int d[3] = { rng.Integer(2, 10), rng.Integer(2, 10), rng.Integer(2, 10) };
+    mmdata::LabelVolume v = mmdata::RandomBlobs(
+      d[0], d[1], d[2], rng.Integer(1, 3), rng.Next(), 0, 1 + 2 * rng.Uniform());
+    const double density = 0.1 + 0.5 * rng.Uniform();
+    std::int32_t next = 10;
+    for (std::int32_t& l : v.Labels)
+      if (rng.Uniform() < density)
+        l = next++;
+    singles += next - 10;
+    mm::CureParameters p;
+    p.Tiny.MinimumRegionSize = rng.Integer(1, 8);
+    p.CureTinyRegions = p.Tiny.MinimumRegionSize > 1;
+    p.NonManifold.JoinLoops = rng.Integer(0, 1) ? 16 : 0;
+    p.NonManifold.Seed = static_cast<unsigned>(rng.Next());
+    ++volumes;
+    const std::string problems = CureAndCheck(v.Labels, d, 0, p);
+    if (!problems.empty())
+      failures.Add("random seed " + std::to_string(seed) + ": " + problems);
+  }
+  EXPECT_EQ(failures.Count, 0) << failures.Count << " of " << volumes << " volumes; first:\n"
+                               << failures.Text.str();
+  std::cout << volumes << " volumes, " << singles << " single-voxel labels\n";
 }
 
 TEST(VoxelCures, Deterministic)

@@ -46,6 +46,7 @@ for k in ("read", "cure", "partition", "flow", "write", "check"):
     assert t[k] >= 0, k
 assert abs(t["total"] - sum(v for k, v in t.items() if k != "total")) < 1e-6, t
 assert s["nonManifoldLoops"] and s["voxelsRelabelled"] >= 0
+assert s["vanishedLabels"] == [], s["vanishedLabels"]
 assert s["flow"]["iterations"] >= 1 and s["flow"]["remainingIntersections"] == 0, s["flow"]
 assert s["flow"]["MinimumAngleAfter"] > 0, s["flow"]
 EOF
