@@ -9,6 +9,7 @@
 #include "Kernels/mmTiming.h"
 
 #include "mmIO.h"
+#include "mmOutputFiles.h"
 #include "mmRunReport.h"
 
 #include "vtkCommand.h"
@@ -276,16 +277,22 @@ int Run(int argc, char* argv[])
   report.Meshes = mesh->GetOutput();
   report.Quality = mesh->GetQuality();
   clock.Lap("pipeline"); // its stages' times are the filter's
-  if (!o.LabelsFile.empty() && !mmWriteLabelVolume(mesh->GetCuredLabels(), o.LabelsFile, error))
+  // Every output is staged and appears only when all are written (the .vtm last); a failure
+  // leaves none of them, and the files that were there before untouched.
+  mmOutputFiles files;
+  if (!o.LabelsFile.empty() &&
+    !mmWriteLabelVolume(mesh->GetCuredLabels(), o.LabelsFile, files, error))
     return Fail(2, error);
-  if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, error))
+  if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, files, error))
     return Fail(2, error);
   lap("write");
   report.Times.emplace_back("check", mesh->GetQualityTime());
+  if (!o.StatsFile.empty() && !mmWriteRunReport(report, o.StatsFile, files, error))
+    return Fail(2, error);
+  if (!files.Commit(error))
+    return Fail(2, error);
   if (!o.Quiet)
     std::fputs(mmRunReportSummary(report).c_str(), stdout);
-  if (!o.StatsFile.empty() && !mmWriteRunReport(report, o.StatsFile, error))
-    return Fail(2, error);
   return 0;
 }
 

@@ -3,11 +3,13 @@
 
 #include "Kernels/mmParallel.h"
 #include "mmNiftiCheck.h"
+#include "mmOutputFiles.h"
 
 #include "vtkCellData.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataCompressor.h"
 #include "vtkDataObjectTreeIterator.h"
+#include "vtkErrorCode.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -32,6 +34,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <new>
@@ -117,69 +120,111 @@ const ReaderRow Readers[] = {
   { ".nrrd", false, MakeReader<vtkNrrdReader> },
 };
 
+/// Write `w` (an XML writer, input set) to a string and that as `file` (staged).
+template <class W>
+bool WriteThroughString(
+  W* w, const std::string& file, mmOutputFiles& files, std::string& error, bool last = false)
+{
+  w->WriteToOutputStringOn();
+  vtkNew<mmErrorCatcher> we;
+  w->AddObserver(vtkCommand::ErrorEvent, we);
+  if (!w->Write() || !we->Message.empty())
+  {
+    error = "cannot write '" + file + "'" + (we->Message.empty() ? "" : ": " + we->Message);
+    return false;
+  }
+  return files.Write(file, w->GetOutputString(), error, last);
+}
+
+/**
+ * Write `w` (a writer of files only, input set) to the staged temporary name of `file`, then
+ * check: VTK's file writers report most failures (and delete the file), but some (OBJ, PLY) leave a
+ * short file on a full disk and say nothing, so a file system left without a block counts as
+ * a failed write too.
+ */
+template <class W>
+bool WriteThroughFile(W* w, const std::string& file, mmOutputFiles& files, std::string& error)
+{
+  const std::string temporary = files.Stage(file);
+  w->SetFileName(temporary.c_str());
+  vtkNew<mmErrorCatcher> we;
+  w->AddObserver(vtkCommand::ErrorEvent, we);
+  w->Write();
+  struct stat st;
+  const bool full =
+    w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError || mmFileSystemFull(temporary);
+  if (full || !we->Message.empty() || w->GetErrorCode() != vtkErrorCode::NoError ||
+    stat(temporary.c_str(), &st) != 0)
+  {
+    error = full ? mmWriteFailure(file, ENOSPC)
+                 : "cannot write '" + file + "'" + (we->Message.empty() ? "" : ": " + we->Message);
+    return false;
+  }
+  return true;
+}
+
 /// The per-material writers: one row per format.
 struct MeshFormatRow
 {
   const char* Name;
-  vtkSmartPointer<vtkAlgorithm> (*Make)(const std::string& file);
+  bool (*Write)(
+    vtkDataObject* mesh, const std::string& file, mmOutputFiles& files, std::string& error);
 };
 const MeshFormatRow MeshFormats[] = {
   { "vtp",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    [](vtkDataObject* mesh, const std::string& file, mmOutputFiles& files, std::string& error)
     {
-      auto w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
-      w->SetFileName(file.c_str());
+      vtkNew<vtkXMLPolyDataWriter> w;
       mmSetXMLWriterDefaults(w);
-      return w;
+      w->SetInputDataObject(mesh);
+      return WriteThroughString(w.Get(), file, files, error);
     } },
   { "stl",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    [](vtkDataObject* mesh, const std::string& file, mmOutputFiles& files, std::string& error)
     {
-      auto w = vtkSmartPointer<vtkSTLWriter>::New();
-      w->SetFileName(file.c_str());
+      vtkNew<vtkSTLWriter> w;
       w->SetFileTypeToBinary();
-      return w;
+      w->SetInputDataObject(mesh);
+      return WriteThroughFile(w.Get(), file, files, error);
     } },
   { "ply",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    [](vtkDataObject* mesh, const std::string& file, mmOutputFiles& files, std::string& error)
     {
-      auto w = vtkSmartPointer<vtkPLYWriter>::New();
-      w->SetFileName(file.c_str());
+      vtkNew<vtkPLYWriter> w; // its string output stays empty in binary mode (VTK 9.2)
       w->SetFileTypeToBinary();
-      return w;
+      w->SetInputDataObject(mesh);
+      return WriteThroughFile(w.Get(), file, files, error);
     } },
   { "obj",
-    [](const std::string& file) -> vtkSmartPointer<vtkAlgorithm>
+    [](vtkDataObject* mesh, const std::string& file, mmOutputFiles& files, std::string& error)
     {
-      auto w = vtkSmartPointer<vtkOBJWriter>::New();
-      w->SetFileName(file.c_str());
-      return w;
+      vtkNew<vtkOBJWriter> w;
+      w->SetInputDataObject(mesh);
+      return WriteThroughFile(w.Get(), file, files, error);
     } },
 };
 
-/// The label volume writers: one row per extension; Write returns false on failure.
+/// The label volume writers: one row per extension; Write returns false with a reason.
 struct LabelWriterRow
 {
   const char* Extension;
-  bool (*Write)(vtkImageData* image, const std::string& file, mmErrorCatcher* errors);
+  bool (*Write)(
+    vtkImageData* image, const std::string& file, mmOutputFiles& files, std::string& error);
 };
-bool WriteVti(vtkImageData* image, const std::string& file, mmErrorCatcher* errors)
+bool WriteVti(
+  vtkImageData* image, const std::string& file, mmOutputFiles& files, std::string& error)
 {
   vtkNew<vtkXMLImageDataWriter> w;
-  w->SetFileName(file.c_str());
   w->SetDataModeToBinary(); // no appended section, see mmSetXMLWriterDefaults
   w->SetInputData(image);
-  w->AddObserver(vtkCommand::ErrorEvent, errors);
-  return w->Write() != 0;
+  return WriteThroughString(w.Get(), file, files, error);
 }
-bool WriteNifti(vtkImageData* image, const std::string& file, mmErrorCatcher* errors)
+bool WriteNifti(
+  vtkImageData* image, const std::string& file, mmOutputFiles& files, std::string& error)
 {
   vtkNew<vtkNIFTIImageWriter> w;
-  w->SetFileName(file.c_str());
   w->SetInputData(image);
-  w->AddObserver(vtkCommand::ErrorEvent, errors);
-  w->Write();
-  return true;
+  return WriteThroughFile(w.Get(), file, files, error);
 }
 const LabelWriterRow LabelWriters[] = {
   { ".vti", WriteVti },
@@ -221,8 +266,8 @@ public:
   static ParallelMultiBlockWriter* New();
   vtkTypeMacro(ParallelMultiBlockWriter, vtkXMLMultiBlockDataWriter);
 
-  /// Write the recorded pieces (mm's thread count); returns an error message, or "".
-  std::string WritePieces()
+  /// Write the recorded pieces (mm's thread count) into `files`; returns an error, or "".
+  std::string WritePieces(mmOutputFiles& files)
   {
     const std::size_t n = this->Pieces.size();
     std::vector<std::size_t> order(n);
@@ -239,7 +284,6 @@ public:
       {
         const std::size_t i = order[static_cast<std::size_t>(k)];
         vtkNew<vtkXMLPolyDataWriter> w;
-        w->SetFileName(this->Pieces[i].second.c_str());
         w->SetInputData(this->Pieces[i].first);
         w->SetByteOrder(this->GetByteOrder());
         if (vtkDataCompressor* c = this->GetCompressor())
@@ -257,11 +301,7 @@ public:
         w->SetEncodeAppendedData(this->GetEncodeAppendedData());
         w->SetHeaderType(this->GetHeaderType());
         w->SetIdType(this->GetIdType());
-        vtkNew<mmErrorCatcher> we;
-        w->AddObserver(vtkCommand::ErrorEvent, we);
-        if (!w->Write() || !we->Message.empty())
-          errors[i] = "cannot write '" + this->Pieces[i].second + "'" +
-            (we->Message.empty() ? "" : ": " + we->Message);
+        WriteThroughString(w.Get(), this->Pieces[i].second, files, errors[i]);
       });
     for (const auto& e : errors)
       if (!e.empty())
@@ -289,16 +329,18 @@ private:
 vtkStandardNewMacro(ParallelMultiBlockWriter);
 
 bool WriteDirectory(vtkMultiBlockDataSet* meshes, const std::string& output,
-  const MeshFormatRow& format, std::string& error)
+  const MeshFormatRow& format, mmOutputFiles& files, std::string& error)
 {
   struct stat ost;
   if (stat(output.c_str(), &ost) != 0)
   {
     if (mkdir(output.c_str(), 0777) != 0)
     {
-      error = "cannot create directory '" + output + "'";
+      error = errno == ENOSPC ? mmWriteFailure(output, ENOSPC)
+                              : "cannot create directory '" + output + "'";
       return false;
     }
+    files.AddCreatedFolder(output);
   }
   else if (!S_ISDIR(ost.st_mode))
   {
@@ -312,17 +354,8 @@ bool WriteDirectory(vtkMultiBlockDataSet* meshes, const std::string& output,
   {
     const char* nm = it->GetCurrentMetaData()->Get(vtkCompositeDataSet::NAME());
     const std::string file = output + "/material_" + (nm ? nm : "block") + "." + format.Name;
-    vtkSmartPointer<vtkAlgorithm> w = format.Make(file);
-    w->SetInputDataObject(it->GetCurrentDataObject());
-    vtkNew<mmErrorCatcher> we;
-    we->Watch(w);
-    w->Update();
-    struct stat fst;
-    if (!we->Message.empty() || stat(file.c_str(), &fst) != 0)
-    {
-      error = "cannot write '" + file + "'";
+    if (!format.Write(it->GetCurrentDataObject(), file, files, error))
       return false;
-    }
   }
   return true;
 }
@@ -501,39 +534,52 @@ std::string mmMeshFormatList()
   return s;
 }
 
-bool mmWriteVtm(vtkMultiBlockDataSet* meshes, const std::string& file, std::string& error)
+bool mmWriteVtm(
+  vtkMultiBlockDataSet* meshes, const std::string& file, mmOutputFiles& files, std::string& error)
 {
   if (meshes->GetNumberOfBlocks() == 0)
   {
     // No material: VTK's writer writes nothing for an empty multiblock; write a valid empty one.
-    std::ofstream vtm(file);
-    vtm << "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" "
-           "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <vtkMultiBlockDataSet>\n"
-           "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
-    if (!vtm.good())
-    {
-      error = "cannot write '" + file + "'";
-      return false;
-    }
-    return true;
+    return files.Write(file,
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <vtkMultiBlockDataSet>\n"
+      "  </vtkMultiBlockDataSet>\n</VTKFile>\n",
+      error, true);
   }
+  // The pieces' folder (FILE without .vtm), made by VTK's writer: removed again on failure
+  // when this run created it.
+  const std::string folder = file.substr(0, file.size() - 4);
+  struct stat st;
+  const bool folderExisted = stat(folder.c_str(), &st) == 0;
   vtkNew<ParallelMultiBlockWriter> w;
   w->SetFileName(file.c_str());
   mmSetXMLWriterDefaults(w);
   w->SetInputData(meshes);
+  w->WriteToOutputStringOn();
   vtkNew<mmErrorCatcher> we;
   w->AddObserver(vtkCommand::ErrorEvent, we);
-  if (!w->Write() || !we->Message.empty())
+  const bool written = w->Write() && we->Message.empty();
+  if (!folderExisted && stat(folder.c_str(), &st) == 0)
+    files.AddCreatedFolder(folder);
+  if (!written)
   {
-    error = "cannot write '" + file + "'" + (we->Message.empty() ? "" : ": " + we->Message);
+    error = mmFileSystemFull(file)
+      ? mmWriteFailure(file, ENOSPC)
+      : "cannot write '" + file + "'" + (we->Message.empty() ? "" : ": " + we->Message);
     return false;
   }
-  error = w->WritePieces();
-  return error.empty();
+  error = w->WritePieces(files);
+  return error.empty() && files.Write(file, w->GetOutputString(), error, true);
+}
+
+bool mmWriteVtm(vtkMultiBlockDataSet* meshes, const std::string& file, std::string& error)
+{
+  mmOutputFiles files;
+  return mmWriteVtm(meshes, file, files, error) && files.Commit(error);
 }
 
 bool mmWriteMeshes(vtkMultiBlockDataSet* meshes, const std::string& output,
-  const std::string& format, std::string& error)
+  const std::string& format, mmOutputFiles& files, std::string& error)
 {
   if (mmEndsWith(output, ".vtm"))
   {
@@ -542,12 +588,19 @@ bool mmWriteMeshes(vtkMultiBlockDataSet* meshes, const std::string& output,
       error = "--format applies to a directory OUTPUT, not to .vtm";
       return false;
     }
-    return mmWriteVtm(meshes, output, error);
+    return mmWriteVtm(meshes, output, files, error);
   }
   if (const MeshFormatRow* row = FindMeshFormat(format.empty() ? "vtp" : format))
-    return WriteDirectory(meshes, output, *row, error);
+    return WriteDirectory(meshes, output, *row, files, error);
   error = "--format must be " + mmMeshFormatList();
   return false;
+}
+
+bool mmWriteMeshes(vtkMultiBlockDataSet* meshes, const std::string& output,
+  const std::string& format, std::string& error)
+{
+  mmOutputFiles files;
+  return mmWriteMeshes(meshes, output, format, files, error) && files.Commit(error);
 }
 
 //------------------------------------------------------------------------------
@@ -556,16 +609,20 @@ bool mmIsLabelVolumeOutput(const std::string& file)
   return FindLabelWriter(file) != nullptr;
 }
 
-bool mmWriteLabelVolume(vtkImageData* image, const std::string& file, std::string& error)
+bool mmWriteLabelVolume(
+  vtkImageData* image, const std::string& file, mmOutputFiles& files, std::string& error)
 {
   const LabelWriterRow* row = FindLabelWriter(file);
-  vtkNew<mmErrorCatcher> we;
-  struct stat st;
-  if (!row || !row->Write(image, file, we) || !we->Message.empty() ||
-    stat(file.c_str(), &st) != 0 || st.st_size == 0)
+  if (!row)
   {
-    error = "cannot write '" + file + "'";
+    error = "cannot write '" + file + "': not a .vti, .nii or .nii.gz name";
     return false;
   }
-  return true;
+  return row->Write(image, file, files, error);
+}
+
+bool mmWriteLabelVolume(vtkImageData* image, const std::string& file, std::string& error)
+{
+  mmOutputFiles files;
+  return mmWriteLabelVolume(image, file, files, error) && files.Commit(error);
 }

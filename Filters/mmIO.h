@@ -31,6 +31,7 @@ class vtkAlgorithm;
 class vtkImageData;
 class vtkMultiBlockDataSet;
 class vtkXMLWriter;
+class mmOutputFiles;
 
 /// Limits of mmReadLabelVolume, checked on the header before the voxels are read.
 struct mmReadLimits
@@ -64,18 +65,26 @@ MULTIMATERIALFILTERS_EXPORT std::string mmMeshFormatList();
 /**
  * Write the material blocks: `output` ending in .vtm gets a multiblock file and its pieces
  * (mmWriteVtm; `format` must be empty), any other name is a directory (created if missing) of
- * one `material_NAME.FORMAT` file per block, `format` empty meaning vtp. Returns false with a
- * one-line reason.
+ * one `material_NAME.FORMAT` file per block, `format` empty meaning vtp. Every file is staged
+ * in `files` (see mmOutputFiles: nothing appears before its Commit). Returns false with a
+ * one-line reason ("no space left on device while writing 'FILE'" on a full disk).
  */
+MULTIMATERIALFILTERS_EXPORT bool mmWriteMeshes(vtkMultiBlockDataSet* meshes,
+  const std::string& output, const std::string& format, mmOutputFiles& files, std::string& error);
+/// mmWriteMeshes with a set of its own, committed when every file is written.
 MULTIMATERIALFILTERS_EXPORT bool mmWriteMeshes(vtkMultiBlockDataSet* meshes,
   const std::string& output, const std::string& format, std::string& error);
 
 /**
- * The .vtm writer: VTK's vtkXMLMultiBlockDataWriter writes the collection file as always, its
- * pieces are written in parallel (mm::SetNumberOfThreads), largest first, each by a writer set
- * up as the multiblock writer sets up its own, so the files are those VTK writes sequentially.
- * An empty multiblock gives a valid empty collection (VTK writes nothing for one).
+ * The .vtm writer: VTK's vtkXMLMultiBlockDataWriter writes the collection as always (to a
+ * string), its pieces are written in parallel (mm::SetNumberOfThreads), largest first, each by
+ * a writer set up as the multiblock writer sets up its own, so the bytes are those VTK writes
+ * sequentially. The collection is staged `last`: it appears after its pieces. An empty
+ * multiblock gives a valid empty collection (VTK writes nothing for one).
  */
+MULTIMATERIALFILTERS_EXPORT bool mmWriteVtm(
+  vtkMultiBlockDataSet* meshes, const std::string& file, mmOutputFiles& files, std::string& error);
+/// mmWriteVtm with a set of its own, committed when every file is written.
 MULTIMATERIALFILTERS_EXPORT bool mmWriteVtm(
   vtkMultiBlockDataSet* meshes, const std::string& file, std::string& error);
 
@@ -84,7 +93,11 @@ MULTIMATERIALFILTERS_EXPORT void mmSetXMLWriterDefaults(vtkXMLWriter* writer);
 
 /// True when `file` ends in an extension mmWriteLabelVolume writes (.vti, .nii, .nii.gz).
 MULTIMATERIALFILTERS_EXPORT bool mmIsLabelVolumeOutput(const std::string& file);
-/// Write a (cured) label volume as .vti or NIfTI. Returns false with a one-line reason.
+/// Write a (cured) label volume as .vti or NIfTI, staged in `files`. Returns false with a
+/// one-line reason.
+MULTIMATERIALFILTERS_EXPORT bool mmWriteLabelVolume(
+  vtkImageData* image, const std::string& file, mmOutputFiles& files, std::string& error);
+/// mmWriteLabelVolume with a set of its own, committed when the file is written.
 MULTIMATERIALFILTERS_EXPORT bool mmWriteLabelVolume(
   vtkImageData* image, const std::string& file, std::string& error);
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mmRunReport.h"
+#include "mmOutputFiles.h"
 
 #include "vtkAbstractArray.h"
 #include "vtkConstrainedGeometricFlow.h"
@@ -159,17 +160,10 @@ std::string mmRunReportJson(const mmRunReport& r)
   return Json::writeString(builder, root) + "\n";
 }
 
-bool mmWriteRunReport(const mmRunReport& report, const std::string& file, std::string& error)
+bool mmWriteRunReport(
+  const mmRunReport& report, const std::string& file, mmOutputFiles& files, std::string& error)
 {
-  std::ofstream js(file);
-  if (js)
-    js << mmRunReportJson(report);
-  if (!js.good())
-  {
-    error = "cannot write '" + file + "'";
-    return false;
-  }
-  return true;
+  return files.Write(file, mmRunReportJson(report), error);
 }
 
 std::string mmRunReportSummary(const mmRunReport& r)

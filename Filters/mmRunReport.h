@@ -25,6 +25,7 @@ class vtkConstrainedGeometricFlow;
 class vtkMultiBlockDataSet;
 class vtkNonManifoldCure;
 class vtkTable;
+class mmOutputFiles;
 
 struct mmRunReport
 {
@@ -40,9 +41,10 @@ struct mmRunReport
 
 /// The report as JSON text.
 MULTIMATERIALFILTERS_EXPORT std::string mmRunReportJson(const mmRunReport& report);
-/// Write mmRunReportJson to `file`; false with a one-line reason.
+/// Write mmRunReportJson to `file`, staged in `files` (mmOutputFiles); false with a one-line
+/// reason.
 MULTIMATERIALFILTERS_EXPORT bool mmWriteRunReport(
-  const mmRunReport& report, const std::string& file, std::string& error);
+  const mmRunReport& report, const std::string& file, mmOutputFiles& files, std::string& error);
 /// The console summary: times, cure figures, mesh checks, flow figures (several lines).
 MULTIMATERIALFILTERS_EXPORT std::string mmRunReportSummary(const mmRunReport& report);
 

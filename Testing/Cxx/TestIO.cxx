@@ -5,6 +5,7 @@
 // every per-material format, the cured-label writer, and the --stats JSON parsed back.
 #include "Kernels/mmParallel.h"
 #include "mmIO.h"
+#include "mmOutputFiles.h"
 #include "mmPhantoms.h"
 #include "mmRunReport.h"
 #include "mmTestHelpers.h"
@@ -28,6 +29,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <dirent.h>
@@ -285,7 +287,7 @@ TEST(Write, EveryFormatOneFilePerMaterial)
   EXPECT_EQ(error,
     "'" + (dir / "afile") + "' exists and is not a directory (use a .vtm name or a directory)");
   EXPECT_FALSE(mmWriteLabelVolume(Phantom(), dir / "afile/x.vti", error));
-  EXPECT_EQ(error, "cannot write '" + (dir / "afile/x.vti") + "'");
+  EXPECT_EQ(error, "cannot write '" + (dir / "afile/x.vti") + "': Not a directory");
   EXPECT_FALSE(mmIsLabelVolumeOutput("x.mha"));
 }
 
@@ -349,4 +351,86 @@ TEST(Report, JsonHoldsTheFigures)
   const std::string summary = mmRunReportSummary(r);
   EXPECT_NE(summary.find("materials: " + std::to_string(t->GetNumberOfRows())), std::string::npos)
     << summary;
+}
+
+// mmOutputFiles: nothing is visible before Commit, Commit renames everything (the `last` ones
+// after the others), an uncommitted set removes its temporary files and the folders it
+// created, and files that existed are untouched until Commit replaces them.
+TEST(OutputFiles, StagedUntilCommit)
+{
+  TempDir dir;
+  {
+    std::ofstream(dir / "old.txt") << "old";
+    mmOutputFiles files;
+    std::string error;
+    ASSERT_TRUE(files.Write(dir / "old.txt", "new", error)) << error;
+    ASSERT_TRUE(files.Write(dir / "c.vtm", "collection", error, true)) << error;
+    ASSERT_EQ(mkdir((dir / "sub").c_str(), 0777), 0);
+    files.AddCreatedFolder(dir / "sub");
+    ASSERT_TRUE(files.Write(dir / "sub/p.vtp", "piece", error)) << error;
+    EXPECT_EQ(files.GetNumberOfFiles(), 3u);
+    // Before Commit: only hidden temporary names, and the old file as it was.
+    for (const std::string& f : Files(dir.Path))
+      EXPECT_TRUE(f == "old.txt" || f.find("/.") != std::string::npos || f[0] == '.') << f;
+    EXPECT_EQ(Bytes(dir / "old.txt"), "old");
+    ASSERT_TRUE(files.Commit(error)) << error;
+  }
+  EXPECT_EQ(Files(dir.Path), (std::vector<std::string>{ "c.vtm", "old.txt", "sub/p.vtp" }));
+  EXPECT_EQ(Bytes(dir / "old.txt"), "new");
+  EXPECT_EQ(Bytes(dir / "sub/p.vtp"), "piece");
+  {
+    mmOutputFiles files;
+    std::string error;
+    ASSERT_EQ(mkdir((dir / "made").c_str(), 0777), 0);
+    files.AddCreatedFolder(dir / "made");
+    ASSERT_TRUE(files.Write(dir / "made/x.vtp", "x", error)) << error;
+    ASSERT_TRUE(files.Write(dir / "old.txt", "newer", error)) << error;
+    // A write that fails: the folder does not exist.
+    EXPECT_FALSE(files.Write(dir / "nofolder/y.vtp", "y", error));
+    EXPECT_NE(error.find("cannot write '" + (dir / "nofolder/y.vtp") + "'"), std::string::npos)
+      << error;
+  } // destroyed without Commit
+  EXPECT_EQ(Files(dir.Path), (std::vector<std::string>{ "c.vtm", "old.txt", "sub/p.vtp" }));
+  EXPECT_EQ(Bytes(dir / "old.txt"), "new");
+  struct stat st;
+  EXPECT_NE(stat((dir / "made").c_str(), &st), 0) << "the created folder is still there";
+  // The temporary name keeps the extensions (writers choose by them) and hides the file.
+  mmOutputFiles files;
+  const std::string t = files.Stage(dir / "l.nii.gz");
+  EXPECT_EQ(t.rfind(dir / ".l.part-", 0), 0u) << t;
+  EXPECT_TRUE(mmEndsWith(t, ".nii.gz")) << t;
+  EXPECT_EQ(mmWriteFailure("/x/y.vtp", ENOSPC), "no space left on device while writing '/x/y.vtp'");
+}
+
+// The writers stage into the set: nothing appears before Commit, everything after, with the
+// bytes a direct write gives.
+TEST(OutputFiles, WritersStage)
+{
+  TempDir dir;
+  auto image = Phantom();
+  auto meshes = Meshes(image);
+  std::string error;
+  ASSERT_TRUE(mmWriteVtm(meshes, dir / "direct.vtm", error)) << error;
+  mmOutputFiles files;
+  ASSERT_TRUE(mmWriteVtm(meshes, dir / "direct2.vtm", files, error)) << error;
+  ASSERT_TRUE(mmWriteLabelVolume(image, dir / "l.vti", files, error)) << error;
+  ASSERT_TRUE(mmWriteMeshes(meshes, dir / "stl", "stl", files, error)) << error;
+  for (const std::string& f : Files(dir.Path))
+    EXPECT_TRUE(f.rfind("direct/", 0) == 0 || f == "direct.vtm" ||
+      f.find("/.") != std::string::npos || f[0] == '.')
+      << f;
+  ASSERT_TRUE(files.Commit(error)) << error;
+  const auto all = Files(dir.Path);
+  for (const std::string& f : all)
+    EXPECT_EQ(f.find(".part-"), std::string::npos) << f;
+  EXPECT_EQ(std::count(all.begin(), all.end(), "l.vti"), 1);
+  EXPECT_EQ(std::count_if(all.begin(), all.end(),
+              [](const std::string& f) { return f.rfind("direct2/", 0) == 0; }),
+    static_cast<long>(meshes->GetNumberOfBlocks()));
+  for (unsigned int b = 0; b < meshes->GetNumberOfBlocks(); ++b)
+  {
+    const std::string n = std::to_string(b);
+    EXPECT_EQ(
+      Bytes(dir / ("direct/direct_" + n + ".vtp")), Bytes(dir / ("direct2/direct2_" + n + ".vtp")));
+  }
 }
