@@ -23,3 +23,13 @@ add_test(NAME Install.Example
 set_tests_properties(Install.Example PROPERTIES TIMEOUT 600)
 add_test(NAME CLI.Usage COMMAND "${_py_dir}/TestCLI.sh" "$<TARGET_FILE:mmmesh>")
 add_test(NAME CLI.BadInput COMMAND "${_py_dir}/TestBadInputCLI.sh" "$<TARGET_FILE:mmmesh>")
+if(MM_BUILD_PLUGIN)
+  # Under MPI (issue 18 item 1): 2 ranks give together what 1 rank gives. Skipped (77) without
+  # mpirun or pvbatch.
+  find_program(MM_MPIRUN NAMES mpirun mpiexec)
+  find_program(MM_PVBATCH pvbatch)
+  add_test(NAME ParaView.MPI
+    COMMAND "${_py_dir}/TestMPI.sh" "${MM_MPIRUN}" "${MM_PVBATCH}" "${_plugin_dir}/MultiMaterialMeshing.so")
+  set_tests_properties(ParaView.MPI PROPERTIES ENVIRONMENT "PYTHONPATH=${_pypath}"
+    TIMEOUT 300 RUN_SERIAL ON SKIP_RETURN_CODE 77)
+endif()

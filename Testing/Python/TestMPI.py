@@ -1,0 +1,186 @@
+"""The filters under MPI: what the ranks output together must be what one rank outputs.
+
+Run by TestMPI.sh in three steps:
+  pvbatch TestMPI.py prepare DIR
+      writes DIR/phantom.vti (mm_synthetic.three_materials) and, when the atlas is installed,
+      DIR/brodmann.vti (binary inline data: Debian's expat rejects large appended sections);
+  mpirun -np N pvbatch --symmetric TestMPI.py run PLUGIN DIR TAG
+      every rank reads the .vti files with XMLImageDataReader (which really reads only the
+      rank's piece of the extent when asked for one), runs the one-click Multi-Material Mesh and
+      the four-step chain, and writes DIR/TAG-rank<R>.json: per output, every leaf block of its
+      local piece (name, cells, points, md5 of points + connectivity) and table rows;
+  /usr/bin/python3 TestMPI.py compare DIR SERIAL_TAG PARALLEL_TAG
+      the union over the parallel ranks against the serial run: same blocks (count, names) on
+      every rank, per-block and total cells, and the non-empty pieces' digests equal the serial
+      block's, table rows in total. Exit 1 with the differences.
+"""
+import glob
+import hashlib
+import json
+import os
+import sys
+
+
+def prepare(d):
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from mm_synthetic import three_materials
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+
+    def write(image, name):
+        w = vtkXMLImageDataWriter()
+        w.SetFileName(os.path.join(d, name))
+        w.SetInputData(image)
+        w.SetDataModeToBinary()
+        assert w.Write() == 1, name
+
+    write(three_materials(), 'phantom.vti')
+    brodmann = '/usr/share/mricron/templates/brodmann.nii.gz'
+    if os.path.exists(brodmann):
+        from vtkmodules.vtkIOImage import vtkNIFTIImageReader
+        r = vtkNIFTIImageReader()
+        r.SetFileName(brodmann)
+        r.Update()
+        write(r.GetOutput(), 'brodmann.vti')
+
+
+def summarize_blocks(mb):
+    from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet
+    it = mb.NewTreeIterator()
+    it.VisitOnlyLeavesOn()
+    it.SkipEmptyNodesOff()
+    blocks = []
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        pd = it.GetCurrentDataObject()
+        md = it.GetCurrentMetaData() if it.HasCurrentMetaData() else None
+        name = md.Get(vtkCompositeDataSet.NAME()) if md and md.Has(vtkCompositeDataSet.NAME()) \
+            else str(it.GetCurrentFlatIndex())
+        b = {'name': name, 'cells': 0, 'points': 0, 'digest': ''}
+        if pd is not None:
+            b['cells'] = pd.GetNumberOfCells()
+            b['points'] = pd.GetNumberOfPoints()
+            h = hashlib.md5()
+            if pd.GetNumberOfPoints():
+                h.update(memoryview(pd.GetPoints().GetData()).tobytes())
+            polys = pd.GetPolys()
+            if polys and polys.GetNumberOfCells():
+                h.update(memoryview(polys.GetConnectivityArray()).tobytes())
+                h.update(memoryview(polys.GetOffsetsArray()).tobytes())
+            b['digest'] = h.hexdigest()
+        blocks.append(b)
+        it.GoToNextItem()
+    return blocks
+
+
+def run(plugin, d, tag):
+    from paraview.simple import LoadPlugin, XMLImageDataReader
+    from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    LoadPlugin(plugin, remote=False, ns=globals())
+    ctrl = vtkMultiProcessController.GetGlobalController()
+    rank, size = ctrl.GetLocalProcessId(), ctrl.GetNumberOfProcesses()
+    out = {'rank': rank, 'size': size, 'outputs': {}}
+
+    def local(proxy, port=0):
+        proxy.UpdatePipeline()
+        return proxy.GetClientSideObject().GetOutputDataObject(port)
+
+    def record(key, proxy, port=0):
+        out['outputs'][key] = {'blocks': summarize_blocks(local(proxy, port))}
+
+    def record_table(key, proxy, port=0):
+        out['outputs'][key] = {'rows': local(proxy, port).GetNumberOfRows()}
+
+    cases = [('phantom', 'labels', 8, 10)]
+    if os.path.exists(os.path.join(d, 'brodmann.vti')):
+        cases.append(('brodmann', 'NIFTI', 64, 8))
+    for name, array, min_region, iterations in cases:
+        reader = XMLImageDataReader(FileName=[os.path.join(d, name + '.vti')])
+        mesh = MultiMaterialMesh(Input=reader)  # noqa: F821 (from the plugin)
+        mesh.Labels = ['POINTS', array]
+        mesh.MinimumRegionSize = min_region
+        mesh.NumberOfIterations = iterations
+        record(name + ' one-click', mesh)
+        record_table(name + ' one-click quality', mesh, 2)
+        tiny = TinyRegionCure(Input=reader)  # noqa: F821
+        tiny.Labels = ['POINTS', array]
+        tiny.MinimumRegionSize = min_region
+        nm = NonManifoldCure(Input=tiny)  # noqa: F821
+        nm.Labels = ['POINTS', array]
+        nm.MinimumRegionSize = min_region
+        part = MultiMaterialPartition(Input=nm)  # noqa: F821
+        part.Labels = ['POINTS', array]
+        flow = ConstrainedGeometricFlow(Input=part)  # noqa: F821
+        flow.NumberOfIterations = iterations
+        record(name + ' chain flow', flow)
+        if name == 'phantom':  # the partition and the report alone (each re-runs upstream)
+            record(name + ' chain partition', part)
+            record(name + ' chain partition patches', part, 1)
+            quality = MultiMaterialMeshQuality(Input=flow)  # noqa: F821
+            record_table(name + ' chain quality', quality)
+    with open(os.path.join(d, '%s-rank%d.json' % (tag, rank)), 'w') as f:
+        json.dump(out, f, indent=1)
+    print('rank %d of %d: %s' % (rank, size, ', '.join(
+        '%s %d blocks/%d cells' % (k, len(v['blocks']), sum(b['cells'] for b in v['blocks']))
+        if 'blocks' in v else '%s %d rows' % (k, v['rows']) for k, v in out['outputs'].items())))
+
+
+def load(d, tag):
+    ranks = []
+    for p in sorted(glob.glob(os.path.join(d, tag + '-rank*.json'))):
+        with open(p) as f:
+            ranks.append(json.load(f))
+    assert ranks and len(ranks) == ranks[0]['size'], 'missing rank files for ' + tag
+    return sorted(ranks, key=lambda r: r['rank'])
+
+
+def compare(d, serial_tag, parallel_tag):
+    serial, = load(d, serial_tag)
+    ranks = load(d, parallel_tag)
+    failures = []
+    for key, ref in serial['outputs'].items():
+        pieces = [r['outputs'][key] for r in ranks]
+        if 'rows' in ref:
+            rows = [p['rows'] for p in pieces]
+            print('%-34s serial %d rows; %d ranks %d rows %s' % (key, ref['rows'], len(ranks),
+                                                                 sum(rows), rows))
+            if sum(rows) != ref['rows']:
+                failures.append('%s: %d rows, serial %d' % (key, sum(rows), ref['rows']))
+            continue
+        sb = ref['blocks']
+        names = []
+        for p in pieces:
+            names += [b['name'] for b in p['blocks'] if b['name'] not in names]
+        cells = sum(b['cells'] for p in pieces for b in p['blocks'])
+        print('%-34s serial %d blocks/%d cells; %d ranks %d blocks/%d cells (%s)' % (
+            key, len(sb), sum(b['cells'] for b in sb), len(ranks), len(names), cells,
+            ', '.join('%d/%d' % (len(p['blocks']), sum(b['cells'] for b in p['blocks']))
+                      for p in pieces)))
+        for r, p in enumerate(pieces):
+            if [b['name'] for b in p['blocks']] != [b['name'] for b in sb]:
+                failures.append('%s: rank %d has blocks %s, serial %s' % (
+                    key, r, [b['name'] for b in p['blocks']], [b['name'] for b in sb]))
+        if cells != sum(b['cells'] for b in sb):
+            failures.append('%s: %d cells, serial %d' % (key, cells, sum(b['cells'] for b in sb)))
+        for b in sb:
+            mine = [m for p in pieces for m in p['blocks'] if m['name'] == b['name'] and m['cells']]
+            if [m['digest'] for m in mine] != [b['digest']]:
+                failures.append('%s: block %s: %d cells in %d pieces, serial %d (points or '
+                                'connectivity differ)' % (key, b['name'], sum(m['cells'] for m in mine),
+                                                          len(mine), b['cells']))
+    for f in failures[:40]:
+        print('FAIL ' + f)
+    if len(failures) > 40:
+        print('FAIL ... %d more' % (len(failures) - 40))
+    return 1 if failures else 0
+
+
+if __name__ == '__main__':
+    what = sys.argv[1]
+    if what == 'prepare':
+        prepare(sys.argv[2])
+    elif what == 'run':
+        run(*sys.argv[2:5])
+    elif what == 'compare':
+        sys.exit(compare(*sys.argv[2:5]))
+    else:
+        sys.exit('usage: TestMPI.py prepare DIR | run PLUGIN DIR TAG | compare DIR SERIAL PARALLEL')

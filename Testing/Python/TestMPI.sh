@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The filters under MPI (issue 18 item 1): run TestMPI.py's pipelines with pvbatch on 1 rank and
+# under `mpirun -np 2`, and compare what the two ranks output together with the serial result
+# (blocks, names, cells per block, point and connectivity digests, table rows).
+# Usage: TestMPI.sh MPIRUN PVBATCH PLUGIN.so. Without mpirun or pvbatch: skipped (exit 77), or
+# failed when MM_REQUIRE_ALL_TESTS=1 (CI sets it).
+set -u
+MPIRUN=$1
+PVBATCH=$2
+PLUGIN=$3
+if [ ! -x "$MPIRUN" ] || [ ! -x "$PVBATCH" ]; then
+  if [ "${MM_REQUIRE_ALL_TESTS:-0}" = 1 ]; then
+    echo "FAIL: mpirun or pvbatch missing (MM_REQUIRE_ALL_TESTS=1)"; exit 1
+  fi
+  echo "SKIP: mpirun ('$MPIRUN') or pvbatch ('$PVBATCH') missing"; exit 77
+fi
+HERE=$(cd "$(dirname "$0")" && pwd)
+DIR=$(mktemp -d /tmp/mmTestMPI-XXXXXX)
+trap 'rm -rf "$DIR"' EXIT
+MPI=("$MPIRUN" --allow-run-as-root --oversubscribe)
+"$PVBATCH" "$HERE/TestMPI.py" prepare "$DIR" || { echo "FAIL: prepare"; exit 1; }
+for n in 1 2; do
+  "${MPI[@]}" -np $n "$PVBATCH" --symmetric "$HERE/TestMPI.py" run "$PLUGIN" "$DIR" np$n ||
+    { echo "FAIL: the run on $n ranks"; exit 1; }
+done
+/usr/bin/python3 "$HERE/TestMPI.py" compare "$DIR" np1 np2
