@@ -8,6 +8,7 @@
 #include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkDataObjectTreeIterator.h"
+#include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdTypeArray.h"
@@ -176,6 +177,39 @@ vtkSmartPointer<vtkPolyData> MakeMesh(const mm::InterfaceComplex& c, const std::
   }
   return mesh;
 }
+
+// Material l's block: its triangles (entries) as MakeMesh builds them, plus field data "Label"
+// and "VoxelVolume".
+vtkSmartPointer<vtkPolyData> MaterialMesh(const mm::InterfaceComplex& c,
+  const std::int64_t* entries, std::int64_t count, std::vector<std::int32_t>& local,
+  std::vector<std::int32_t>& stamp, const mmComplexLabels& labels, std::int32_t l)
+{
+  auto mesh = MakeMesh(c, entries, count, local, stamp, l, labels, l, true);
+  mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
+  if (static_cast<std::size_t>(l) < labels.Counts.size())
+  {
+    vtkNew<vtkDoubleArray> vv;
+    vv->SetName("VoxelVolume");
+    vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
+    mesh->GetFieldData()->AddArray(vv);
+  }
+  return mesh;
+}
+
+// Interface (inner, outer)'s block, block number `block`, and its name.
+vtkSmartPointer<vtkPolyData> PatchMesh(const mm::InterfaceComplex& c, const std::int64_t* entries,
+  std::int64_t count, std::vector<std::int32_t>& local, std::vector<std::int32_t>& stamp,
+  std::int32_t block, const mmComplexLabels& labels, std::int32_t inner, std::int32_t outer)
+{
+  auto mesh = MakeMesh(c, entries, count, local, stamp, block, labels, inner, false);
+  mesh->GetFieldData()->AddArray(LabelTuple(labels, "BoundaryLabels", inner, outer, 2));
+  return mesh;
+}
+
+std::string PatchName(const mmComplexLabels& labels, std::int32_t inner, std::int32_t outer)
+{
+  return Name(labels, inner) + "_" + Name(labels, outer);
+}
 } // namespace
 
 void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& labels,
@@ -207,17 +241,8 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
         stamp[w].assign(c.NumberOfPoints(), -2);
       }
       const std::int64_t b = groups.Begin(l), e = groups.End(l);
-      auto mesh =
-        MakeMesh(c, groups.Triangles.data() + b, e - b, local[w], stamp[w], l, labels, l, true);
-      mesh->GetFieldData()->AddArray(LabelTuple(labels, "Label", l, 0, 1));
-      if (static_cast<std::size_t>(l) < labels.Counts.size())
-      {
-        vtkNew<vtkDoubleArray> vv;
-        vv->SetName("VoxelVolume");
-        vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
-        mesh->GetFieldData()->AddArray(vv);
-      }
-      meshes[static_cast<std::size_t>(l)] = mesh;
+      meshes[static_cast<std::size_t>(l)] =
+        MaterialMesh(c, groups.Triangles.data() + b, e - b, local[w], stamp[w], labels, l);
     });
   unsigned int block = 0;
   for (const std::int32_t l : materials)
@@ -250,16 +275,87 @@ void mmComplexToPatches(
     std::size_t e = s + 1;
     while (e < nt && c.Inner[order[e] >> 1] == c.Inner[t0] && c.Outer[order[e] >> 1] == c.Outer[t0])
       ++e;
-    auto mesh = MakeMesh(c, order.data() + s, static_cast<std::int64_t>(e - s), local, stamp,
-      static_cast<std::int32_t>(block), labels, c.Inner[t0], false);
-    mesh->GetFieldData()->AddArray(
-      LabelTuple(labels, "BoundaryLabels", c.Inner[t0], c.Outer[t0], 2));
-    out->SetBlock(block, mesh);
-    const std::string name = Name(labels, c.Inner[t0]) + "_" + Name(labels, c.Outer[t0]);
-    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), name.c_str());
+    out->SetBlock(block,
+      PatchMesh(c, order.data() + s, static_cast<std::int64_t>(e - s), local, stamp,
+        static_cast<std::int32_t>(block), labels, c.Inner[t0], c.Outer[t0]));
+    out->GetMetaData(block)->Set(
+      vtkCompositeDataSet::NAME(), PatchName(labels, c.Inner[t0], c.Outer[t0]).c_str());
     ++block;
     s = e;
   }
+}
+
+void mmEmptyMaterials(const std::vector<std::pair<std::int32_t, std::int32_t>>& interfaces,
+  const mmComplexLabels& labels, bool includeBackground, vtkMultiBlockDataSet* out)
+{
+  out->Initialize();
+  // A material has a block when it has a triangle, i.e. when it is on a side of an interface.
+  std::vector<std::int32_t> materials;
+  for (const auto& ab : interfaces)
+    for (const std::int32_t l : { ab.first, ab.second })
+      if (l >= 0 && (l != labels.Background || includeBackground))
+        materials.push_back(l);
+  std::sort(materials.begin(), materials.end());
+  materials.erase(std::unique(materials.begin(), materials.end()), materials.end());
+  const mm::InterfaceComplex none;
+  std::vector<std::int32_t> local, stamp;
+  unsigned int block = 0;
+  for (const std::int32_t l : materials)
+  {
+    out->SetBlock(block, MaterialMesh(none, nullptr, 0, local, stamp, labels, l));
+    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), Name(labels, l).c_str());
+    ++block;
+  }
+}
+
+void mmEmptyPatches(const std::vector<std::pair<std::int32_t, std::int32_t>>& interfaces,
+  const mmComplexLabels& labels, vtkMultiBlockDataSet* out)
+{
+  out->Initialize();
+  const mm::InterfaceComplex none;
+  std::vector<std::int32_t> local, stamp;
+  unsigned int block = 0;
+  for (const auto& ab : interfaces)
+  {
+    out->SetBlock(block,
+      PatchMesh(none, nullptr, 0, local, stamp, static_cast<std::int32_t>(block), labels, ab.first,
+        ab.second));
+    out->GetMetaData(block)->Set(
+      vtkCompositeDataSet::NAME(), PatchName(labels, ab.first, ab.second).c_str());
+    ++block;
+  }
+}
+
+void mmEmptyLike(vtkMultiBlockDataSet* in, vtkMultiBlockDataSet* out)
+{
+  out->Initialize();
+  out->CopyStructure(in);
+  vtkSmartPointer<vtkDataObjectTreeIterator> it;
+  it.TakeReference(in->NewTreeIterator());
+  it->VisitOnlyLeavesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataSet* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+    if (!leaf)
+      continue;
+    vtkSmartPointer<vtkDataSet> empty = vtkSmartPointer<vtkDataSet>::Take(leaf->NewInstance());
+    if (auto* pd = vtkPolyData::SafeDownCast(empty))
+    {
+      vtkNew<vtkPoints> points;
+      points->SetDataTypeToDouble();
+      pd->SetPoints(points);
+      vtkNew<vtkCellArray> polys;
+      pd->SetPolys(polys);
+    }
+    // The same arrays (and attribute roles) with no tuples; the field data as it is.
+    empty->GetPointData()->CopyAllOn();
+    empty->GetPointData()->CopyAllocate(leaf->GetPointData(), 0);
+    empty->GetCellData()->CopyAllOn();
+    empty->GetCellData()->CopyAllocate(leaf->GetCellData(), 0);
+    empty->GetFieldData()->ShallowCopy(leaf->GetFieldData());
+    out->SetDataSet(it, empty);
+  }
+  out->GetFieldData()->ShallowCopy(in->GetFieldData());
 }
 
 namespace

@@ -16,6 +16,7 @@
 #include "vtkType.h" // For vtkIdType
 
 #include <string>
+#include <utility> // For std::pair
 #include <vector>
 
 class vtkDataArray;
@@ -42,6 +43,22 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
 /// One block per interface patch (A, B), each interface once.
 void mmComplexToPatches(
   const mm::InterfaceComplex& c, const mmComplexLabels& labels, vtkMultiBlockDataSet* out);
+
+/**
+ * The blocks mmComplexToMaterials / mmComplexToPatches would make from a complex whose
+ * interfaces are `interfaces` (mm::InterfacePairs: the (Inner, Outer) pairs, ascending), with no
+ * points and no cells: the same blocks in the same order, names, arrays (no tuples) and field
+ * data. For a piece that leaves the meshes to piece 0 (see mmOutputPiece).
+ */
+void mmEmptyMaterials(const std::vector<std::pair<std::int32_t, std::int32_t>>& interfaces,
+  const mmComplexLabels& labels, bool includeBackground, vtkMultiBlockDataSet* out);
+void mmEmptyPatches(const std::vector<std::pair<std::int32_t, std::int32_t>>& interfaces,
+  const mmComplexLabels& labels, vtkMultiBlockDataSet* out);
+
+/// `out` gets `in`'s structure (block names and metadata, multiblock field data) with every leaf
+/// dataset replaced by an empty one of its type: the same point and cell arrays with no tuples,
+/// the same field data.
+void mmEmptyLike(vtkMultiBlockDataSet* in, vtkMultiBlockDataSet* out);
 
 /// The value of component `component` of tuple `tuple` of an integral label array, exact for
 /// every 64-bit value (long double has a 64-bit mantissa on x86-64); other arrays through

@@ -6,11 +6,14 @@
 #include "vtkAlgorithm.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
+#include "vtkExecutive.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkSetGet.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+
+#include <algorithm>
 
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
@@ -76,13 +79,31 @@ int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
 int mmRequestWholeInputExtent(vtkInformationVector** inputVector)
 {
   vtkInformation* in = inputVector[0]->GetInformationObject(0);
-  if (!in || !in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  if (!in)
     return 1;
-  int whole[6];
-  in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
+  if (in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    int whole[6];
+    in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+    in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
+  }
   in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
   in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
   in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
   return 1;
+}
+
+int mmOutputPiece(vtkInformation* request, vtkInformationVector* outputVector)
+{
+  int port = request && request->Has(vtkExecutive::FROM_OUTPUT_PORT())
+    ? request->Get(vtkExecutive::FROM_OUTPUT_PORT())
+    : 0;
+  if (port < 0 || port >= outputVector->GetNumberOfInformationObjects())
+    port = 0;
+  vtkInformation* out = outputVector->GetInformationObject(port);
+  if (!out || !out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) ||
+    !out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()) ||
+    out->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()) <= 1)
+    return 0;
+  return std::max(0, out->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()));
 }

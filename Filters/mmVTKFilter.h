@@ -17,6 +17,7 @@
 class vtkAlgorithm;
 class vtkDataArray;
 class vtkImageData;
+class vtkInformation;
 class vtkInformationVector;
 struct mmLabelField;
 
@@ -38,11 +39,20 @@ mm::ProgressFunction mmProgress(
   vtkAlgorithm* self, double lo = 0.0, double hi = 1.0, bool* aborted = nullptr);
 
 /**
- * For a global step on an image input: ask the input (port 0) for its whole extent, whatever
- * piece or sub-extent the consumer asked for, so that the result does not depend on the request.
- * The output keeps the whole extent (the executive hands the consumer what it asked for).
+ * For a global step: ask the input (port 0) for all of it, whatever piece or sub-extent the
+ * consumer asked for, so that the result does not depend on the request: piece 0 of 1, no ghost
+ * levels, and the whole extent when the input is structured (an image). An image output keeps
+ * the whole extent (the executive hands the consumer what it asked for).
  */
 int mmRequestWholeInputExtent(vtkInformationVector** inputVector);
+
+/**
+ * The piece asked of `self`'s output: UPDATE_PIECE_NUMBER of the output port the request came
+ * from (vtkExecutive::FROM_OUTPUT_PORT, else port 0), 0 when the request is for 1 piece or has
+ * no piece. The global steps compute their whole result in piece 0 and give every other piece
+ * the same block structure with empty datasets, so the pieces together are the serial result.
+ */
+int mmOutputPiece(vtkInformation* request, vtkInformationVector* outputVector);
 
 /**
  * The cure filters' RequestData up to their statistics: the output image (port 0) becomes a

@@ -48,8 +48,14 @@ void AddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffi
 vtkConstrainedGeometricFlow::vtkConstrainedGeometricFlow() = default;
 vtkConstrainedGeometricFlow::~vtkConstrainedGeometricFlow() = default;
 
+int vtkConstrainedGeometricFlow::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return mmRequestWholeInputExtent(inputVector);
+}
+
 int vtkConstrainedGeometricFlow::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkMultiBlockDataSet* input = vtkMultiBlockDataSet::GetData(inputVector[0]);
   vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector);
@@ -61,6 +67,12 @@ int vtkConstrainedGeometricFlow::RequestData(
   {
     vtkErrorMacro("Input and output must be vtkMultiBlockDataSet.");
     return 0;
+  }
+  if (mmOutputPiece(request, outputVector) > 0)
+  {
+    // Piece 0 holds the smoothed meshes; this piece gets the same blocks, empty.
+    mmEmptyLike(input, output);
+    return 1;
   }
   // MM_FLOW_TIMING=1 prints the filter's own phases (conversions, quality) to stderr.
   mm::PhaseTimer timer("flow filter", "MM_FLOW_TIMING");

@@ -30,6 +30,19 @@
  * the multiblock's field data gets the same for all triangles plus "FlowIterations",
  * "RejectedMoves", "IntersectionRepairs", "MaximumRelativeVolumeError".
  *
+ * Pieces (MPI, streaming): the flow is global (every shared vertex moves once, for all the
+ * blocks that hold it). It asks its input for piece 0 of 1, no ghost levels, whatever it is
+ * asked for, so it always smooths the whole complex. Piece 0 of its output (and a request for
+ * 1 piece) gets the smoothed meshes; every other piece p > 0 of N gets the input's structure
+ * (blocks, names, multiblock field data) with empty blocks: no points and no cells, the same
+ * point and cell arrays with no tuples, the blocks' field data as in the input (the quality
+ * figures above are computed with the meshes, in piece 0 only); the flow does not run there.
+ * Empty input blocks (the partition's pieces p > 0, for instance) give the same structure with
+ * empty blocks, no error.
+ *
+ * @warning Upstream filters run whole on every rank for the flow's request; the flow itself is
+ * not distributed yet (piece 0 does all of it).
+ *
  * Time: TimeStep is in units of h^4, h the voxel size (field data "VoxelSize" of the partition,
  * else the mean shortest triangle edge), so results do not depend on the spacing's unit.
  *
@@ -144,6 +157,8 @@ protected:
   ~vtkConstrainedGeometricFlow() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The flow is global: piece 0 of 1 of the input, whatever piece is asked for.
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int NumberOfIterations = 8;
   double TimeStep = 0.7;

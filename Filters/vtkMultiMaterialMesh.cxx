@@ -3,6 +3,7 @@
 
 #include "Kernels/mmTiming.h"
 #include "mmIO.h"
+#include "mmVTKFilter.h"
 
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
@@ -16,6 +17,7 @@
 #include "vtkMultiMaterialPartition.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkObjectFactory.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTable.h"
 
 #include <algorithm>
@@ -136,7 +138,14 @@ int vtkMultiMaterialMesh::FillOutputPortInformation(int port, vtkInformation* in
   return 1;
 }
 
-bool vtkMultiMaterialMesh::RunStage(vtkAlgorithm* stage, double lo, double hi, double& seconds)
+int vtkMultiMaterialMesh::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return mmRequestWholeInputExtent(inputVector);
+}
+
+bool vtkMultiMaterialMesh::RunStage(
+  vtkAlgorithm* stage, double lo, double hi, double& seconds, int piece, int pieces)
 {
   mm::PhaseTimer stopwatch("multi-material mesh", nullptr);
   vtkNew<StageProgress> progress;
@@ -147,7 +156,10 @@ bool vtkMultiMaterialMesh::RunStage(vtkAlgorithm* stage, double lo, double hi, d
   errors->Watch(stage);
   const unsigned long progressTag = stage->AddObserver(vtkCommand::ProgressEvent, progress);
   stage->SetAbortExecute(0);
-  stage->Update();
+  if (pieces > 1)
+    stage->UpdatePiece(piece, pieces, 0);
+  else
+    stage->Update();
   stage->RemoveObserver(progressTag);
   stage->RemoveObservers(vtkCommand::ErrorEvent, errors);
   stage->GetExecutive()->RemoveObservers(vtkCommand::ErrorEvent, errors);
@@ -161,7 +173,7 @@ bool vtkMultiMaterialMesh::RunStage(vtkAlgorithm* stage, double lo, double hi, d
 }
 
 int vtkMultiMaterialMesh::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector, 0);
@@ -177,6 +189,13 @@ int vtkMultiMaterialMesh::RequestData(
   output->Initialize();
   labels->Initialize();
   quality->Initialize();
+  // Piece p > 0 of N: the stages for that piece (the partition, the flow and the report then
+  // give the blocks and columns without the meshes); piece 0 or a whole request: as always.
+  const int piece = mmOutputPiece(request, outputVector);
+  const int pieces = piece > 0
+    ? outputVector->GetInformationObject(0)->Get(
+        vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    : 1;
   // The stages read a copy: their pipelines stay apart from the one this filter is in.
   vtkNew<vtkImageData> image;
   image->ShallowCopy(input);
@@ -187,7 +206,7 @@ int vtkMultiMaterialMesh::RequestData(
     this->CureFilter->SetInputData(image);
     this->CureFilter->SetInputArrayToProcess(0, selection);
     this->CureFilter->SetBackgroundLabel(this->BackgroundLabel);
-    if (!this->RunStage(this->CureFilter, 0.0, 0.3, this->CureTime))
+    if (!this->RunStage(this->CureFilter, 0.0, 0.3, this->CureTime, piece, pieces))
       return this->GetAbortExecute() ? 1 : 0;
     cured = this->CureFilter->GetOutput();
   }
@@ -195,14 +214,14 @@ int vtkMultiMaterialMesh::RequestData(
   this->PartitionFilter->SetInputData(cured);
   this->PartitionFilter->SetInputArrayToProcess(0, selection);
   this->PartitionFilter->SetBackgroundLabel(this->BackgroundLabel);
-  if (!this->RunStage(this->PartitionFilter, 0.3, 0.45, this->PartitionTime))
+  if (!this->RunStage(this->PartitionFilter, 0.3, 0.45, this->PartitionTime, piece, pieces))
     return this->GetAbortExecute() ? 1 : 0;
   vtkMultiBlockDataSet* meshes = this->PartitionFilter->GetOutput(0);
   if (this->Smooth)
   {
     this->FlowFilter->SetInputData(meshes);
     this->FlowFilter->SetBackgroundLabel(this->BackgroundLabel);
-    if (!this->RunStage(this->FlowFilter, 0.45, 0.95, this->FlowTime))
+    if (!this->RunStage(this->FlowFilter, 0.45, 0.95, this->FlowTime, piece, pieces))
       return this->GetAbortExecute() ? 1 : 0;
     meshes = this->FlowFilter->GetOutput();
   }
@@ -210,7 +229,7 @@ int vtkMultiMaterialMesh::RequestData(
   if (this->ComputeQuality)
   {
     this->QualityFilter->SetInputData(meshes);
-    if (!this->RunStage(this->QualityFilter, 0.95, 1.0, this->QualityTime))
+    if (!this->RunStage(this->QualityFilter, 0.95, 1.0, this->QualityTime, piece, pieces))
       return this->GetAbortExecute() ? 1 : 0;
     quality->ShallowCopy(this->QualityFilter->GetOutput());
   }

@@ -26,6 +26,18 @@
  * A stage's error is reported as this filter's error with the stage's message; abort and
  * progress are passed through (the cures 0-30 %, partition 30-45 %, flow 45-95 %).
  *
+ * Pieces (MPI, streaming): the filter is global. It asks its input for the whole extent, piece
+ * 0 of 1, no ghost levels, whatever it is asked for. Piece 0 (and a request for 1 piece) runs
+ * every stage on the whole volume: ports 0 and 2 hold all the meshes and rows. Every other
+ * piece p > 0 of N runs the cures (their result gives the block structure) and the stages for
+ * piece p, which skip their work: port 0 gets the same blocks (names, arrays, the partition's
+ * field data) with no points and no cells, port 2 the same columns with no rows. So the pieces
+ * together are exactly the serial output. Port 1, the cured label image, is the whole image on
+ * every piece (as vtkNonManifoldCure's output).
+ *
+ * @warning Every rank reads the whole image and runs the cures; the meshing and the flow are not
+ * distributed yet (piece 0 does all of them).
+ *
  * @sa vtkTinyRegionCure vtkNonManifoldCure vtkMultiMaterialPartition vtkConstrainedGeometricFlow
  * vtkMultiMaterialMeshQuality
  */
@@ -127,6 +139,8 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The pipeline is global: the whole input extent, whatever piece or extent is asked for.
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   bool Cure = true;
   bool Smooth = true;
@@ -140,8 +154,10 @@ protected:
 private:
   vtkMultiMaterialMesh(const vtkMultiMaterialMesh&) = delete;
   void operator=(const vtkMultiMaterialMesh&) = delete;
-  /// Run one stage: progress mapped to [lo, hi], abort passed on, errors reported as ours.
-  bool RunStage(vtkAlgorithm* stage, double lo, double hi, double& seconds);
+  /// Run one stage: progress mapped to [lo, hi], abort passed on, errors reported as ours;
+  /// updated for piece `piece` of `pieces` when pieces > 1, else whole.
+  bool RunStage(
+    vtkAlgorithm* stage, double lo, double hi, double& seconds, int piece = 0, int pieces = 1);
   vtkMTimeType StagesMTime();
 
   vtkNew<vtkNonManifoldCure> CureFilter;

@@ -4,6 +4,7 @@
 #include "Kernels/mmMeshChecks.h"
 #include "Kernels/mmParallel.h"
 #include "mmVTKComplex.h"
+#include "mmVTKFilter.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -41,8 +42,14 @@ int vtkMultiMaterialMeshQuality::FillInputPortInformation(int, vtkInformation* i
   return 1;
 }
 
+int vtkMultiMaterialMeshQuality::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return mmRequestWholeInputExtent(inputVector);
+}
+
 int vtkMultiMaterialMeshQuality::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkMultiBlockDataSet* input = vtkMultiBlockDataSet::GetData(inputVector[0]);
   vtkTable* output = vtkTable::GetData(outputVector);
@@ -75,6 +82,10 @@ int vtkMultiMaterialMeshQuality::RequestData(
     output->AddColumn(dbls.back());
   }
   output->AddColumn(shares);
+  if (mmOutputPiece(request, outputVector) > 0)
+  {
+    return 1; // piece 0 has the rows
+  }
 
   // The leaves in order (names from the tree), then every block's figures in parallel (each
   // task reads one block only), then the rows in order.

@@ -13,6 +13,13 @@
  * ShareBelow25Degrees, MeanRadiusRatio, SharesWith (labels across "BoundaryLabels", as text).
  * Topology trusts only connectivity; shown in ParaView's spreadsheet view; mmmesh --stats uses it.
  *
+ * Pieces (MPI, streaming): the report asks its input for piece 0 of 1, no ghost levels, so a
+ * material's row always describes its whole mesh. Piece 0 of the output (and a request for 1
+ * piece) gets every row; every other piece p > 0 of N gets the same columns with no rows, so
+ * the pieces together are the serial table (ParaView's spreadsheet shows each row once).
+ *
+ * @warning Upstream filters run whole on every rank for this request.
+ *
  * @sa vtkMultiMaterialPartition vtkConstrainedGeometricFlow
  */
 #ifndef vtkMultiMaterialMeshQuality_h
@@ -33,6 +40,8 @@ protected:
   ~vtkMultiMaterialMeshQuality() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The report is global: piece 0 of 1 of the input, whatever piece is asked for.
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
   vtkMultiMaterialMeshQuality(const vtkMultiMaterialMeshQuality&) = delete;

@@ -35,8 +35,14 @@ int vtkMultiMaterialPartition::FillInputPortInformation(int, vtkInformation* inf
   return 1;
 }
 
+int vtkMultiMaterialPartition::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return mmRequestWholeInputExtent(inputVector);
+}
+
 int vtkMultiMaterialPartition::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkMultiBlockDataSet* materials = vtkMultiBlockDataSet::GetData(outputVector, 0);
@@ -70,30 +76,44 @@ int vtkMultiMaterialPartition::RequestData(
   this->NumberOfNonManifoldVertices = nm.Vertices;
   this->NumberOfNonManifoldEdges = nm.Edges;
   timer.Lap("non-manifold count");
-  if (nm.Total() > 0)
+  const int piece = mmOutputPiece(request, outputVector);
+  if (nm.Total() > 0 && piece == 0)
   {
     vtkWarningMacro(<< "input is not manifold-cured: " << nm.Vertices
                     << " non-manifold vertices and " << nm.Edges
                     << " non-manifold edges; the meshes will not be 2-manifolds "
                     << "there (run vtkNonManifoldCure first)");
   }
-  mm::InterfaceComplex complex;
-  bool aborted = false;
-  mm::BuildFromVoxels(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels,
-    field.Map, complex, mmProgress(this, 0.0, 0.8, &aborted));
-  if (aborted)
-  {
-    return 1;
-  }
-  timer.Lap("faces (complex)");
   const mmComplexLabels labels = mmComplexLabelsOf(field);
-  mmComplexToMaterials(complex, labels, this->IncludeBackground, materials);
-  this->UpdateProgress(0.9);
-  timer.Lap("material blocks");
-  if (this->GenerateInterfacePatches)
+  if (piece > 0)
   {
-    mmComplexToPatches(complex, labels, patches);
-    timer.Lap("patch blocks");
+    // Piece 0 holds the meshes; this piece gets the same blocks, empty.
+    const auto interfaces = mm::InterfacePairs(
+      field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels);
+    mmEmptyMaterials(interfaces, labels, this->IncludeBackground, materials);
+    if (this->GenerateInterfacePatches)
+      mmEmptyPatches(interfaces, labels, patches);
+    timer.Lap("empty blocks (piece > 0)");
+  }
+  else
+  {
+    mm::InterfaceComplex complex;
+    bool aborted = false;
+    mm::BuildFromVoxels(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels,
+      field.Map, complex, mmProgress(this, 0.0, 0.8, &aborted));
+    if (aborted)
+    {
+      return 1;
+    }
+    timer.Lap("faces (complex)");
+    mmComplexToMaterials(complex, labels, this->IncludeBackground, materials);
+    this->UpdateProgress(0.9);
+    timer.Lap("material blocks");
+    if (this->GenerateInterfacePatches)
+    {
+      mmComplexToPatches(complex, labels, patches);
+      timer.Lap("patch blocks");
+    }
   }
   for (vtkMultiBlockDataSet* out : { materials, patches })
   {

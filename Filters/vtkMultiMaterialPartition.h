@@ -28,6 +28,17 @@
  * The multiblock's field data holds "NonManifoldVertices" and "NonManifoldEdges" (voxel surface
  * counts, all labels); when they are not 0 a warning says so and the meshes are not manifold.
  *
+ * Pieces (MPI, streaming): the partition is global. It asks its input for the whole extent,
+ * piece 0 of 1, no ghost levels, whatever it is asked for. Piece 0 of its output (and a request
+ * for 1 piece) gets all the meshes; every other piece p > 0 of N gets the same blocks in the
+ * same order, with the same names, arrays and field data, but no points and no cells (it only
+ * finds which interfaces exist, one pass over the voxel faces, and skips the meshing). So the
+ * pieces together are exactly the serial output, and ParaView shows each mesh once under any
+ * number of ranks.
+ *
+ * @warning Every rank still reads the whole label image and runs the cures upstream; the meshing
+ * itself is not distributed yet (piece 0 does all of it).
+ *
  * @sa vtkTinyRegionCure vtkNonManifoldCure vtkConstrainedGeometricFlow
  */
 #ifndef vtkMultiMaterialPartition_h
@@ -73,6 +84,8 @@ protected:
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The partition is global: the whole input extent, whatever piece or extent is asked for.
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   vtkTypeInt64 BackgroundLabel = 0;
   bool IncludeBackground = false;

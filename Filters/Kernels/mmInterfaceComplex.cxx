@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <unordered_set>
 
 namespace mm
 {
@@ -196,6 +197,61 @@ void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t backgr
       }
     });
   ReportProgress(progress, 1.0);
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::pair<std::int32_t, std::int32_t>> InterfacePairs(
+  const std::int32_t* ids, const Dims& d, std::int32_t background, int numLabels)
+{
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  if (d.Empty() || numLabels <= 0)
+    return pairs;
+  // BuildFromVoxels' face rule (a face wherever the labels on its two sides differ, the outside
+  // being the background), by slabs of k, each with its set of seen pairs (faces come in
+  // patches, so a pair is looked up only when it differs from the one before).
+  const std::int64_t planes = d.nz + 1;
+  const int slabs = ParallelChunks(planes, 4);
+  std::vector<std::unordered_set<std::uint64_t>> seen(static_cast<std::size_t>(slabs));
+  auto key = [](std::int32_t a, std::int32_t b)
+  {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+      static_cast<std::uint32_t>(std::max(a, b));
+  };
+  ParallelFor(planes, 4,
+    [&](int chunk, std::int64_t k0, std::int64_t k1)
+    {
+      std::unordered_set<std::uint64_t>& s = seen[static_cast<std::size_t>(chunk)];
+      std::uint64_t last = ~std::uint64_t(0);
+      for (std::int64_t kk = k0; kk < k1; ++kk)
+      {
+        const int k = static_cast<int>(kk);
+        for (int j = 0; j <= d.ny; ++j)
+          for (int i = 0; i <= d.nx; ++i)
+          {
+            const std::int32_t here = LabelAt(ids, d, i, j, k, background);
+            const bool inX = i < d.nx, inY = j < d.ny, inZ = k < d.nz;
+            const std::int32_t behind[3] = { inY && inZ ? LabelAt(ids, d, i - 1, j, k, background)
+                                                        : here,
+              inX && inZ ? LabelAt(ids, d, i, j - 1, k, background) : here,
+              inX && inY ? LabelAt(ids, d, i, j, k - 1, background) : here };
+            for (const std::int32_t b : behind)
+              if (b != here && key(b, here) != last)
+              {
+                last = key(b, here);
+                s.insert(last);
+              }
+          }
+      }
+    });
+  std::vector<std::uint64_t> keys;
+  for (const auto& s : seen)
+    keys.insert(keys.end(), s.begin(), s.end());
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  pairs.reserve(keys.size());
+  for (const std::uint64_t k : keys)
+    pairs.emplace_back(static_cast<std::int32_t>(k >> 32), static_cast<std::int32_t>(k & 0xffffffffu));
+  return pairs;
 }
 
 //------------------------------------------------------------------------------

@@ -23,6 +23,7 @@
 #include "mmGrid.h" // For Dims, LatticeToWorld, ProgressFunction
 
 #include <cstdint> // For int32_t
+#include <utility> // For std::pair
 #include <vector>  // For std::vector
 
 namespace mm
@@ -50,6 +51,16 @@ struct InterfaceComplex
  */
 void BuildFromVoxels(const std::int32_t* ids, const Dims& d, std::int32_t background, int numLabels,
   const LatticeToWorld& map, InterfaceComplex& out, const ProgressFunction& progress = {});
+
+/**
+ * The interfaces BuildFromVoxels would mesh, without meshing them: every pair (Inner, Outer),
+ * Inner < Outer, of different labels on the two sides of some voxel face (the outside being
+ * `background`), in ascending order. One pass over the voxel faces, no lattice-sized buffers:
+ * what the partition's output structure (its blocks and their names) needs when it leaves the
+ * mesh to another piece.
+ */
+std::vector<std::pair<std::int32_t, std::int32_t>> InterfacePairs(
+  const std::int32_t* ids, const Dims& d, std::int32_t background, int numLabels);
 
 /// Per-material view: the triangles of every label, as indices into the complex.
 struct MaterialTriangles

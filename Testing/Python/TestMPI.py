@@ -82,7 +82,12 @@ def run(plugin, d, tag):
 
     def local(proxy, port=0):
         proxy.UpdatePipeline()
-        return proxy.GetClientSideObject().GetOutputDataObject(port)
+        # What a representation asks for: this rank's piece. ParaView skips UpdatePipeline()
+        # for a proxy it updated before, though a consumer may have asked its algorithm for
+        # another piece since (the flow asks the partition for piece 0 of 1).
+        alg = proxy.GetClientSideObject()
+        alg.UpdatePiece(rank, size, 0)
+        return alg.GetOutputDataObject(port)
 
     def record(key, proxy, port=0):
         out['outputs'][key] = {'blocks': summarize_blocks(local(proxy, port))}
