@@ -88,8 +88,8 @@ int vtkMultiMaterialPartition::RequestData(
   if (piece > 0)
   {
     // Piece 0 holds the meshes; this piece gets the same blocks, empty.
-    const auto interfaces = mm::InterfacePairs(
-      field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels);
+    const auto interfaces =
+      mm::InterfacePairs(field.Ids.data(), field.Dims, field.Background, field.NumberOfLabels);
     mmEmptyMaterials(interfaces, labels, this->IncludeBackground, materials);
     if (this->GenerateInterfacePatches)
       mmEmptyPatches(interfaces, labels, patches);

@@ -250,7 +250,8 @@ std::vector<std::pair<std::int32_t, std::int32_t>> InterfacePairs(
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   pairs.reserve(keys.size());
   for (const std::uint64_t k : keys)
-    pairs.emplace_back(static_cast<std::int32_t>(k >> 32), static_cast<std::int32_t>(k & 0xffffffffu));
+    pairs.emplace_back(
+      static_cast<std::int32_t>(k >> 32), static_cast<std::int32_t>(k & 0xffffffffu));
   return pairs;
 }
 
