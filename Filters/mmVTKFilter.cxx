@@ -93,8 +93,10 @@ int mmRequestWholeInputExtent(vtkInformationVector** inputVector)
   return 1;
 }
 
-int mmOutputPiece(vtkInformation* request, vtkInformationVector* outputVector)
+int mmOutputPiece(vtkInformation* request, vtkInformationVector* outputVector, int* numberOfPieces)
 {
+  if (numberOfPieces)
+    *numberOfPieces = 1;
   int port = request && request->Has(vtkExecutive::FROM_OUTPUT_PORT())
     ? request->Get(vtkExecutive::FROM_OUTPUT_PORT())
     : 0;
@@ -102,8 +104,13 @@ int mmOutputPiece(vtkInformation* request, vtkInformationVector* outputVector)
     port = 0;
   vtkInformation* out = outputVector->GetInformationObject(port);
   if (!out || !out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) ||
-    !out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()) ||
-    out->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()) <= 1)
+    !out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()))
     return 0;
-  return std::max(0, out->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()));
+  const int pieces = out->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  const int piece = out->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
+  if (pieces <= 1 || piece <= 0)
+    return 0;
+  if (numberOfPieces)
+    *numberOfPieces = pieces;
+  return piece;
 }

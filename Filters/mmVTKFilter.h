@@ -51,8 +51,10 @@ int mmRequestWholeInputExtent(vtkInformationVector** inputVector);
  * from (vtkExecutive::FROM_OUTPUT_PORT, else port 0), 0 when the request is for 1 piece or has
  * no piece. The global steps compute their whole result in piece 0 and give every other piece
  * the same block structure with empty datasets, so the pieces together are the serial result.
+ * `numberOfPieces` (if given) gets that port's UPDATE_NUMBER_OF_PIECES (1 when the piece is 0).
  */
-int mmOutputPiece(vtkInformation* request, vtkInformationVector* outputVector);
+int mmOutputPiece(
+  vtkInformation* request, vtkInformationVector* outputVector, int* numberOfPieces = nullptr);
 
 /**
  * The cure filters' RequestData up to their statistics: the output image (port 0) becomes a

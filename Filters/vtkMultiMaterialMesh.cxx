@@ -17,7 +17,6 @@
 #include "vtkMultiMaterialPartition.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkObjectFactory.h"
-#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTable.h"
 
 #include <algorithm>
@@ -191,10 +190,8 @@ int vtkMultiMaterialMesh::RequestData(
   quality->Initialize();
   // Piece p > 0 of N: the stages for that piece (the partition, the flow and the report then
   // give the blocks and columns without the meshes); piece 0 or a whole request: as always.
-  const int piece = mmOutputPiece(request, outputVector);
-  const int pieces = piece > 0 ? outputVector->GetInformationObject(0)->Get(
-                                   vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-                               : 1;
+  int pieces = 1;
+  const int piece = mmOutputPiece(request, outputVector, &pieces);
   // The stages read a copy: their pipelines stay apart from the one this filter is in.
   vtkNew<vtkImageData> image;
   image->ShallowCopy(input);

@@ -16,6 +16,7 @@
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialMeshQuality.h"
@@ -24,6 +25,7 @@
 #include "vtkNonManifoldCure.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTable.h"
 #include "vtkXMLImageDataReader.h"
 #include "vtkXMLImageDataWriter.h"
@@ -375,4 +377,24 @@ TEST(Pieces, MultiMaterialMeshPiecesTogetherAreTheWholeOutput)
     }
   }
   EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+
+  // A request through port 2 alone (a spreadsheet of the quality table): the piece is that
+  // port's.
+  for (const int piece : { 0, 1 })
+  {
+    vtkNew<vtkMultiMaterialMesh> byTable;
+    byTable->SetInputConnection(file.Reader()->GetOutputPort());
+    byTable->SetMinimumRegionSize(16);
+    byTable->SetNumberOfIterations(3);
+    vtkNew<vtkInformationVector> requests;
+    requests->SetNumberOfInformationObjects(3);
+    requests->GetInformationObject(2)->Set(
+      vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
+    requests->GetInformationObject(2)->Set(
+      vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 2);
+    byTable->Update(2, requests);
+    EXPECT_EQ(byTable->GetQuality()->GetNumberOfRows(), piece ? 0 : wholeQuality->GetNumberOfRows())
+      << "piece " << piece;
+    EXPECT_EQ(Columns(byTable->GetQuality()), Columns(wholeQuality));
+  }
 }
