@@ -26,6 +26,22 @@ bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int associatio
   const char* name = request && request->Has(vtkDataObject::FIELD_NAME())
     ? request->Get(vtkDataObject::FIELD_NAME())
     : nullptr;
+  if (name && *name && !mmIsLabelArray(array))
+  {
+    // A selection that names no label array of this input (a stale property default in
+    // ParaView, an array of another dataset): use the obvious one, and say so.
+    int fallbackAssociation = association;
+    std::string which;
+    if (vtkDataArray* fallback = mmFallbackLabelArray(image, fallbackAssociation, which))
+    {
+      vtkWarningWithObjectMacro(
+        self, << (array ? "label array '" : "no label array named '") << name
+              << (array ? "' is not integral with one component" : "' in the input") << "; using '"
+              << (fallback->GetName() ? fallback->GetName() : "") << "' (" << which << ")");
+      return mmGetLabels(
+        fallback, fallbackAssociation, image, backgroundLabel, field, error, nullptr);
+    }
+  }
   return mmGetLabels(array, association, image, backgroundLabel, field, error, name);
 }
 

@@ -225,6 +225,47 @@ bool mmGetLabels(vtkDataArray* array, int association, vtkImageData* image,
   return true;
 }
 
+bool mmIsLabelArray(vtkDataArray* array)
+{
+  return array && IsIntegral(array->GetDataType()) && array->GetNumberOfComponents() == 1;
+}
+
+vtkDataArray* mmFallbackLabelArray(vtkImageData* image, int& association, std::string& which)
+{
+  if (!image)
+    return nullptr;
+  vtkDataSetAttributes* point = image->GetPointData();
+  vtkDataSetAttributes* cell = image->GetCellData();
+  if (mmIsLabelArray(point->GetScalars()))
+  {
+    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    which = "the active point scalars";
+    return point->GetScalars();
+  }
+  if (mmIsLabelArray(cell->GetScalars()))
+  {
+    association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
+    which = "the active cell scalars";
+    return cell->GetScalars();
+  }
+  vtkDataArray* only = nullptr;
+  int count = 0;
+  for (vtkDataSetAttributes* a : { point, cell })
+    for (int i = 0; i < a->GetNumberOfArrays(); ++i)
+      if (mmIsLabelArray(a->GetArray(i)))
+      {
+        ++count;
+        only = a->GetArray(i);
+        association = a == point ? vtkDataObject::FIELD_ASSOCIATION_POINTS
+                                 : vtkDataObject::FIELD_ASSOCIATION_CELLS;
+      }
+  if (count != 1)
+    return nullptr;
+  which = association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? "the only integral point array"
+                                                                 : "the only integral cell array";
+  return only;
+}
+
 vtkSmartPointer<vtkDataArray> mmMakeLabelArray(const mmLabelField& f, const std::int32_t* ids)
 {
   auto out = vtkSmartPointer<vtkDataArray>::Take(f.Input->NewInstance());

@@ -50,6 +50,17 @@ bool mmGetLabels(vtkDataArray* array, int association, vtkImageData* image,
   long long backgroundLabel, mmLabelField& out, std::string& error,
   const char* requestedName = nullptr);
 
+/**
+ * The label array to use when none is selected or the selection is not one: the active point
+ * scalars, else the active cell scalars, else the only array of point or cell data, when it is
+ * integral with one component. Null when there is none; `association` and `which` (for
+ * messages: "the active point scalars", "the only integral cell array") are set otherwise.
+ */
+vtkDataArray* mmFallbackLabelArray(vtkImageData* image, int& association, std::string& which);
+
+/// True when `array` can be a label array: integral, one component.
+bool mmIsLabelArray(vtkDataArray* array);
+
 /// A new array like the input label array holding Values[ids[v]] for every voxel.
 vtkSmartPointer<vtkDataArray> mmMakeLabelArray(const mmLabelField& field, const std::int32_t* ids);
 

@@ -9,7 +9,8 @@
         <Documentation>Labelled image.</Documentation>
       </InputProperty>
       <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
-        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+        <!-- data_type: the integral types (9 is VTK_UNSIGNED_LONG, which ParaView 5.11 does not know by name) -->
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array" data_type="VTK_CHAR VTK_SIGNED_CHAR VTK_UNSIGNED_CHAR VTK_SHORT VTK_UNSIGNED_SHORT VTK_INT VTK_UNSIGNED_INT VTK_LONG 9 VTK_LONG_LONG VTK_UNSIGNED_LONG_LONG VTK_ID_TYPE">
           <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
         </ArrayListDomain>
         <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
@@ -36,7 +37,7 @@
         <Documentation>Labelled image.</Documentation>
       </InputProperty>
       <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
-        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array" data_type="VTK_CHAR VTK_SIGNED_CHAR VTK_UNSIGNED_CHAR VTK_SHORT VTK_UNSIGNED_SHORT VTK_INT VTK_UNSIGNED_INT VTK_LONG 9 VTK_LONG_LONG VTK_UNSIGNED_LONG_LONG VTK_ID_TYPE">
           <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
         </ArrayListDomain>
         <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
@@ -75,7 +76,7 @@
         <Documentation>Labelled image, ideally cured.</Documentation>
       </InputProperty>
       <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
-        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array" data_type="VTK_CHAR VTK_SIGNED_CHAR VTK_UNSIGNED_CHAR VTK_SHORT VTK_UNSIGNED_SHORT VTK_INT VTK_UNSIGNED_INT VTK_LONG 9 VTK_LONG_LONG VTK_UNSIGNED_LONG_LONG VTK_ID_TYPE">
           <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
         </ArrayListDomain>
         <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
@@ -159,7 +160,7 @@
         <Documentation>Labelled image.</Documentation>
       </InputProperty>
       <StringVectorProperty name="SelectInputScalars" label="Labels" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
-        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array" data_type="VTK_CHAR VTK_SIGNED_CHAR VTK_UNSIGNED_CHAR VTK_SHORT VTK_UNSIGNED_SHORT VTK_INT VTK_UNSIGNED_INT VTK_LONG 9 VTK_LONG_LONG VTK_UNSIGNED_LONG_LONG VTK_ID_TYPE">
           <RequiredProperties><Property name="Input" function="Input" /></RequiredProperties>
         </ArrayListDomain>
         <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>

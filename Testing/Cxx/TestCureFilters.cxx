@@ -627,16 +627,58 @@ TEST(CureFilters, MissingScalarsAreAnError)
   }
 }
 
-TEST(CureFilters, MissingNamedArrayIsAnError)
+// Issue 16 item 6: a selection that names no label array of the input (ParaView's stale
+// property default 'GlobalIds', a float array) falls back to the obvious label array and says
+// so in a warning: the active integral scalars, else the only integral array. Without such an
+// array it stays an error: nothing is cured silently.
+TEST(CureFilters, MissingNamedArrayFallsBackWithAWarning)
 {
-  // Selecting an array that does not exist must not silently cure another array.
   const mmdata::LabelVolume v = TestVolume();
+  vtkNew<vtkFloatArray> intensity;
+  intensity->SetName("intensity");
+  intensity->SetNumberOfTuples(static_cast<vtkIdType>(v.Size()));
+  intensity->FillValue(1.5f);
   for (const Which w : { Which::Tiny, Which::NonManifold })
   {
-    auto labelled = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), mmtest::MakeIntLabels(v));
-    ExpectError(w, labelled,
+    for (const bool active : { true, false })
+    {
+      SCOPED_TRACE(active);
+      // active: the labels are the active scalars; else the float array is, and the labels are
+      // the only integral array.
+      auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(),
+        active ? mmtest::MakeIntLabels(v, "labels") : vtkSmartPointer<vtkDataArray>(intensity));
+      image->GetPointData()->AddArray(
+        active ? vtkSmartPointer<vtkDataArray>(intensity) : mmtest::MakeIntLabels(v, "labels"));
+      for (const char* name : { "GlobalIds", "intensity" })
+      {
+        vtkNew<mmtest::ErrorObserver> obs;
+        auto f = MakeFilter(w, obs);
+        f->SetInputData(image);
+        f->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, name);
+        ASSERT_EQ(f->GetExecutive()->Update(), 1) << obs->ErrorText;
+        EXPECT_EQ(obs->Errors, 0) << obs->ErrorText;
+        EXPECT_EQ(obs->Warnings, 1) << obs->WarningText;
+        EXPECT_NE(obs->WarningText.find(std::string("'") + name + "'"), std::string::npos)
+          << obs->WarningText;
+        EXPECT_NE(obs->WarningText.find(active ? "using 'labels' (the active point scalars)"
+                                               : "using 'labels' (the only integral point array)"),
+          std::string::npos)
+          << obs->WarningText;
+        vtkImageData* out = vtkImageData::SafeDownCast(f->GetOutputDataObject(0));
+        mmtest::CompactVolume in, c;
+        ASSERT_TRUE(mmtest::ToCompactVolume(image->GetPointData()->GetArray("labels"), v.Dims, in));
+        ASSERT_TRUE(mmtest::ToCompactVolume(out->GetPointData()->GetArray("labels"), v.Dims, c));
+        EXPECT_EQ(c.Ids, KernelReference(in, w, in.Background));
+      }
+    }
+    // Two integral arrays, neither active: which one is meant is not obvious, so an error.
+    auto two = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), intensity);
+    two->GetPointData()->AddArray(mmtest::MakeIntLabels(v, "a"));
+    two->GetPointData()->AddArray(mmtest::MakeIntLabels(v, "b"));
+    const std::string e = ExpectError(w, two,
       [](vtkImageAlgorithm* f)
       { f->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "nope"); });
+    EXPECT_NE(e.find("no label array named 'nope'"), std::string::npos) << e;
   }
 }
 

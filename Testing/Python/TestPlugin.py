@@ -39,6 +39,36 @@ q = MultiMaterialMeshQuality(Input=flow)
 q.UpdatePipeline()
 check(servermanager.Fetch(q), 4)
 
+# Issue 16 item 6: after the one-click filter has run once, the four-step chain built in one
+# expression gets a stale default array ('GlobalIds', not in its input) from ParaView; the
+# filters fall back to the active scalars (with a warning) and mesh as the explicit chain does.
+once = MultiMaterialMesh(Input=src)
+once.UpdatePipeline()
+chain = ConstrainedGeometricFlow(Input=MultiMaterialPartition(Input=NonManifoldCure(
+    Input=TinyRegionCure(Input=src, MinimumRegionSize=8))), NumberOfIterations=10)
+q1 = MultiMaterialMeshQuality(Input=chain)
+q1.UpdatePipeline()
+check(servermanager.Fetch(q1), 4)
+assert servermanager.Fetch(chain).GetNumberOfBlocks() == 4
+# The label property lists integral arrays only, so a float array that is the active scalars
+# is neither listed nor the default.
+from vtkmodules.vtkCommonCore import vtkFloatArray  # noqa: E402
+img = three_materials()
+density = vtkFloatArray()
+density.SetName('density')
+density.SetNumberOfTuples(img.GetNumberOfPoints())
+density.Fill(1.0)
+img.GetPointData().AddArray(density)
+img.GetPointData().SetActiveScalars('density')
+src3 = TrivialProducer()
+src3.GetClientSideObject().SetOutput(img)
+src3.UpdatePipeline()
+for proxy in (TinyRegionCure(Input=src3), MultiMaterialMesh(Input=src3)):
+    dom = proxy.GetProperty('SelectInputScalars').SMProperty.GetDomain('array_list')
+    listed = [dom.GetString(i) for i in range(dom.GetNumberOfStrings())]
+    assert listed == ['labels'], listed
+    assert list(proxy.Labels) == ['POINTS', 'labels'], proxy.Labels
+
 brodmann = '/usr/share/mricron/templates/brodmann.nii.gz'
 if os.path.exists(brodmann) and os.environ.get('MM_SKIP_BRODMANN') is None:
     from vtkmodules.vtkIOImage import vtkNIFTIImageReader
