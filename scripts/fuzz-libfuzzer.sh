@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# libFuzzer on file reading + the pipeline entry points (Testing/Fuzz/mmFuzzRead.cxx): builds
+# libFuzzer on file reading, the pipeline entry points and writing (Testing/Fuzz/mmFuzzRead.cxx;
+# writing to a fresh folder, an unwritable path and, as root, a small full tmpfs): builds
 # the target with clang, -fsanitize=fuzzer,address, in its own folder, seeds a corpus with small
 # .vti / .nii / .nii.gz volumes, and fuzzes for SECONDS (default 60). Not part of ctest.
 #   scripts/fuzz-libfuzzer.sh [SECONDS]    env: BUILD_DIR (build-libfuzzer), JOBS (2: build)
@@ -30,7 +31,14 @@ mkdir -p "$F/corpus" "$F/artifacts"
 rm -rf "$F/seeds"
 mkdir -p "$F/seeds"
 T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+trap 'umount "$T/full" 2> /dev/null; rm -rf "$T"' EXIT
+# Writing on a full disk (mode bit 7): a small tmpfs when this runs as root.
+mkdir -p "$T/full"
+if mount -t tmpfs -o size=48k tmpfs "$T/full" 2> /dev/null; then
+  export MM_FUZZ_FULL_DIR="$T/full"
+else
+  echo "fuzz-libfuzzer: not root, no full-disk tmpfs (writing is fuzzed without it)"
+fi
 # seed MODE FILE: the mode byte (see mmFuzzRead.cxx) then the file.
 seed() { { printf "\\x$(printf %02x "$1")"; cat "$2"; } > "$F/seeds/$(basename "$2").$1"; }
 for p in sphere:8 nested-shells:10 blobs:8 noise:6 checkerboard:6 two-cubes-edge:2 two-cubes-vertex:2 capsid72:16; do
@@ -39,6 +47,8 @@ for p in sphere:8 nested-shells:10 blobs:8 noise:6 checkerboard:6 two-cubes-edge
   "$BUILD_DIR/bin/mmphantom" "$name" "$T/$name.vti" "$size" > /dev/null
   seed 0 "$T/$name.vti"
   seed 20 "$T/$name.vti"   # MinimumRegionSize 6
+  seed 128 "$T/$name.vti"  # then write (.vtm)
+  seed 140 "$T/$name.vti"  # then write (a directory of .ply), MinimumRegionSize 4
   "$BUILD_DIR/bin/mmmesh" --quiet --no-smooth --write-labels "$T/$name.nii" "$T/$name.vti" "$T/o.vtm"
   "$BUILD_DIR/bin/mmmesh" --quiet --no-smooth --write-labels "$T/$name.nii.gz" "$T/$name.vti" "$T/o.vtm"
   seed 1 "$T/$name.nii"

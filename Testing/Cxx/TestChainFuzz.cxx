@@ -18,8 +18,10 @@
 // The last line sums up:
 //   "fuzz: N volumes tried, V volumes with violations, T invariant violations" + per invariant.
 #include "mmBlockChecks.h"
+#include "mmIO.h"
 #include "mmIntersections.h"
 #include "mmMeshChecker.h"
+#include "mmOutputFiles.h"
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
 
@@ -35,13 +37,18 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkXMLImageDataWriter.h"
+#include "vtkXMLMultiBlockDataReader.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -211,6 +218,94 @@ struct Outcome
   }
 };
 
+/// Writes checked by CheckWrites: [0] succeeded, [1] refused (unwritable), [2] full disk.
+long long WritesChecked[3] = { 0, 0, 0 };
+
+/// Files under `dir`, recursively, relative names.
+std::vector<std::string> FilesUnder(const std::string& dir)
+{
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
+    out.push_back(std::filesystem::relative(it->path(), dir, ec).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/**
+ * Writing (issue 16 item 1), on every 4th volume: the meshes (a .vtm, or a directory of one of
+ * the formats) and the cured labels, staged in one mmOutputFiles set, (1) into a fresh folder:
+ * must succeed, with no temporary file left and the .vtm reading back with every block; (2)
+ * under an unwritable path: must fail with one line and leave nothing; (3) into
+ * MM_FUZZ_FULL_DIR when set (scripts/fuzz.sh mounts a small tmpfs there as root): either every
+ * file or, with "no space left on device", none.
+ */
+std::vector<std::string> CheckWrites(vtkMultiBlockDataSet* meshes, vtkImageData* labels, int seed)
+{
+  std::vector<std::string> v;
+  const char* formats[] = { "", "vtp", "stl", "ply", "obj" };
+  const std::string format = formats[(seed / 4) % 5];
+  const char* full = std::getenv("MM_FUZZ_FULL_DIR");
+  char tmpl[] = "/tmp/mmChainFuzzWrite-XXXXXX";
+  const std::string fresh = mkdtemp(tmpl) ? tmpl : "";
+  if (fresh.empty())
+    return { "error: no temporary folder" };
+  const std::string targets[] = { fresh, "/proc/mmChainFuzz-nowhere", full ? full : "" };
+  for (int t = 0; t < 3; ++t)
+  {
+    const std::string dir = targets[t];
+    if (dir.empty())
+      continue;
+    const std::vector<std::string> before = t == 1 ? std::vector<std::string>() : FilesUnder(dir);
+    const std::string out = dir + "/m" + std::to_string(seed) + (format.empty() ? ".vtm" : "");
+    std::string error;
+    bool ok;
+    {
+      mmOutputFiles files;
+      ok = mmWriteLabelVolume(labels, dir + "/l" + std::to_string(seed) + ".vti", files, error) &&
+        mmWriteMeshes(meshes, out, format, files, error) && files.Commit(error);
+    }
+    const std::vector<std::string> after = t == 1 ? std::vector<std::string>() : FilesUnder(dir);
+    const std::string where = "write to " + out + (format.empty() ? "" : " (" + format + ")");
+    if (!ok && error.find('\n') != std::string::npos)
+      v.push_back(where + ": the reason is more than one line: " + error);
+    if (t == 0 && !ok)
+      v.push_back(where + " failed: " + error);
+    if (t == 1 && ok)
+      v.push_back(where + " succeeded under an unwritable path");
+    ++WritesChecked[ok ? 0 : (t == 1 ? 1 : 2)];
+    if (t == 2 && !ok && error.find("no space left on device while writing") == std::string::npos)
+      v.push_back(where + ": not a full-disk message: " + error);
+    if (!ok && after != before)
+      v.push_back(where + " failed and left " + std::to_string(after.size() - before.size()) +
+        " files or folders");
+    for (const std::string& f : after)
+      if (f.find(".part-") != std::string::npos)
+        v.push_back(where + " left a temporary file " + f);
+    if (ok && format.empty())
+    {
+      vtkNew<vtkXMLMultiBlockDataReader> r;
+      r->SetFileName(out.c_str());
+      r->Update();
+      vtkMultiBlockDataSet* back = vtkMultiBlockDataSet::SafeDownCast(r->GetOutput());
+      if (!back || back->GetNumberOfBlocks() != meshes->GetNumberOfBlocks())
+        v.push_back(where + ": the .vtm reads back with other blocks");
+    }
+    if (t == 2 && ok)
+    {
+      // Make room for the next volume: remove what this one wrote.
+      std::error_code ec;
+      std::filesystem::remove_all(out, ec);
+      std::filesystem::remove_all(dir + "/m" + std::to_string(seed), ec);
+      std::filesystem::remove(dir + "/l" + std::to_string(seed) + ".vti", ec);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(fresh, ec);
+  return v;
+}
+
 /// One volume through the chain, every invariant after every stage.
 /// One volume through the chain with the geometry and parameters of `c`.
 Outcome RunVolume(const mmdata::LabelVolume& v, const FuzzCase& c,
@@ -248,6 +343,16 @@ Outcome RunVolume(const mmdata::LabelVolume& v, const FuzzCase& c,
   }
   out.Add("cure", mmtest::CheckRegionRule(cv.Ids.data(), dims, cv.Background, c.MinimumRegionSize));
   out.Add("cure", mmtest::CheckManifoldVoxels(cv.Ids.data(), dims, cv.Background));
+  {
+    // KeepLargestRegion (on): every label of the input keeps a voxel (issue 16 item 3).
+    const std::set<std::int32_t> before(v.Labels.begin(), v.Labels.end());
+    std::set<long long> after;
+    for (vtkIdType t = 0; t < cured->GetNumberOfTuples(); ++t)
+      after.insert(static_cast<long long>(cured->GetTuple1(t)));
+    for (const std::int32_t l : before)
+      if (l != 0 && !after.count(l))
+        out.Add("cure", "label " + std::to_string(l) + " vanished");
+  }
 
   vtkNew<vtkMultiMaterialPartition> part;
   part->SetInputData(cure->GetOutput());
@@ -283,6 +388,8 @@ Outcome RunVolume(const mmdata::LabelVolume& v, const FuzzCase& c,
   const long long crossings = mmcheck::CountIntersections(mmtest::MeshesOf(flow->GetOutput()), h);
   if (crossings)
     out.Add("flow", std::to_string(crossings) + " intersecting triangle pairs (test-side check)");
+  if (c.Seed % 4 == 0)
+    out.Add("write", CheckWrites(flow->GetOutput(), cure->GetOutput(), static_cast<int>(c.Seed)));
   return out;
 }
 
@@ -467,6 +574,9 @@ TEST(ChainFuzz, RandomVolumes)
   for (const auto& b : byCategory)
     std::printf("fuzz:   %-24s %8lld violations in %6lld volumes\n", b.first.c_str(), b.second,
       volumesByCategory[b.first]);
+  std::printf("fuzz: writes checked: %lld written, %lld refused (unwritable path), %lld refused "
+              "(full disk, MM_FUZZ_FULL_DIR)\n",
+    WritesChecked[0], WritesChecked[1], WritesChecked[2]);
   std::printf("fuzz: %lld volumes tried, %lld volumes with violations, %lld invariant violations\n",
     tried, badVolumes, violations);
   std::fflush(stdout);
