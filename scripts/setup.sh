@@ -10,6 +10,7 @@ PACKAGES=(
   paraview-dev python3-paraview mpi-default-dev libdouble-conversion-dev
   xvfb xauth imagemagick time
   mricron-data
+  tetgen gmsh
 )
 # Only for scripts/fuzz-libfuzzer.sh, which runs `setup.sh --fuzz`: clang and its libFuzzer and
 # sanitizer runtimes.
