@@ -39,6 +39,7 @@ set(mm_module_sources
   "${_mm_dir}/mmVTKStatistics.cxx"
   "${_mm_dir}/mmVTKFilter.cxx"
   "${_mm_dir}/mmIO.cxx"
+  "${_mm_dir}/mmLabelTable.cxx"
   "${_mm_dir}/mmOutputFiles.cxx"
   "${_mm_dir}/mmNiftiCheck.cxx"
   "${_mm_dir}/mmRunReport.cxx")
@@ -58,6 +59,7 @@ vtk_module_add_module(MultiMaterial::Filters
   # Public, not wrapped: files in and out, the run report (mmmesh, the fuzz target, tests).
   NOWRAP_HEADERS
     "${_mm_dir}/mmIO.h"
+    "${_mm_dir}/mmLabelTable.h"
     "${_mm_dir}/mmOutputFiles.h"
     "${_mm_dir}/mmNiftiCheck.h"
     "${_mm_dir}/mmRunReport.h"
