@@ -20,6 +20,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
 #include "vtkTypeInt32Array.h"
 #include "vtkTypeInt64Array.h"
 #include "vtkUnsignedCharArray.h"
@@ -71,6 +72,14 @@ std::string Name(const mmComplexLabels& labels, std::int32_t id)
   if (id >= 0 && static_cast<std::size_t>(id) < labels.Names.size())
     return labels.Names[id];
   return id < 0 ? std::string("exterior") : std::to_string(id);
+}
+
+// Material l's block name: the table's name when there is a table, else the label number.
+std::string MaterialName(const mmComplexLabels& labels, std::int32_t id)
+{
+  if (id >= 0 && static_cast<std::size_t>(id) < labels.MaterialNames.size())
+    return labels.MaterialNames[id];
+  return Name(labels, id);
 }
 
 // Build one polydata from a list of (triangle, flipped) entries.
@@ -193,6 +202,21 @@ vtkSmartPointer<vtkPolyData> MaterialMesh(const mm::InterfaceComplex& c,
     vv->InsertNextValue(static_cast<double>(labels.Counts[l]) * labels.VoxelVolume);
     mesh->GetFieldData()->AddArray(vv);
   }
+  if (static_cast<std::size_t>(l) < labels.MaterialNames.size())
+  {
+    vtkNew<vtkStringArray> name;
+    name->SetName("LabelName");
+    name->InsertNextValue(labels.MaterialNames[l]);
+    mesh->GetFieldData()->AddArray(name);
+  }
+  if (static_cast<std::size_t>(l) < labels.Colors.size())
+  {
+    vtkNew<vtkUnsignedCharArray> color;
+    color->SetName("Color");
+    color->SetNumberOfComponents(3);
+    color->InsertNextTypedTuple(labels.Colors[l].data());
+    mesh->GetFieldData()->AddArray(color);
+  }
   return mesh;
 }
 
@@ -248,7 +272,7 @@ void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& 
   for (const std::int32_t l : materials)
   {
     out->SetBlock(block, meshes[static_cast<std::size_t>(l)]);
-    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), Name(labels, l).c_str());
+    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), MaterialName(labels, l).c_str());
     ++block;
   }
 }
@@ -303,7 +327,7 @@ void mmEmptyMaterials(const std::vector<std::pair<std::int32_t, std::int32_t>>& 
   for (const std::int32_t l : materials)
   {
     out->SetBlock(block, MaterialMesh(none, nullptr, 0, local, stamp, labels, l));
-    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), Name(labels, l).c_str());
+    out->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), MaterialName(labels, l).c_str());
     ++block;
   }
 }

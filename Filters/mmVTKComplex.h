@@ -5,7 +5,8 @@
  *
  * Material blocks (vtkPolyData, one per label): double points, triangles oriented outward, point
  * data "GlobalIds" (the complex vertex id, set as global ids) and "LabelCount" (labels meeting at
- * the vertex), cell data "BoundaryLabels" (this material, the other side), field data "Label".
+ * the vertex), cell data "BoundaryLabels" (this material, the other side), field data "Label"
+ * (and "LabelName", "Color" when the labels have a table: mmComplexLabels::MaterialNames).
  * Patch blocks: one per interface (A, B) with A < B, normals from A to B, field data
  * "BoundaryLabels" (A, B).
  */
@@ -15,6 +16,7 @@
 #include "Kernels/mmInterfaceComplex.h"
 #include "vtkType.h" // For vtkIdType
 
+#include <array> // For std::array
 #include <string>
 #include <utility> // For std::pair
 #include <vector>
@@ -34,6 +36,11 @@ struct mmComplexLabels
   double VoxelVolume = 0;           ///< Volume of one voxel
   bool HasLattice = false;          ///< Lattice is stored as field data "LatticeToWorld"
   mm::LatticeToWorld Lattice;       ///< Voxel corner (i, j, k) -> world (12 values, rows)
+  /// A label table's names, by id: when not empty, the material blocks' names and their field
+  /// data "LabelName" (a vtkStringArray); the patches keep the label numbers.
+  std::vector<std::string> MaterialNames;
+  /// With MaterialNames: each id's colour, field data "Color" (3 unsigned chars, 0-255).
+  std::vector<std::array<unsigned char, 3>> Colors;
 };
 
 /// One block per material present (the background only when includeBackground).

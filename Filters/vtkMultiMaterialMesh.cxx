@@ -96,6 +96,15 @@ bool vtkMultiMaterialMesh::GetIncludeBackground()
   return this->PartitionFilter->GetIncludeBackground();
 }
 
+void vtkMultiMaterialMesh::SetLabelTableFileName(const char* files)
+{
+  this->PartitionFilter->SetLabelTableFileName(files);
+}
+const char* vtkMultiMaterialMesh::GetLabelTableFileName()
+{
+  return this->PartitionFilter->GetLabelTableFileName();
+}
+
 vtkImageData* vtkMultiMaterialMesh::GetCuredLabels()
 {
   return vtkImageData::SafeDownCast(this->GetOutputDataObject(1));

@@ -117,6 +117,13 @@ public:
   void IncludeBackgroundOff() { this->SetIncludeBackground(false); }
   ///@}
 
+  ///@{
+  /// Shortcut: the partition filter's LabelTableFileName (names and colours of the materials:
+  /// a label table file, or several separated by ';'). Default empty: no table.
+  void SetLabelTableFileName(const char* files);
+  const char* GetLabelTableFileName();
+  ///@}
+
   /// Output port 1: the cured label image.
   vtkImageData* GetCuredLabels();
   /// Output port 2: the quality table.

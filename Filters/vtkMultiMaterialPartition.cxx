@@ -3,6 +3,7 @@
 
 #include "Kernels/mmTiming.h"
 #include "Kernels/mmVoxelCures.h"
+#include "mmLabelTable.h"
 #include "mmVTKComplex.h"
 #include "mmVTKFilter.h"
 #include "mmVTKLabels.h"
@@ -18,7 +19,45 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 
+#include <set>
+#include <string>
+#include <vector>
+
 vtkStandardNewMacro(vtkMultiMaterialPartition);
+
+namespace
+{
+/**
+ * Names and colours of the ids of `labels` from `table`: MaterialNames (the table's name, else
+ * the label number) and Colors (the table's, else mmCategoricalColor). Returns the number of
+ * ids of `field` named by the table; `missing` gets the table's named ids that are no label of
+ * the volume.
+ */
+vtkIdType ApplyLabelTable(const mmLabelTable& table, const mmLabelField& field,
+  mmComplexLabels& labels, std::vector<long long>& missing)
+{
+  vtkIdType named = 0;
+  std::set<long long> present;
+  labels.MaterialNames.resize(static_cast<std::size_t>(field.NumberOfLabels));
+  labels.Colors.resize(static_cast<std::size_t>(field.NumberOfLabels));
+  for (int l = 0; l < field.NumberOfLabels; ++l)
+  {
+    const long double v = mmExactLabelValue(field.Values, l);
+    const bool fits = v >= -9.2e18L && v <= 9.2e18L;
+    const long long value = fits ? static_cast<long long>(v) : 0;
+    if (fits)
+      present.insert(value);
+    const mmLabelTable::Entry* e = fits ? table.Find(value) : nullptr;
+    labels.MaterialNames[l] = e && e->HasName ? e->Name : mmLabelText(field, l);
+    labels.Colors[l] = e && e->HasColor ? e->Color : mmCategoricalColor(value);
+    named += e && e->HasName && l != field.Background ? 1 : 0;
+  }
+  for (const auto& entry : table.Entries)
+    if (entry.second.HasName && !present.count(entry.first))
+      missing.push_back(entry.first);
+  return named;
+}
+} // namespace
 
 vtkMultiMaterialPartition::vtkMultiMaterialPartition()
 {
@@ -84,7 +123,31 @@ int vtkMultiMaterialPartition::RequestData(
                     << " non-manifold edges; the meshes will not be 2-manifolds "
                     << "there (run vtkNonManifoldCure first)");
   }
-  const mmComplexLabels labels = mmComplexLabelsOf(field);
+  mmComplexLabels labels = mmComplexLabelsOf(field);
+  this->NumberOfNamedMaterials = 0;
+  if (!this->LabelTableFileName.empty())
+  {
+    // A bad table warns and never stops the meshing.
+    mmLabelTable table;
+    std::vector<std::string> warnings;
+    mmReadLabelTables(this->LabelTableFileName, table, warnings);
+    std::vector<long long> missing;
+    if (!table.Empty()) // else as without a table
+      this->NumberOfNamedMaterials = ApplyLabelTable(table, field, labels, missing);
+    if (!missing.empty())
+    {
+      std::string ids;
+      for (std::size_t i = 0; i < missing.size() && i < 10; ++i)
+        ids += (i ? ", " : "") + std::to_string(missing[i]);
+      warnings.push_back("label table '" + this->LabelTableFileName + "': " +
+        std::to_string(missing.size()) + " named id" + (missing.size() > 1 ? "s are" : " is") +
+        " not a label of the volume (" + ids + (missing.size() > 10 ? ", ..." : "") +
+        "); ignored");
+    }
+    if (piece == 0)
+      for (const std::string& w : warnings)
+        vtkWarningMacro(<< w);
+  }
   if (piece > 0)
   {
     // Piece 0 holds the meshes; this piece gets the same blocks, empty.
@@ -135,6 +198,8 @@ void vtkMultiMaterialPartition::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "IncludeBackground: " << this->IncludeBackground << "\n";
   os << indent << "GenerateInterfacePatches: " << this->GenerateInterfacePatches << "\n";
+  os << indent << "LabelTableFileName: " << this->LabelTableFileName << "\n";
+  os << indent << "NumberOfNamedMaterials: " << this->NumberOfNamedMaterials << "\n";
   os << indent << "NumberOfNonManifoldVertices: " << this->NumberOfNonManifoldVertices << "\n";
   os << indent << "NumberOfNonManifoldEdges: " << this->NumberOfNonManifoldEdges << "\n";
 }

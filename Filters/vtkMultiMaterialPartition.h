@@ -22,6 +22,17 @@
  * more at a junction point). Cell data "BoundaryLabels" (this material, the other side).
  * Field data "VoxelSize" (cube root of the voxel volume).
  *
+ * Label table (LabelTableFileName, see mmLabelTable.h for the formats): each material block is
+ * named after its label's name in the table (e.g. "Precentral_L") instead of its label number,
+ * and gets field data "LabelName" (a vtkStringArray, one value: the name, or the label number
+ * for a label the table does not name) and "Color" (a vtkUnsignedCharArray, 3 components, RGB
+ * 0-255: the table's colour, or for a label without one a deterministic categorical colour,
+ * mmCategoricalColor). "Label" stays the label value. Without a table the output is as before
+ * (no "LabelName", no "Color"), and so it is when no table could be read. A bad table (no such
+ * file, unknown format, duplicate ids, ids that are not labels of the input) gives a warning
+ * and never stops the meshing. The interface patches (port 1) keep the label numbers in their
+ * names.
+ *
  * Output port 1: each interface patch (A, B) once, as its own block named "A_B", normals from A
  * to B, field data "BoundaryLabels" (A, B); for boundary-element solvers.
  *
@@ -46,6 +57,8 @@
 
 #include "MultiMaterialFiltersModule.h" // For export macro
 #include "vtkMultiBlockDataSetAlgorithm.h"
+
+#include <string> // For std::string
 
 class MULTIMATERIALFILTERS_EXPORT vtkMultiMaterialPartition : public vtkMultiBlockDataSetAlgorithm
 {
@@ -74,6 +87,19 @@ public:
   vtkBooleanMacro(GenerateInterfacePatches, bool);
   ///@}
 
+  ///@{
+  /**
+   * The label table(s) naming and colouring the materials: a file name, or several separated
+   * by ';' (e.g. "aal.nii.txt;aal.nii.lut": names from the first, colours from the second; the
+   * first file's entries win). Empty (the default): no table, blocks named by label number.
+   */
+  vtkSetStdStringFromCharMacro(LabelTableFileName);
+  vtkGetCharFromStdStringMacro(LabelTableFileName);
+  ///@}
+
+  /// Blocks named from the label table in the last execution (0 without a table).
+  vtkGetMacro(NumberOfNamedMaterials, vtkIdType);
+
   /// Non-manifold vertices / edges of the input's voxel surfaces in the last execution.
   vtkGetMacro(NumberOfNonManifoldVertices, vtkIdType);
   vtkGetMacro(NumberOfNonManifoldEdges, vtkIdType);
@@ -92,6 +118,8 @@ protected:
   bool GenerateInterfacePatches = true;
   vtkIdType NumberOfNonManifoldVertices = 0;
   vtkIdType NumberOfNonManifoldEdges = 0;
+  std::string LabelTableFileName;
+  vtkIdType NumberOfNamedMaterials = 0;
 
 private:
   vtkMultiMaterialPartition(const vtkMultiMaterialPartition&) = delete;

@@ -80,6 +80,11 @@
         </ArrayListDomain>
         <Documentation>The label array (point data: each grid point is a voxel centre; cell data: each cell is a voxel). Integral type, one component.</Documentation>
       </StringVectorProperty>
+      <StringVectorProperty name="LabelTableFileName" label="Label Table File Name" command="SetLabelTableFileName" number_of_elements="1" default_values="">
+        <FileListDomain name="files" />
+        <Documentation>Optional label table naming and colouring the materials: MRIcron names (ID NAME ...), MRIcron .lut (768 bytes), ITK-SNAP label descriptions, FreeSurfer or 3D Slicer colour tables (ID NAME R G B A); several files separated by ';' (e.g. aal.nii.txt;aal.nii.lut). Blocks are named after the labels and get field data LabelName and Color (RGB 0-255). A bad table warns and never stops the meshing. Empty: none.</Documentation>
+        <Hints><FileChooser extensions="txt lut ctbl" file_description="Label tables" /></Hints>
+      </StringVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0">
         <BooleanDomain name="bool" />
         <Documentation>Output a block for the background too. Default off.</Documentation>
@@ -180,6 +185,11 @@
         <BooleanDomain name="bool" />
         <Documentation>Run the constrained geometric flow. Default on; off outputs the voxel-face meshes.</Documentation>
       </IntVectorProperty>
+      <StringVectorProperty name="LabelTableFileName" label="Label Table File Name" command="SetLabelTableFileName" number_of_elements="1" default_values="">
+        <FileListDomain name="files" />
+        <Documentation>Optional label table naming and colouring the materials: MRIcron names (ID NAME ...), MRIcron .lut (768 bytes), ITK-SNAP label descriptions, FreeSurfer or 3D Slicer colour tables (ID NAME R G B A); several files separated by ';' (e.g. aal.nii.txt;aal.nii.lut). Blocks are named after the labels and get field data LabelName and Color (RGB 0-255). A bad table warns and never stops the meshing. Empty: none.</Documentation>
+        <Hints><FileChooser extensions="txt lut ctbl" file_description="Label tables" /></Hints>
+      </StringVectorProperty>
       <IntVectorProperty name="IncludeBackground" label="Include Background" command="SetIncludeBackground" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>Output a block for the background too. Default off.</Documentation>
