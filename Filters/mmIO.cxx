@@ -2,15 +2,19 @@
 #include "mmIO.h"
 
 #include "Kernels/mmParallel.h"
+#include "mmLabelTable.h"
 #include "mmNiftiCheck.h"
 #include "mmOutputFiles.h"
+#include "mmVTKComplex.h"
 
 #include "vtkCellData.h"
 #include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
 #include "vtkDataCompressor.h"
 #include "vtkDataObjectTreeIterator.h"
 #include "vtkErrorCode.h"
 #include "vtkExecutive.h"
+#include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkMetaImageReader.h"
@@ -38,6 +42,8 @@
 #include <cstdio>
 #include <fstream>
 #include <new>
+#include <set>
+#include <sstream>
 #include <string>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -163,6 +169,55 @@ bool WriteThroughFile(W* w, const std::string& file, mmOutputFiles& files, std::
   return true;
 }
 
+/// The colour of a material block (field data "Color" of a label table: 3 components, 0-255).
+bool MaterialColor(vtkDataObject* mesh, unsigned char rgb[3])
+{
+  vtkFieldData* fd = mesh ? mesh->GetFieldData() : nullptr;
+  vtkDataArray* c = fd ? fd->GetArray("Color") : nullptr;
+  if (!c || c->GetNumberOfComponents() != 3 || c->GetNumberOfTuples() < 1)
+    return false;
+  for (int k = 0; k < 3; ++k)
+    rgb[k] = static_cast<unsigned char>(std::min(255.0, std::max(0.0, c->GetComponent(0, k))));
+  return true;
+}
+
+/**
+ * The OBJ of a coloured material (already written, staged, by vtkOBJWriter, which cannot write
+ * materials in VTK 9.2): a `.mtl` beside it with one material (Kd: the colour), and the
+ * `mtllib` / `usemtl` lines after the writer's header comment. Both through `files`.
+ */
+bool AddObjMaterial(
+  const std::string& file, const unsigned char rgb[3], mmOutputFiles& files, std::string& error)
+{
+  const std::size_t slash = file.rfind('/');
+  const std::string base = slash == std::string::npos ? file : file.substr(slash + 1);
+  const std::string stem = base.size() > 4 ? base.substr(0, base.size() - 4) : base;
+  const std::string mtl = file.substr(0, file.size() - base.size()) + stem + ".mtl";
+  char kd[96];
+  std::snprintf(kd, sizeof kd, "Kd %.6g %.6g %.6g\n", rgb[0] / 255.0, rgb[1] / 255.0,
+    rgb[2] / 255.0);
+  if (!files.Write(mtl,
+        "# MultiMaterialMeshing: the label table's colour of " + base + "\nnewmtl " + stem +
+          "\n" + kd + "Ka 0 0 0\nd 1\nillum 1\n",
+        error))
+    return false;
+  // The staged OBJ (Stage gives the same temporary name again), rewritten with the lines.
+  const std::string temporary = files.Stage(file);
+  std::ifstream in(temporary, std::ios::binary);
+  std::ostringstream body;
+  body << in.rdbuf();
+  if (!in.good() && !in.eof())
+  {
+    error = "cannot write '" + file + "': cannot read back its staged copy";
+    return false;
+  }
+  std::string obj = body.str();
+  const std::size_t header = obj.compare(0, 1, "#") == 0 ? obj.find('\n') : std::string::npos;
+  const std::size_t at = header == std::string::npos ? 0 : header + 1;
+  obj.insert(at, "mtllib " + stem + ".mtl\nusemtl " + stem + "\n");
+  return files.Write(file, obj, error);
+}
+
 /// The per-material writers: one row per format.
 struct MeshFormatRow
 {
@@ -193,6 +248,13 @@ const MeshFormatRow MeshFormats[] = {
       vtkNew<vtkPLYWriter> w; // its string output stays empty in binary mode (VTK 9.2)
       w->SetFileTypeToBinary();
       w->SetInputDataObject(mesh);
+      unsigned char rgb[3];
+      if (MaterialColor(mesh, rgb))
+      {
+        // The label table's colour on every vertex (red, green, blue vertex properties).
+        w->SetColorModeToUniformPointColor();
+        w->SetColor(rgb);
+      }
       return WriteThroughFile(w.Get(), file, files, error);
     } },
   { "obj",
@@ -200,7 +262,9 @@ const MeshFormatRow MeshFormats[] = {
     {
       vtkNew<vtkOBJWriter> w;
       w->SetInputDataObject(mesh);
-      return WriteThroughFile(w.Get(), file, files, error);
+      unsigned char rgb[3];
+      return WriteThroughFile(w.Get(), file, files, error) &&
+        (!MaterialColor(mesh, rgb) || AddObjMaterial(file, rgb, files, error));
     } },
 };
 
@@ -350,10 +414,34 @@ bool WriteDirectory(vtkMultiBlockDataSet* meshes, const std::string& output,
   vtkSmartPointer<vtkDataObjectTreeIterator> it;
   it.TakeReference(meshes->NewTreeIterator());
   it->VisitOnlyLeavesOn();
-  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  // File names from the block names, sanitised; two blocks whose names give the same file
+  // name (also differing in case only) get their label value appended, then a number.
+  std::set<std::string> used;
+  auto lower = [](std::string s)
+  {
+    std::transform(s.begin(), s.end(), s.begin(),
+      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+  };
+  int leaf = 0;
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem(), ++leaf)
   {
     const char* nm = it->GetCurrentMetaData()->Get(vtkCompositeDataSet::NAME());
-    const std::string file = output + "/material_" + (nm ? nm : "block") + "." + format.Name;
+    std::string stem = mmSanitizeFileName(nm ? nm : "block");
+    if (used.count(lower(stem)))
+    {
+      vtkDataObject* d = it->GetCurrentDataObject();
+      vtkDataArray* label = d && d->GetFieldData() ? d->GetFieldData()->GetArray("Label") : nullptr;
+      const std::string suffix = label && label->GetNumberOfTuples() > 0
+        ? mmSanitizeFileName(mmExactLabelText(mmExactLabelValue(label)))
+        : std::to_string(leaf);
+      std::string candidate = stem + "_" + suffix;
+      for (int k = 2; used.count(lower(candidate)); ++k)
+        candidate = stem + "_" + suffix + "_" + std::to_string(k);
+      stem = candidate;
+    }
+    used.insert(lower(stem));
+    const std::string file = output + "/material_" + stem + "." + format.Name;
     if (!format.Write(it->GetCurrentDataObject(), file, files, error))
       return false;
   }

@@ -61,6 +61,13 @@ std::string mmOutputFiles::Stage(const std::string& file, bool last)
     ".part-" + std::to_string(static_cast<long>(getpid())) + ext;
   e.Last = last;
   std::lock_guard<std::mutex> lock(this->Mutex);
+  for (Entry& staged : this->Files)
+    if (staged.File == file)
+    {
+      // Staged already (a file written, then rewritten: an OBJ given its materials).
+      staged.Last = staged.Last || last;
+      return staged.Temporary;
+    }
   this->Files.push_back(e);
   return e.Temporary;
 }

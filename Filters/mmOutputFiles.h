@@ -30,7 +30,8 @@ public:
   mmOutputFiles(const mmOutputFiles&) = delete;
   mmOutputFiles& operator=(const mmOutputFiles&) = delete;
 
-  /// Register `file`; returns the temporary name to write it under. Thread-safe.
+  /// Register `file`; returns the temporary name to write it under (the same name again for a
+  /// file staged already: writing it again replaces its staged bytes). Thread-safe.
   std::string Stage(const std::string& file, bool last = false);
 
   /**

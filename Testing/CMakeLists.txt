@@ -52,6 +52,7 @@ mm_add_gtest(TestIO)
 mm_add_gtest(TestMultiMaterialMesh)
 mm_add_gtest(TestPieces)
 mm_add_gtest(TestLabelTable)
+target_link_libraries(TestLabelTable PRIVATE VTK::IOGeometry VTK::IOPLY) # reads OBJ and PLY back
 target_link_libraries(TestIO PRIVATE VTK::jsoncpp) # parses the --stats JSON back
 
 # mmphantom writes a .vti that TestPhantoms reads back (fixture: the writer runs first).

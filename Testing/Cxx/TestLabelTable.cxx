@@ -1,13 +1,38 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Label tables (issue 17 item 1): every format on small hand-written files, the real MRIcron
 // tables, bad tables (warnings, never a failure), auto-detection, colours, file names.
+#include "mmIO.h"
 #include "mmLabelTable.h"
+#include "mmTestHelpers.h"
+
+#include "vtkCompositeDataSet.h"
+#include "vtkConstrainedGeometricFlow.h"
+#include "vtkDataArray.h"
+#include "vtkExecutive.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkIntArray.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialMesh.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkNew.h"
+#include "vtkOBJReader.h"
+#include "vtkPLYReader.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStringArray.h"
+#include "vtkTable.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkVariant.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -289,4 +314,226 @@ TEST(LabelTable, SanitizedFileNames)
   EXPECT_EQ(mmSanitizeFileName(""), "_");
   EXPECT_EQ(mmSanitizeFileName("-12"), "-12");
   EXPECT_EQ(mmSanitizeFileName("Pontine_(MCP)"), "Pontine__MCP_");
+}
+
+//------------------------------------------------------------------------------ the filters
+namespace
+{
+/// 10 x 6 x 6 point labels: background 0, cubes of labels 1 and 2 sharing a face, a cube of 5.
+vtkSmartPointer<vtkImageData> ThreeCubes()
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(10, 6, 6);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("labels");
+  labels->SetNumberOfTuples(10 * 6 * 6);
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 10; ++i)
+      {
+        int l = 0;
+        if (j >= 1 && j <= 4 && k >= 1 && k <= 4)
+          l = i >= 1 && i <= 2 ? 1 : i >= 3 && i <= 4 ? 2 : i >= 6 && i <= 8 ? 5 : 0;
+        labels->SetValue(i + 10 * (j + 6 * k), l);
+      }
+  image->GetPointData()->SetScalars(labels);
+  return image;
+}
+
+struct BlockInfo
+{
+  std::string Name, LabelName;
+  long long Label = 0;
+  bool HasColor = false;
+  std::array<int, 3> Color{ { 0, 0, 0 } };
+};
+
+std::vector<BlockInfo> Blocks(vtkMultiBlockDataSet* mb)
+{
+  std::vector<BlockInfo> out;
+  for (unsigned b = 0; mb && b < mb->GetNumberOfBlocks(); ++b)
+  {
+    BlockInfo i;
+    if (mb->HasMetaData(b) && mb->GetMetaData(b)->Get(vtkCompositeDataSet::NAME()))
+      i.Name = mb->GetMetaData(b)->Get(vtkCompositeDataSet::NAME());
+    vtkFieldData* fd = mb->GetBlock(b)->GetFieldData();
+    if (vtkDataArray* l = fd->GetArray("Label"))
+      i.Label = static_cast<long long>(l->GetComponent(0, 0));
+    if (auto* n = vtkStringArray::SafeDownCast(fd->GetAbstractArray("LabelName")))
+      i.LabelName = n->GetValue(0);
+    if (auto* c = vtkUnsignedCharArray::SafeDownCast(fd->GetAbstractArray("Color")))
+    {
+      i.HasColor = c->GetNumberOfComponents() == 3 && c->GetNumberOfTuples() == 1;
+      for (int k = 0; k < 3; ++k)
+        i.Color[k] = c->GetValue(k);
+    }
+    out.push_back(i);
+  }
+  return out;
+}
+
+std::array<int, 3> Ints(const std::array<unsigned char, 3>& c)
+{
+  return { { c[0], c[1], c[2] } };
+}
+
+void ExpectNamedAndColoured(const std::vector<BlockInfo>& b)
+{
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(b[0].Name, "Alpha");
+  EXPECT_EQ(b[0].LabelName, "Alpha");
+  EXPECT_EQ(b[0].Label, 1);
+  EXPECT_EQ(b[0].Color, (std::array<int, 3>{ { 10, 20, 30 } }));
+  EXPECT_EQ(b[1].Name, "Beta Two"); // ITK-SNAP names may hold spaces
+  EXPECT_EQ(b[1].Label, 2);
+  EXPECT_EQ(b[1].Color, (std::array<int, 3>{ { 40, 50, 60 } }));
+  // Label 5: not in the table; named by its number, a categorical colour.
+  EXPECT_EQ(b[2].Name, "5");
+  EXPECT_EQ(b[2].LabelName, "5");
+  EXPECT_EQ(b[2].Label, 5);
+  EXPECT_TRUE(b[2].HasColor);
+  EXPECT_EQ(b[2].Color, Ints(mmCategoricalColor(5)));
+}
+
+const char* SnapTable = "# ITK-SNAP Label Description File\n"
+                        "    0     0    0    0        0  0  0    \"Clear Label\"\n"
+                        "    1    10   20   30        1  1  1    \"Alpha\"\n"
+                        "    2    40   50   60        1  1  1    \"Beta Two\"\n"
+                        "    7     1    2    3        1  1  1    \"Gamma\"\n"
+                        "    2     9    9    9        1  1  1    \"Duplicate\"\n";
+} // namespace
+
+TEST(LabelTableFilters, PartitionNamesAndColoursItsBlocks)
+{
+  const std::string table = WriteFile("three.label", SnapTable);
+  vtkNew<vtkMultiMaterialPartition> p;
+  vtkNew<mmtest::ErrorObserver> obs;
+  mmtest::Watch(p, obs);
+  p->SetInputData(ThreeCubes());
+  p->SetLabelTableFileName(table.c_str());
+  ASSERT_EQ(p->GetExecutive()->Update(), 1) << obs->ErrorText;
+  EXPECT_EQ(obs->Errors, 0);
+  // Two warnings: the duplicate id 2, id 7 not in the volume; the meshing went on.
+  EXPECT_EQ(obs->Warnings, 2) << obs->WarningText;
+  EXPECT_NE(obs->WarningText.find("1 duplicate id (first: id 2 at lines 4 and 6)"),
+    std::string::npos)
+    << obs->WarningText;
+  EXPECT_NE(obs->WarningText.find("1 named id is not a label of the volume (7)"),
+    std::string::npos)
+    << obs->WarningText;
+  EXPECT_EQ(p->GetNumberOfNamedMaterials(), 2);
+  ExpectNamedAndColoured(Blocks(vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(0))));
+  // The patches keep the label numbers.
+  auto* patches = vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(1));
+  ASSERT_GT(patches->GetNumberOfBlocks(), 0u);
+  EXPECT_STREQ(patches->GetMetaData(0u)->Get(vtkCompositeDataSet::NAME()), "0_1");
+}
+
+TEST(LabelTableFilters, NamesAndColoursSurviveTheFlowAndTheOneClickFilter)
+{
+  const std::string table = WriteFile("three-flow.label", SnapTable);
+  vtkNew<vtkMultiMaterialPartition> p;
+  p->SetInputData(ThreeCubes());
+  p->SetLabelTableFileName(table.c_str());
+  vtkNew<vtkConstrainedGeometricFlow> flow;
+  flow->SetInputConnection(p->GetOutputPort(0));
+  flow->SetNumberOfIterations(2);
+  vtkNew<mmtest::ErrorObserver> obs;
+  mmtest::Watch(flow, obs);
+  ASSERT_EQ(flow->GetExecutive()->Update(), 1);
+  EXPECT_EQ(obs->Errors, 0) << obs->ErrorText;
+  ExpectNamedAndColoured(Blocks(flow->GetOutput()));
+
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(ThreeCubes());
+  mesh->SetLabelTableFileName(table.c_str());
+  EXPECT_STREQ(mesh->GetPartitionFilter()->GetLabelTableFileName(), table.c_str());
+  mesh->Update();
+  ExpectNamedAndColoured(Blocks(mesh->GetOutput()));
+  // The quality table names the rows after the blocks.
+  EXPECT_EQ(mesh->GetQuality()->GetValueByName(0, "Name").ToString(), "Alpha");
+  // Changing the table re-executes; no table again: no LabelName, no Color, numbers as names.
+  mesh->SetLabelTableFileName("");
+  mesh->Update();
+  for (const BlockInfo& b : Blocks(mesh->GetOutput()))
+  {
+    EXPECT_EQ(b.Name, std::to_string(b.Label));
+    EXPECT_TRUE(b.LabelName.empty());
+    EXPECT_FALSE(b.HasColor);
+  }
+}
+
+TEST(LabelTableFilters, BadTablesNeverStopTheMeshing)
+{
+  const std::string prose = WriteFile("prose.txt", "This is not a label table.\n");
+  for (const std::string& table : { prose, TempDir() + "/missing.txt" })
+  {
+    vtkNew<vtkMultiMaterialMesh> mesh;
+    vtkNew<mmtest::ErrorObserver> obs;
+    mmtest::Watch(mesh->GetPartitionFilter(), obs);
+    mmtest::Watch(mesh, obs);
+    mesh->SetInputData(ThreeCubes());
+    mesh->SetLabelTableFileName(table.c_str());
+    mesh->Update();
+    EXPECT_EQ(obs->Errors, 0) << obs->ErrorText;
+    EXPECT_EQ(obs->Warnings, 1) << obs->WarningText;
+    EXPECT_NE(obs->WarningText.find("label table '" + table + "'"), std::string::npos)
+      << obs->WarningText;
+    const auto b = Blocks(mesh->GetOutput());
+    ASSERT_EQ(b.size(), 3u);
+    EXPECT_EQ(b[0].Name, "1");
+    EXPECT_FALSE(b[0].HasColor); // as without a table
+  }
+}
+
+TEST(LabelTableFilters, DirectoryFileNamesObjMaterialsPlyColours)
+{
+  // Labels 1 and 2 both sanitise to "Same_name" (one differs in case and punctuation): they
+  // still get two files.
+  const std::string table =
+    WriteFile("collide.txt", "1 Same/name 255 0 0 0\n2 same_name 0 255 0 0\n5 Five 0 0 255 0\n");
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(ThreeCubes());
+  mesh->SetSmooth(false);
+  mesh->SetLabelTableFileName(table.c_str());
+  mesh->Update();
+  const std::string dir = TempDir() + "/out";
+  for (const char* format : { "vtp", "obj", "ply", "stl" })
+  {
+    std::string error;
+    ASSERT_TRUE(mmWriteMeshes(mesh->GetOutput(), dir + "_" + format, format, error)) << error;
+    for (const char* stem : { "material_Same_name", "material_same_name_2", "material_Five" })
+      EXPECT_TRUE(Exists(dir + "_" + format + "/" + stem + "." + format)) << stem << format;
+  }
+  // OBJ: a .mtl per file, Kd the colour; the OBJ names it.
+  std::ifstream mtl(dir + "_obj/material_Five.mtl");
+  std::stringstream m;
+  m << mtl.rdbuf();
+  EXPECT_NE(m.str().find("newmtl material_Five\nKd 0 0 1\n"), std::string::npos) << m.str();
+  std::ifstream obj(dir + "_obj/material_Five.obj");
+  std::string l1, l2, l3;
+  std::getline(obj, l1);
+  std::getline(obj, l2);
+  std::getline(obj, l3);
+  EXPECT_EQ(l1[0], '#');
+  EXPECT_EQ(l2, "mtllib material_Five.mtl");
+  EXPECT_EQ(l3, "usemtl material_Five");
+  vtkNew<vtkOBJReader> objReader;
+  objReader->SetFileName((dir + "_obj/material_Five.obj").c_str());
+  objReader->Update();
+  EXPECT_GT(objReader->GetOutput()->GetNumberOfCells(), 0);
+  // PLY: red, green, blue on every vertex, read back.
+  vtkNew<vtkPLYReader> ply;
+  ply->SetFileName((dir + "_ply/material_Same_name.ply").c_str());
+  ply->Update();
+  vtkDataArray* rgb = ply->GetOutput()->GetPointData()->GetArray("RGB");
+  ASSERT_NE(rgb, nullptr);
+  ASSERT_EQ(rgb->GetNumberOfTuples(), ply->GetOutput()->GetNumberOfPoints());
+  EXPECT_EQ(rgb->GetComponent(0, 0), 255);
+  EXPECT_EQ(rgb->GetComponent(rgb->GetNumberOfTuples() - 1, 1), 0);
+  // No other files in the OBJ folder than the 3 OBJ and 3 MTL (no staged leftovers).
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "_obj"))
+    files += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 6);
 }
