@@ -9,6 +9,7 @@
 #include "Kernels/mmTiming.h"
 
 #include "mmIO.h"
+#include "mmLabelTable.h"
 #include "mmOutputFiles.h"
 #include "mmRunReport.h"
 
@@ -52,9 +53,13 @@ const char* Usage =
   "  --background L       background label (default 0)\n"
   "  --format F           per-material file format for a directory OUTPUT: vtp|stl|ply|obj\n"
   "  --write-labels FILE  write the cured label volume (.vti or .nii/.nii.gz)\n"
+  "  --labels-table FILE  label names and colours (MRIcron .txt/.lut, ITK-SNAP, FreeSurfer,\n"
+  "                       Slicer .ctbl; repeat to combine); default: INPUT's own tables,\n"
+  "                       X.nii.txt or X.txt and X.nii.lut or X.lut beside X.nii.gz\n"
+  "  --no-labels-table    no label table (blocks and files named by label number)\n"
   "  --stats FILE.json    write per-stage times, cure loops, per-material statistics\n"
   "  --threads N          threads (default: all cores)\n"
-  "  --quiet              print nothing but errors\n"
+  "  --quiet              print nothing but errors and warnings\n"
   "  -h, --help           this help\n";
 
 int Fail(int code, const std::string& message)
@@ -109,7 +114,8 @@ struct Options
 {
   long long MinRegion = 64;
   int Iterations = -1; // -1: the flow filter's default
-  bool Smooth = true, Cure = true, Quiet = false;
+  bool Smooth = true, Cure = true, Quiet = false, NoLabelTables = false;
+  std::vector<std::string> LabelTables; // --labels-table, in order
   long long Background = 0;
   int Threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string Format, LabelsFile, StatsFile, Input, Output;
@@ -169,6 +175,15 @@ int Parse(int argc, char* argv[], Options& o)
       o.Cure = false;
     else if (a == "--quiet")
       o.Quiet = true;
+    else if (a == "--no-labels-table")
+      o.NoLabelTables = true;
+    else if (a == "--labels-table")
+    {
+      if (i + 1 >= argc)
+        err = a + " needs a value";
+      else
+        o.LabelTables.emplace_back(argv[++i]);
+    }
     else if (a == "--format" || a == "--write-labels" || a == "--stats")
     {
       if (i + 1 >= argc)
@@ -199,6 +214,18 @@ int Parse(int argc, char* argv[], Options& o)
     return Fail(2, "--format applies to a directory OUTPUT, not to .vtm");
   if (!o.LabelsFile.empty() && !mmIsLabelVolumeOutput(o.LabelsFile))
     return Fail(2, "--write-labels must end in .vti, .nii or .nii.gz");
+  if (o.NoLabelTables && !o.LabelTables.empty())
+    return Fail(2, "--labels-table and --no-labels-table exclude each other");
+  for (const auto& t : o.LabelTables)
+  {
+    // A table that is not there is a typo: refused before any work. A table that is there but
+    // bad only warns (the meshing goes on).
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(t, ec))
+      return Fail(2, "--labels-table " + t + ": no such file");
+    if (t.find(';') != std::string::npos)
+      return Fail(2, "--labels-table " + t + ": ';' in a file name is not supported");
+  }
   return -1;
 }
 /// Process-wide settings: VTK's messages off the terminal, the thread count.
@@ -222,6 +249,46 @@ void Configure(vtkMultiMaterialMesh* mesh, const Options& o)
   if (o.Iterations >= 0)
     mesh->SetNumberOfIterations(o.Iterations);
 }
+
+/// The label tables of the run: --labels-table's, else those beside the input (none with
+/// --no-labels-table).
+std::vector<std::string> LabelTables(const Options& o)
+{
+  if (o.NoLabelTables)
+    return {};
+  if (!o.LabelTables.empty())
+    return o.LabelTables;
+  std::vector<std::string> found = mmFindLabelTables(o.Input);
+  found.erase(std::remove_if(found.begin(), found.end(),
+                [](const std::string& f) { return f.find(';') != std::string::npos; }),
+    found.end());
+  return found;
+}
+
+/// Prints the label-table warnings of a stage ("mmmesh: warning: ...", one line each, also
+/// under --quiet) and keeps them for --stats; other warnings stay off the terminal as before.
+class LabelTableWarnings : public vtkCommand
+{
+public:
+  static LabelTableWarnings* New() { return new LabelTableWarnings; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    std::string m = data ? static_cast<const char*>(data) : "";
+    // VTK's "Warning: In FILE, line N\nclass (ptr): text\n\n" -> text.
+    const std::size_t nl = m.find('\n');
+    const std::size_t colon = m.find("): ", nl == std::string::npos ? 0 : nl);
+    if (colon != std::string::npos)
+      m = m.substr(colon + 3);
+    while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+      m.pop_back();
+    std::replace(m.begin(), m.end(), '\n', ' ');
+    if (m.compare(0, 11, "label table") != 0)
+      return;
+    std::cerr << "mmmesh: warning: " << m << "\n";
+    this->Lines.push_back(m);
+  }
+  std::vector<std::string> Lines;
+};
 
 /// A progress bar per stage on a terminal (none with --quiet).
 void ProgressBars(vtkMultiMaterialMesh* mesh, const Options& o)
@@ -264,6 +331,13 @@ int Run(int argc, char* argv[])
   errors->Watch(mesh);
   flowErrors->Watch(mesh->GetFlowFilter()); // a failing flow exits 1, bad input 2
   ProgressBars(mesh, o);
+  const std::vector<std::string> tables = LabelTables(o);
+  std::string joined;
+  for (const auto& t : tables)
+    joined += (joined.empty() ? "" : ";") + t;
+  mesh->SetLabelTableFileName(joined.c_str());
+  vtkNew<LabelTableWarnings> tableWarnings;
+  mesh->GetPartitionFilter()->AddObserver(vtkCommand::WarningEvent, tableWarnings);
   mesh->Update();
   if (!errors->Message.empty())
     return Fail(flowErrors->Message.empty() ? 2 : 1, errors->Message);
@@ -276,6 +350,9 @@ int Run(int argc, char* argv[])
   report.Flow = o.Smooth ? mesh->GetFlowFilter() : nullptr;
   report.Meshes = mesh->GetOutput();
   report.Quality = mesh->GetQuality();
+  report.LabelTables = tables;
+  report.NamedMaterials = mesh->GetPartitionFilter()->GetNumberOfNamedMaterials();
+  report.LabelTableWarnings = tableWarnings->Lines;
   clock.Lap("pipeline"); // its stages' times are the filter's
   // Every output is staged and appears only when all are written (the .vtm last); a failure
   // leaves none of them, and the files that were there before untouched.

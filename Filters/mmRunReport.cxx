@@ -154,6 +154,18 @@ std::string mmRunReportJson(const mmRunReport& r)
     root["flow"] = flow;
   }
   root["materials"] = r.Quality ? TableRows(r.Quality) : Json::Value(Json::arrayValue);
+  if (!r.LabelTables.empty())
+  {
+    Json::Value table(Json::objectValue), files(Json::arrayValue), warnings(Json::arrayValue);
+    for (const auto& f : r.LabelTables)
+      files.append(f);
+    for (const auto& w : r.LabelTableWarnings)
+      warnings.append(w);
+    table["files"] = files;
+    table["namedMaterials"] = Json::Int64(r.NamedMaterials);
+    table["warnings"] = warnings;
+    root["labelTable"] = table;
+  }
   Json::StreamWriterBuilder builder;
   builder["indentation"] = "  ";
   builder["precision"] = 12;
@@ -186,6 +198,13 @@ std::string mmRunReportSummary(const mmRunReport& r)
   s += Format("  worst relative volume error: %.3g %%, smallest angle: %.2f deg, below 25 deg: "
               "%.2f %%\n",
     100 * q.WorstVolumeError, q.MinimumAngle, q.Triangles ? 100.0 * q.Below25 / q.Triangles : 0.0);
+  if (!r.LabelTables.empty())
+  {
+    std::string files;
+    for (const auto& f : r.LabelTables)
+      files += (files.empty() ? "" : ", ") + f;
+    s += Format("  label table: %lld materials named from ", r.NamedMaterials) + files + "\n";
+  }
   if (r.Flow)
     s += Format("  flow: %d iterations, %lld rejected moves, %lld intersection repairs, "
                 "%lld intersecting pairs left\n",

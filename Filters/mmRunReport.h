@@ -9,7 +9,8 @@
  * tables) and "voxelsRelabelled", when the flow ran "flow" (iterations, rejectedMoves,
  * intersectionRepairs, remainingIntersections, maximumRelativeVolumeError,
  * maximumDisplacementVoxels and the Before/After quality figures of the multiblock's field
- * data), and "materials" (the rows of vtkMultiMaterialMeshQuality's table). Integer columns are
+ * data), "materials" (the rows of vtkMultiMaterialMeshQuality's table), and when label tables
+ * were used "labelTable" (files, namedMaterials, warnings). Integer columns are
  * JSON integers, NaN and infinities null.
  */
 #ifndef mmRunReport_h
@@ -37,6 +38,9 @@ struct mmRunReport
   vtkConstrainedGeometricFlow* Flow = nullptr;       ///< Null when the flow did not run.
   vtkMultiBlockDataSet* Meshes = nullptr;
   vtkTable* Quality = nullptr; ///< vtkMultiMaterialMeshQuality's output for Meshes.
+  std::vector<std::string> LabelTables;        ///< The label tables used (none: no key).
+  long long NamedMaterials = 0;                ///< Material blocks named from them.
+  std::vector<std::string> LabelTableWarnings; ///< Their warnings, one line each.
 };
 
 /// The report as JSON text.
