@@ -23,6 +23,8 @@ add_test(NAME Install.Example
 set_tests_properties(Install.Example PROPERTIES TIMEOUT 600)
 add_test(NAME CLI.Usage COMMAND "${_py_dir}/TestCLI.sh" "$<TARGET_FILE:mmmesh>")
 add_test(NAME CLI.BadInput COMMAND "${_py_dir}/TestBadInputCLI.sh" "$<TARGET_FILE:mmmesh>")
+add_test(NAME CLI.LabelTables
+  COMMAND "${_py_dir}/TestLabelTablesCLI.sh" "$<TARGET_FILE:mmmesh>" "${MM_ATLAS_DIR}")
 add_test(NAME CLI.FullDisk COMMAND "${_py_dir}/TestFullDiskCLI.sh" "$<TARGET_FILE:mmmesh>")
 set_tests_properties(CLI.FullDisk PROPERTIES SKIP_RETURN_CODE 77)
 if(MM_BUILD_PLUGIN)
