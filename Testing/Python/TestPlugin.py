@@ -39,6 +39,22 @@ q = MultiMaterialMeshQuality(Input=flow)
 q.UpdatePipeline()
 check(servermanager.Fetch(q), 4)
 
+# A label table through the proxy property (issue 17 item 1): names and colours on the blocks.
+import tempfile  # noqa: E402
+with tempfile.NamedTemporaryFile('w', suffix='.txt', delete=False) as t:
+    t.write('1 First 10 20 30 0\n2 Second 40 50 60 0\n')
+assert part.LabelTableFileName == ''
+part.LabelTableFileName = t.name
+part.UpdatePipeline()
+mb = servermanager.Fetch(part)
+from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet  # noqa: E402
+assert mb.GetMetaData(0).Get(vtkCompositeDataSet.NAME()) == 'First', mb.GetMetaData(0).Get(vtkCompositeDataSet.NAME())
+fd = mb.GetBlock(1).GetFieldData()
+assert fd.GetAbstractArray('LabelName').GetValue(0) == 'Second'
+assert [fd.GetArray('Color').GetComponent(0, k) for k in range(3)] == [40, 50, 60]
+os.unlink(t.name)
+part.LabelTableFileName = ''
+
 brodmann = '/usr/share/mricron/templates/brodmann.nii.gz'
 if os.path.exists(brodmann) and os.environ.get('MM_SKIP_BRODMANN') is None:
     from vtkmodules.vtkIOImage import vtkNIFTIImageReader

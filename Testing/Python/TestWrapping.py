@@ -83,4 +83,16 @@ one.Update()
 same(blocks(one.GetOutput()), blocks(run_chain(0.01)))
 assert one.GetQuality().GetNumberOfRows() == 4
 assert one.GetCuredLabels().GetNumberOfPoints() == img.GetNumberOfPoints()
+# A label table (issue 17 item 1): a property of the partition, a shortcut here.
+import tempfile  # noqa: E402
+with tempfile.NamedTemporaryFile('w', suffix='.txt', delete=False) as t:
+    t.write('1 First\n3 Third\n')
+one.SetLabelTableFileName(t.name)
+assert one.GetPartitionFilter().GetLabelTableFileName() == t.name
+one.Update()
+names = [one.GetOutput().GetMetaData(b).Get(vtkCompositeDataSet.NAME()) for b in range(4)]
+assert names[0] == 'First' and names[2] == 'Third', names
+assert one.GetPartitionFilter().GetNumberOfNamedMaterials() == 2
+assert one.GetOutput().GetBlock(0).GetFieldData().GetAbstractArray('LabelName').GetValue(0) == 'First'
+os.unlink(t.name)
 print('wrapping OK')
