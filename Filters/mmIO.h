@@ -13,7 +13,10 @@
  *
  * Writing: a `.vtm` (one `.vtp` piece per material, written in parallel, the same bytes as
  * vtkXMLMultiBlockDataWriter's) or a directory of `material_NAME.FORMAT` files, the format one
- * row of a table (vtp, stl, ply, obj). The mesh XML files are inline binary with LZ4 compression
+ * row of a table (vtp, stl, ply, obj); NAME is the block name sanitised (mmSanitizeFileName),
+ * with `_LABEL` appended when two names give the same file name (also in case only). Blocks with
+ * field data "Color" (a label table's) get it as PLY vertex colours and as an OBJ material (a
+ * `.mtl` beside the `.obj`, named in its `mtllib` / `usemtl` lines). The mesh XML files are inline binary with LZ4 compression
  * (mmSetXMLWriterDefaults): Debian 12's expat update makes ParaView 5.11's readers reject large
  * appended sections, and LZ4 writes about 4 times faster than zlib level 1. The cured-label .vti
  * is inline binary with VTK's default zlib compression.
