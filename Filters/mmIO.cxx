@@ -194,11 +194,11 @@ bool AddObjMaterial(
   const std::string stem = base.size() > 4 ? base.substr(0, base.size() - 4) : base;
   const std::string mtl = file.substr(0, file.size() - base.size()) + stem + ".mtl";
   char kd[96];
-  std::snprintf(kd, sizeof kd, "Kd %.6g %.6g %.6g\n", rgb[0] / 255.0, rgb[1] / 255.0,
-    rgb[2] / 255.0);
+  std::snprintf(
+    kd, sizeof kd, "Kd %.6g %.6g %.6g\n", rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
   if (!files.Write(mtl,
-        "# MultiMaterialMeshing: the label table's colour of " + base + "\nnewmtl " + stem +
-          "\n" + kd + "Ka 0 0 0\nd 1\nillum 1\n",
+        "# MultiMaterialMeshing: the label table's colour of " + base + "\nnewmtl " + stem + "\n" +
+          kd + "Ka 0 0 0\nd 1\nillum 1\n",
         error))
     return false;
   // The staged OBJ (Stage gives the same temporary name again), rewritten with the lines.

@@ -349,8 +349,8 @@ std::vector<std::string> mmFindLabelTables(const std::string& volume)
   if (endsWith(base, ".gz") || endsWith(base, ".GZ"))
     base.erase(base.size() - 3);
   const std::size_t dot = base.rfind('.');
-  const std::string stem = dot != std::string::npos &&
-      (slash == std::string::npos || dot > slash + 1)
+  const std::string stem =
+    dot != std::string::npos && (slash == std::string::npos || dot > slash + 1)
     ? base.substr(0, dot)
     : base;
   std::vector<std::string> found;
@@ -417,8 +417,8 @@ std::string mmSanitizeFileName(const std::string& name)
   for (char& c : s)
   {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (!((u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') ||
-          c == '-' || c == '_' || c == '.'))
+    if (!((u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') || c == '-' ||
+          c == '_' || c == '.'))
       c = '_';
   }
   if (s.empty())

@@ -49,10 +49,10 @@ struct mmLabelTable
 enum class mmLabelTableFormat
 {
   Unknown,
-  MRIcronNames,  ///< ID NAME [extra]
-  MRIcronLut,    ///< 768-byte binary colour table
-  ITKSnap,       ///< IDX R G B A VIS MSH "LABEL"
-  FreeSurfer     ///< ID NAME R G B A (FreeSurfer, 3D Slicer)
+  MRIcronNames, ///< ID NAME [extra]
+  MRIcronLut,   ///< 768-byte binary colour table
+  ITKSnap,      ///< IDX R G B A VIS MSH "LABEL"
+  FreeSurfer    ///< ID NAME R G B A (FreeSurfer, 3D Slicer)
 };
 
 /// "MRIcron names", "MRIcron LUT", "ITK-SNAP", "FreeSurfer/Slicer", "unknown".

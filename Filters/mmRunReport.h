@@ -37,7 +37,7 @@ struct mmRunReport
   vtkNonManifoldCure* Cure = nullptr;                ///< Null when the cures did not run.
   vtkConstrainedGeometricFlow* Flow = nullptr;       ///< Null when the flow did not run.
   vtkMultiBlockDataSet* Meshes = nullptr;
-  vtkTable* Quality = nullptr; ///< vtkMultiMaterialMeshQuality's output for Meshes.
+  vtkTable* Quality = nullptr;                 ///< vtkMultiMaterialMeshQuality's output for Meshes.
   std::vector<std::string> LabelTables;        ///< The label tables used (none: no key).
   long long NamedMaterials = 0;                ///< Material blocks named from them.
   std::vector<std::string> LabelTableWarnings; ///< Their warnings, one line each.

@@ -141,8 +141,7 @@ int vtkMultiMaterialPartition::RequestData(
         ids += (i ? ", " : "") + std::to_string(missing[i]);
       warnings.push_back("label table '" + this->LabelTableFileName + "': " +
         std::to_string(missing.size()) + " named id" + (missing.size() > 1 ? "s are" : " is") +
-        " not a label of the volume (" + ids + (missing.size() > 10 ? ", ..." : "") +
-        "); ignored");
+        " not a label of the volume (" + ids + (missing.size() > 10 ? ", ..." : "") + "); ignored");
     }
     if (piece == 0)
       for (const std::string& w : warnings)

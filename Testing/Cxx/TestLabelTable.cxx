@@ -39,15 +39,26 @@
 
 namespace
 {
-std::string TempDir()
+/// A folder of this run's files, removed at exit.
+struct TemporaryFolder
 {
-  static std::string dir;
-  if (dir.empty())
+  std::string Path;
+  TemporaryFolder()
   {
     char t[] = "/tmp/mmLabelTableXXXXXX";
-    dir = mkdtemp(t);
+    this->Path = mkdtemp(t);
   }
-  return dir;
+  ~TemporaryFolder()
+  {
+    std::error_code ec;
+    std::filesystem::remove_all(this->Path, ec);
+  }
+};
+
+std::string TempDir()
+{
+  static TemporaryFolder folder;
+  return folder.Path;
 }
 
 std::string WriteFile(const std::string& name, const std::string& bytes)
@@ -81,8 +92,8 @@ TEST(LabelTable, MRIcronNames)
   mmLabelTable t;
   std::vector<std::string> w;
   mmLabelTableFormat f;
-  ASSERT_TRUE(mmParseLabelTable(
-    "1 Precentral_L 2001\r\n2 Precentral_R 2002\r\n\r\n", "aal.txt", t, w, &f));
+  ASSERT_TRUE(
+    mmParseLabelTable("1 Precentral_L 2001\r\n2 Precentral_R 2002\r\n\r\n", "aal.txt", t, w, &f));
   EXPECT_EQ(f, mmLabelTableFormat::MRIcronNames);
   EXPECT_TRUE(w.empty()) << Joined(w);
   ASSERT_EQ(t.Entries.size(), 2u);
@@ -99,9 +110,9 @@ TEST(LabelTable, MRIcronNames)
 TEST(LabelTable, MRIcronLut)
 {
   std::string bytes(768, '\0');
-  bytes[5] = char(10);         // red of 5
-  bytes[256 + 5] = char(20);   // green of 5
-  bytes[512 + 5] = char(250);  // blue of 5
+  bytes[5] = char(10);        // red of 5
+  bytes[256 + 5] = char(20);  // green of 5
+  bytes[512 + 5] = char(250); // blue of 5
   mmLabelTable t;
   std::vector<std::string> w;
   mmLabelTableFormat f;
@@ -207,11 +218,11 @@ TEST(LabelTable, BadLinesAreSkippedWithAWarning)
 {
   mmLabelTable t;
   std::vector<std::string> w;
-  ASSERT_TRUE(mmParseLabelTable("1 A 1 2 3 0\n2 B 300 0 0 0\nthree C 1 2 3 0\n4 D 4 5 6 0\n",
-    "fs.txt", t, w));
+  ASSERT_TRUE(mmParseLabelTable(
+    "1 A 1 2 3 0\n2 B 300 0 0 0\nthree C 1 2 3 0\n4 D 4 5 6 0\n", "fs.txt", t, w));
   ASSERT_EQ(w.size(), 1u) << Joined(w);
-  EXPECT_NE(w[0].find("2 lines not understood as FreeSurfer/Slicer (first: line 2)"),
-    std::string::npos)
+  EXPECT_NE(
+    w[0].find("2 lines not understood as FreeSurfer/Slicer (first: line 2)"), std::string::npos)
     << w[0];
   EXPECT_EQ(t.Entries.size(), 2u);
 }
@@ -415,11 +426,10 @@ TEST(LabelTableFilters, PartitionNamesAndColoursItsBlocks)
   EXPECT_EQ(obs->Errors, 0);
   // Two warnings: the duplicate id 2, id 7 not in the volume; the meshing went on.
   EXPECT_EQ(obs->Warnings, 2) << obs->WarningText;
-  EXPECT_NE(obs->WarningText.find("1 duplicate id (first: id 2 at lines 4 and 6)"),
-    std::string::npos)
+  EXPECT_NE(
+    obs->WarningText.find("1 duplicate id (first: id 2 at lines 4 and 6)"), std::string::npos)
     << obs->WarningText;
-  EXPECT_NE(obs->WarningText.find("1 named id is not a label of the volume (7)"),
-    std::string::npos)
+  EXPECT_NE(obs->WarningText.find("1 named id is not a label of the volume (7)"), std::string::npos)
     << obs->WarningText;
   EXPECT_EQ(p->GetNumberOfNamedMaterials(), 2);
   ExpectNamedAndColoured(Blocks(vtkMultiBlockDataSet::SafeDownCast(p->GetOutputDataObject(0))));
