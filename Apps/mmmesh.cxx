@@ -12,6 +12,7 @@
 #include "mmLabelTable.h"
 #include "mmOutputFiles.h"
 #include "mmRunReport.h"
+#include "mmSolverExport.h"
 
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
@@ -44,14 +45,18 @@ namespace
 const char* Usage =
   "usage: mmmesh [options] INPUT OUTPUT\n"
   "  INPUT   label volume: .nii .nii.gz .mha .mhd .vti .nrrd (integral labels)\n"
-  "  OUTPUT  .vtm (one block per material) or a directory (one file per material)\n"
+  "  OUTPUT  .vtm (one block per material), a directory (one file per material) or, with\n"
+  "          --format smesh|poly|msh|mesh, one file holding the whole complex\n"
   "options:\n"
   "  --min-region N       tiny-region threshold in voxels (default 64; 1 disables)\n"
   "  --iterations N       geometric flow iterations (default 8)\n"
   "  --no-smooth          stop after the partition (voxel-face meshes)\n"
   "  --no-cure            skip the tiny-region and non-manifold cures\n"
   "  --background L       background label (default 0)\n"
-  "  --format F           per-material file format for a directory OUTPUT: vtp|stl|ply|obj\n"
+  "  --format F           per-material file format for a directory OUTPUT: vtp|stl|ply|obj;\n"
+  "                       or the whole complex in one file for tet meshers and solvers:\n"
+  "                       smesh|poly (TetGen), msh (Gmsh 4.1), mesh (MEDIT); patches tagged\n"
+  "                       by their two labels, one region per material component\n"
   "  --write-labels FILE  write the cured label volume (.vti or .nii/.nii.gz)\n"
   "  --labels-table FILE  label names and colours (MRIcron .txt/.lut, ITK-SNAP, FreeSurfer,\n"
   "                       Slicer .ctbl; repeat to combine); default: INPUT's own tables,\n"
@@ -208,8 +213,10 @@ int Parse(int argc, char* argv[], Options& o)
     if (!out.second.empty() && SameFile(o.Input, out.second))
       return Fail(2,
         std::string(out.first) + " " + out.second + " is the input file: refusing to overwrite it");
-  if (!o.Format.empty() && !mmIsMeshFormat(o.Format))
-    return Fail(2, "--format must be " + mmMeshFormatList());
+  if (!o.Format.empty() && !mmIsMeshFormat(o.Format) && !mmIsSolverFormat(o.Format))
+    return Fail(2,
+      "--format must be " + mmMeshFormatList() + " (per material) or " + mmSolverFormatList() +
+        " (the whole complex)");
   if (mmEndsWith(o.Output, ".vtm") && !o.Format.empty())
     return Fail(2, "--format applies to a directory OUTPUT, not to .vtm");
   if (!o.LabelsFile.empty() && !mmIsLabelVolumeOutput(o.LabelsFile))
@@ -360,7 +367,12 @@ int Run(int argc, char* argv[])
   if (!o.LabelsFile.empty() &&
     !mmWriteLabelVolume(mesh->GetCuredLabels(), o.LabelsFile, files, error))
     return Fail(2, error);
-  if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, files, error))
+  if (mmIsSolverFormat(o.Format))
+  {
+    if (!mmWriteSolverComplex(mesh->GetOutput(), o.Output, o.Format, files, error))
+      return Fail(2, error);
+  }
+  else if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, files, error))
     return Fail(2, error);
   lap("write");
   report.Times.emplace_back("check", mesh->GetQualityTime());

@@ -8,7 +8,8 @@ set(classes
   vtkMultiMaterialPartition
   vtkConstrainedGeometricFlow
   vtkMultiMaterialMeshQuality
-  vtkMultiMaterialMesh)
+  vtkMultiMaterialMesh
+  vtkMultiMaterialComplexWriter)
 set(mm_classes)
 foreach(c IN LISTS classes)
   list(APPEND mm_classes "${_mm_dir}/${c}")
@@ -41,6 +42,7 @@ set(mm_module_sources
   "${_mm_dir}/mmIO.cxx"
   "${_mm_dir}/mmLabelTable.cxx"
   "${_mm_dir}/mmOutputFiles.cxx"
+  "${_mm_dir}/mmSolverExport.cxx"
   "${_mm_dir}/mmNiftiCheck.cxx"
   "${_mm_dir}/mmRunReport.cxx")
 set(mm_kernel_headers
@@ -61,6 +63,7 @@ vtk_module_add_module(MultiMaterial::Filters
     "${_mm_dir}/mmIO.h"
     "${_mm_dir}/mmLabelTable.h"
     "${_mm_dir}/mmOutputFiles.h"
+    "${_mm_dir}/mmSolverExport.h"
     "${_mm_dir}/mmNiftiCheck.h"
     "${_mm_dir}/mmRunReport.h"
   PRIVATE_HEADERS

@@ -26,6 +26,13 @@ add_test(NAME CLI.BadInput COMMAND "${_py_dir}/TestBadInputCLI.sh" "$<TARGET_FIL
 add_test(NAME CLI.LabelTables
   COMMAND "${_py_dir}/TestLabelTablesCLI.sh" "$<TARGET_FILE:mmmesh>" "${MM_ATLAS_DIR}")
 add_test(NAME CLI.FullDisk COMMAND "${_py_dir}/TestFullDiskCLI.sh" "$<TARGET_FILE:mmmesh>")
+if(MM_BUILD_PYTHON)
+  # The whole complex to tetgen and gmsh, run as programs (issue 17 item 3).
+  add_test(NAME CLI.SolverExport COMMAND /usr/bin/python3 "${_py_dir}/TestSolverExport.py"
+    "$<TARGET_FILE:mmmesh>" "$<TARGET_FILE:mmphantom>")
+  set_tests_properties(CLI.SolverExport PROPERTIES ENVIRONMENT "MM_PYTHONPATH=${_pypath}"
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
 set_tests_properties(CLI.FullDisk PROPERTIES SKIP_RETURN_CODE 77)
 if(MM_BUILD_PLUGIN)
   # Under MPI (issue 18 item 1): 2 ranks give together what 1 rank gives. Skipped (77) without
