@@ -210,4 +210,16 @@
       <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
     </SourceProxy>
   </ProxyGroup>
+  <ProxyGroup name="writers">
+    <WriterProxy name="MultiMaterialComplexWriter" class="vtkMultiMaterialComplexWriter" label="Multi-Material Complex (TetGen, Gmsh, MEDIT)">
+      <Documentation short_help="The whole conforming complex in one file for tetrahedral meshers.">The whole conforming complex once: patches tagged by their two labels, one region per material component. .smesh/.poly (TetGen), .msh (Gmsh 4.1), .mesh (MEDIT); the format follows the extension.</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1">
+        <Documentation>The file to write (.smesh, .poly, .msh or .mesh).</Documentation>
+      </StringVectorProperty>
+      <Hints><WriterFactory extensions="smesh poly msh mesh" file_description="Multi-Material Complex" /></Hints>
+    </WriterProxy>
+  </ProxyGroup>
 </ServerManagerConfiguration>

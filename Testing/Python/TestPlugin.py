@@ -84,6 +84,17 @@ assert [fd.GetArray('Color').GetComponent(0, k) for k in range(3)] == [40, 50, 6
 os.unlink(t.name)
 part.LabelTableFileName = ''
 
+# The complex writer (issue 17 item 3) is a ParaView writer: File > Save Data as .smesh.
+import tempfile as _tf  # noqa: E402
+from paraview.simple import SaveData  # noqa: E402
+smesh = os.path.join(_tf.mkdtemp(), 'chain.smesh')
+SaveData(smesh, proxy=flow)
+with open(smesh) as f:
+    text = f.read()
+assert text.startswith('# MultiMaterialMeshing'), text[:80]
+assert '# patch 1 = ' in text
+os.unlink(smesh)
+
 brodmann = '/usr/share/mricron/templates/brodmann.nii.gz'
 if os.path.exists(brodmann) and os.environ.get('MM_SKIP_BRODMANN') is None:
     from vtkmodules.vtkIOImage import vtkNIFTIImageReader
