@@ -87,9 +87,14 @@ if(MM_BUILD_PYTHON)
     BUILD_STATIC OFF)
   set(MM_PY_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/multimaterial")
   file(WRITE "${MM_PY_DIR}/__init__.py"
-    "\"\"\"MultiMaterialMeshing: quality partitioned meshing of label volumes (VTK filters).\"\"\"\n"
-    "from .MultiMaterialFilters import *  # noqa: F401,F403\n")
-  install(FILES "${MM_PY_DIR}/__init__.py"
+    "\"\"\"MultiMaterialMeshing: quality partitioned meshing of label volumes (VTK filters).\n\n"
+    "multimaterial.mesh(volume, ...) meshes a label volume in one call, multimaterial.read_labels(path)\n"
+    "reads a volume and its label table; every filter class is here too (vtkMultiMaterialMesh, ...).\n"
+    "\"\"\"\n"
+    "from .MultiMaterialFilters import *  # noqa: F401,F403\n"
+    "from .helpers import mesh, read_labels  # noqa: F401\n")
+  configure_file("${CMAKE_SOURCE_DIR}/Filters/Python/helpers.py" "${MM_PY_DIR}/helpers.py" COPYONLY)
+  install(FILES "${MM_PY_DIR}/__init__.py" "${MM_PY_DIR}/helpers.py"
     DESTINATION "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/multimaterial")
 endif()
 

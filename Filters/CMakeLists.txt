@@ -9,7 +9,8 @@ set(classes
   vtkConstrainedGeometricFlow
   vtkMultiMaterialMeshQuality
   vtkMultiMaterialMesh
-  vtkMultiMaterialComplexWriter)
+  vtkMultiMaterialComplexWriter
+  vtkMultiMaterialLabelReader)
 set(mm_classes)
 foreach(c IN LISTS classes)
   list(APPEND mm_classes "${_mm_dir}/${c}")

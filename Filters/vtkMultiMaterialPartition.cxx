@@ -18,6 +18,7 @@
 #include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkStringArray.h"
 
 #include <set>
 #include <string>
@@ -125,12 +126,20 @@ int vtkMultiMaterialPartition::RequestData(
   }
   mmComplexLabels labels = mmComplexLabelsOf(field);
   this->NumberOfNamedMaterials = 0;
-  if (!this->LabelTableFileName.empty())
+  // The table: LabelTableFileName, else the files vtkMultiMaterialLabelReader found beside the
+  // volume (the input's field data LabelTableFiles).
+  std::string tableFiles = this->LabelTableFileName;
+  if (tableFiles.empty())
+    if (vtkStringArray* files =
+          vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("LabelTableFiles")))
+      for (vtkIdType i = 0; i < files->GetNumberOfValues(); ++i)
+        tableFiles += (tableFiles.empty() ? "" : ";") + files->GetValue(i);
+  if (!tableFiles.empty())
   {
     // A bad table warns and never stops the meshing.
     mmLabelTable table;
     std::vector<std::string> warnings;
-    mmReadLabelTables(this->LabelTableFileName, table, warnings);
+    mmReadLabelTables(tableFiles, table, warnings);
     std::vector<long long> missing;
     if (!table.Empty()) // else as without a table
       this->NumberOfNamedMaterials = ApplyLabelTable(table, field, labels, missing);
@@ -139,9 +148,9 @@ int vtkMultiMaterialPartition::RequestData(
       std::string ids;
       for (std::size_t i = 0; i < missing.size() && i < 10; ++i)
         ids += (i ? ", " : "") + std::to_string(missing[i]);
-      warnings.push_back("label table '" + this->LabelTableFileName + "': " +
-        std::to_string(missing.size()) + " named id" + (missing.size() > 1 ? "s are" : " is") +
-        " not a label of the volume (" + ids + (missing.size() > 10 ? ", ..." : "") + "); ignored");
+      warnings.push_back("label table '" + tableFiles + "': " + std::to_string(missing.size()) +
+        " named id" + (missing.size() > 1 ? "s are" : " is") + " not a label of the volume (" +
+        ids + (missing.size() > 10 ? ", ..." : "") + "); ignored");
     }
     if (piece == 0)
       for (const std::string& w : warnings)

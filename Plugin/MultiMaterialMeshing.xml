@@ -210,6 +210,24 @@
       <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
     </SourceProxy>
   </ProxyGroup>
+  <ProxyGroup name="sources">
+    <SourceProxy name="MultiMaterialLabelReader" class="vtkMultiMaterialLabelReader" label="Label Volume (Multi-Material Meshing)">
+      <Documentation short_help="Read a label volume and its label table (names, colours).">A label volume (NIfTI .nii/.nii.gz, .mha/.mhd, .nrrd), read with mmmesh's checks, and its label table (the given files, or X.nii.txt / X.txt and X.nii.lut / X.lut beside it) as field data; Multi-Material Mesh names and colours the blocks from it.</Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" panel_visibility="never">
+        <FileListDomain name="files" />
+        <Documentation>The label volume.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="LabelTableFileName" label="Label Table" command="SetLabelTableFileName" number_of_elements="1" default_values="">
+        <FileListDomain name="files" />
+        <Documentation>Label table file(s), several separated by ';'. Empty (default): the tables beside the volume when Auto Detect Label Table is on.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="AutoDetectLabelTable" label="Auto Detect Label Table" command="SetAutoDetectLabelTable" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Look for the label tables beside the volume. Default on.</Documentation>
+      </IntVectorProperty>
+      <Hints><ReaderFactory extensions="nii nii.gz mha mhd nrrd" file_description="Label Volume (Multi-Material Meshing)" /></Hints>
+    </SourceProxy>
+  </ProxyGroup>
   <ProxyGroup name="writers">
     <WriterProxy name="MultiMaterialComplexWriter" class="vtkMultiMaterialComplexWriter" label="Multi-Material Complex (TetGen, Gmsh, MEDIT)">
       <Documentation short_help="The whole conforming complex in one file for tetrahedral meshers.">The whole conforming complex once: patches tagged by their two labels, one region per material component. .smesh/.poly (TetGen), .msh (Gmsh 4.1), .mesh (MEDIT); the format follows the extension.</Documentation>

@@ -95,6 +95,20 @@ assert text.startswith('# MultiMaterialMeshing'), text[:80]
 assert '# patch 1 = ' in text
 os.unlink(smesh)
 
+# File > Open on a NIfTI atlas (issue 17 item 2): the plugin's reader, with the atlas's own
+# label table, so the one-click filter names the blocks after the areas.
+aal = '/usr/share/mricron/templates/aal.nii.gz'
+if os.path.exists(aal):
+    opened = OpenDataFile(aal)
+    assert opened.GetXMLName() == 'MultiMaterialLabelReader', opened.GetXMLName()
+    named = MultiMaterialMesh(Input=opened)
+    named.Smooth = 0
+    named.UpdatePipeline()
+    amb = servermanager.Fetch(named)
+    assert amb.GetNumberOfBlocks() == 116, amb.GetNumberOfBlocks()
+    assert amb.GetMetaData(0).Get(vtkCompositeDataSet.NAME()) == 'Precentral_L'
+    assert amb.GetBlock(0).GetFieldData().GetArray('Color').GetNumberOfComponents() == 3
+
 brodmann = '/usr/share/mricron/templates/brodmann.nii.gz'
 if os.path.exists(brodmann) and os.environ.get('MM_SKIP_BRODMANN') is None:
     from vtkmodules.vtkIOImage import vtkNIFTIImageReader

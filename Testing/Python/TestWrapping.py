@@ -95,4 +95,42 @@ assert names[0] == 'First' and names[2] == 'Third', names
 assert one.GetPartitionFilter().GetNumberOfNamedMaterials() == 2
 assert one.GetOutput().GetBlock(0).GetFieldData().GetAbstractArray('LabelName').GetValue(0) == 'First'
 os.unlink(t.name)
+
+# The one-call helpers (issue 17 item 4) and the label reader (item 2).
+import multimaterial  # noqa: E402
+assert 'volume' in multimaterial.mesh.__doc__ and 'label_table' in multimaterial.read_labels.__doc__
+quick = multimaterial.mesh(img, iterations=3, TimeStep=0.5, KeepLargestRegion=True)
+assert quick.GetNumberOfBlocks() == 4, quick.GetNumberOfBlocks()
+ref = vtkMultiMaterialMesh()
+ref.SetInputData(img)
+ref.SetNumberOfIterations(3)
+ref.GetFlowFilter().SetTimeStep(0.5)
+ref.Update()
+for b in range(4):
+    assert quick.GetBlock(b).GetNumberOfCells() == ref.GetOutput().GetBlock(b).GetNumberOfCells()
+for bad in ({'Bogus': 1},):
+    try:
+        multimaterial.mesh(img, **bad)
+        raise AssertionError('an unknown stage parameter was accepted')
+    except ValueError:
+        pass
+try:
+    multimaterial.read_labels('/nonexistent/volume.nii.gz')
+    raise AssertionError('a missing file was read')
+except ValueError:
+    pass
+aal = '/usr/share/mricron/templates/aal.nii.gz'
+if os.path.exists(aal):
+    vol, table = multimaterial.read_labels(aal)
+    assert vol.GetDimensions() == (181, 217, 181)
+    assert table[1][0] == 'Precentral_L' and len(table[1][1]) == 3, table[1]
+    assert table[2][0] == 'Precentral_R', table[2]
+    fd = vol.GetFieldData()
+    assert fd.GetAbstractArray('LabelTableFiles').GetNumberOfValues() == 2
+    # The partition names the blocks from the reader's tables (no LabelTableFileName).
+    part = vtkMultiMaterialPartition()
+    part.SetInputData(vol)
+    part.Update()
+    assert part.GetOutput(0).GetNumberOfBlocks() == 116
+    assert part.GetOutput(0).GetMetaData(0).Get(vtkCompositeDataSet.NAME()) == 'Precentral_L'
 print('wrapping OK')

@@ -1,0 +1,98 @@
+"""One-call helpers of the multimaterial package (pure Python over the wrapped filters)."""
+
+
+def read_labels(path, label_table="", auto_detect_table=True):
+    """Read a label volume and its label table.
+
+    path               .nii, .nii.gz, .mha, .mhd, .vti or .nrrd (read with mmmesh's checks:
+                       NIfTI header, extent bounds)
+    label_table        label table file(s) ("a.txt;a.lut"), default "": see auto_detect_table
+    auto_detect_table  with label_table empty, use X.nii.txt / X.txt and X.nii.lut / X.lut
+                       beside the volume (default True)
+
+    Returns (image, table): a vtkImageData, and a dict {label: (name, (r, g, b))} with name ""
+    where the table has none and a categorical colour where it has no colour ({} without a
+    table). Raises ValueError (with the reader's reason) when the file cannot be read.
+    """
+    from .MultiMaterialFilters import vtkMultiMaterialLabelReader
+    from vtkmodules.vtkCommonCore import vtkCommand
+
+    reader = vtkMultiMaterialLabelReader()
+    reader.SetFileName(str(path))
+    reader.SetLabelTableFileName(label_table)
+    reader.SetAutoDetectLabelTable(bool(auto_detect_table))
+    errors = []
+    reader.AddObserver(vtkCommand.ErrorEvent, lambda obj, ev, data=None: errors.append(data))
+    reader.GetExecutive().AddObserver(vtkCommand.ErrorEvent,
+                                      lambda obj, ev, data=None: errors.append(data))
+    reader.Update()
+    image = reader.GetOutput()
+    if image.GetNumberOfPoints() == 0:
+        raise ValueError("cannot read label volume '%s'" % path)
+    table = {}
+    fd = image.GetFieldData()
+    values = fd.GetArray("LabelTableValues")
+    names = fd.GetAbstractArray("LabelTableNames")
+    colors = fd.GetArray("LabelTableColors")
+    if values is not None:
+        for i in range(values.GetNumberOfTuples()):
+            table[int(values.GetValue(i))] = (names.GetValue(i),
+                                              tuple(int(c) for c in colors.GetTuple3(i)))
+    return image, table
+
+
+def mesh(volume, smooth=True, cure=True, min_region=64, iterations=8, background=0,
+         label_table="", labels=None, **stage_parameters):
+    """Mesh a label volume: the whole pipeline (cures, partition, flow), as mmmesh runs it.
+
+    volume         a vtkImageData, or a file name (read with read_labels, table included)
+    smooth         run the constrained geometric flow (default True)
+    cure           run the tiny-region and non-manifold cures (default True)
+    min_region     tiny-region threshold in voxels (default 64; 1 disables)
+    iterations     flow iterations (default 8)
+    background     background label (default 0)
+    label_table    label table file(s) for names and colours (default "": the file's own)
+    labels         name of the label array (default None: the active scalars)
+    stage_parameters
+                   any setter of the stages by name, e.g. TimeStep=0.5 (flow),
+                   KeepLargestRegion=False (cure), IncludeBackground=True (partition)
+
+    Returns the vtkMultiBlockDataSet of per-material meshes (one closed mesh per material,
+    block names from the label table). Raises ValueError on invalid input or an unknown
+    stage parameter.
+    """
+    from .MultiMaterialFilters import vtkMultiMaterialMesh
+    from vtkmodules.vtkCommonCore import vtkCommand
+    from vtkmodules.vtkCommonDataModel import vtkDataObject
+
+    if isinstance(volume, (str, bytes)) or hasattr(volume, "__fspath__"):
+        volume, _ = read_labels(volume, label_table)
+    m = vtkMultiMaterialMesh()
+    m.SetInputData(volume)
+    m.SetSmooth(bool(smooth))
+    m.SetCure(bool(cure))
+    m.SetMinimumRegionSize(int(min_region))
+    m.SetNumberOfIterations(int(iterations))
+    m.SetBackgroundLabel(int(background))
+    if label_table:
+        m.SetLabelTableFileName(label_table)
+    if labels is not None:
+        m.SetInputArrayToProcess(0, 0, 0, vtkDataObject.FIELD_ASSOCIATION_POINTS, labels)
+    stages = [m.GetCureFilter(), m.GetPartitionFilter(), m.GetFlowFilter()]
+    for key, value in stage_parameters.items():
+        setters = [s for s in stages if hasattr(s, "Set" + key)]
+        if not setters:
+            raise ValueError("no stage has a parameter %s" % key)
+        for s in setters:
+            getattr(s, "Set" + key)(value)
+    errors = []
+    m.AddObserver(vtkCommand.ErrorEvent, lambda obj, ev, data=None: errors.append(data))
+    m.GetExecutive().AddObserver(vtkCommand.ErrorEvent,
+                                 lambda obj, ev, data=None: errors.append(data))
+    m.Update()
+    if errors:
+        raise ValueError("meshing failed: %s" % errors[0])
+    out = m.GetOutput()
+    result = type(out)()
+    result.ShallowCopy(out)
+    return result
