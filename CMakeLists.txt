@@ -92,7 +92,7 @@ if(MM_BUILD_PYTHON)
     "reads a volume and its label table; every filter class is here too (vtkMultiMaterialMesh, ...).\n"
     "\"\"\"\n"
     "from .MultiMaterialFilters import *  # noqa: F401,F403\n"
-    "from .helpers import mesh, read_labels  # noqa: F401\n")
+    "from .helpers import color_by_material, mesh, read_labels  # noqa: F401\n")
   configure_file("${CMAKE_SOURCE_DIR}/Filters/Python/helpers.py" "${MM_PY_DIR}/helpers.py" COPYONLY)
   install(FILES "${MM_PY_DIR}/__init__.py" "${MM_PY_DIR}/helpers.py"
     DESTINATION "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/multimaterial")

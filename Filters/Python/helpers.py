@@ -96,3 +96,54 @@ def mesh(volume, smooth=True, cure=True, min_region=64, iterations=8, background
     result = type(out)()
     result.ShallowCopy(out)
     return result
+
+
+def color_by_material(source, view=None):
+    """pvpython / the ParaView Python shell: colour the output of `source` (Multi-Material
+    Mesh, the partition or the flow) one colour per material, the label table's colours and
+    names (block field data Color and LabelName; the label number and a categorical colour
+    where there is none), names in the legend.
+
+    Shows `source` in `view` (default: the active view) coloured by BoundaryLabels component 0
+    (each triangle's material) through a categorical colour map with one annotation per
+    material. Returns the colour map (a ParaView lookup-table proxy).
+    """
+    from paraview import servermanager
+    from paraview.simple import ColorBy, GetActiveViewOrCreate, GetColorTransferFunction, Show
+
+    view = view or GetActiveViewOrCreate('RenderView')
+    data = servermanager.Fetch(source)
+    annotations, colors = [], []
+    it = data.NewIterator()
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        block = it.GetCurrentDataObject()
+        fd = block.GetFieldData()
+        label = fd.GetArray('Label')
+        if label is not None:
+            value = label.GetVariantValue(0).ToString()
+            name = fd.GetAbstractArray('LabelName')
+            color = fd.GetArray('Color')
+            annotations += [value, name.GetValue(0) if name is not None else value]
+            if color is not None:
+                colors += [c / 255.0 for c in color.GetTuple3(0)]
+            else:
+                from .MultiMaterialFilters import vtkMultiMaterialMesh  # noqa: F401
+                golden = (int(value) * 0.6180339887498949) % 1.0
+                import colorsys
+                colors += list(colorsys.hsv_to_rgb(golden, 0.65, 0.85))
+        it.GoToNextItem()
+    # The colour map complete before the display uses it: categories whose annotations are not
+    # marked initialized make the GUI guess them (a modal dialog beyond 32 values).
+    lut = GetColorTransferFunction('BoundaryLabels')
+    lut.AutomaticRescaleRangeMode = 'Never'  # a rescale of categories recomputes annotations
+    lut.VectorMode = 'Component'
+    lut.VectorComponent = 0
+    lut.Annotations = annotations
+    lut.IndexedColors = colors
+    lut.AnnotationsInitialized = 1  # ours: the GUI must not try to guess them
+    lut.InterpretValuesAsCategories = 1
+    display = Show(source, view)
+    ColorBy(display, ('CELLS', 'BoundaryLabels', 'X'))
+    display.SetScalarBarVisibility(view, True)
+    return lut

@@ -15,7 +15,7 @@ if(MM_BUILD_PLUGIN)
     set_tests_properties(ParaView.Plugin PROPERTIES ENVIRONMENT "PYTHONPATH=${_pypath}")
   endif()
   add_test(NAME ParaView.GUI
-    COMMAND "${_py_dir}/TestGUI.sh" "${_plugin_dir}" "${CMAKE_BINARY_DIR}/Testing/paraview-gui.png")
+    COMMAND "${_py_dir}/TestGUI.sh" "${_plugin_dir}" "${CMAKE_BINARY_DIR}/Testing/paraview-gui.png" "${_pypath}")
   set_tests_properties(ParaView.GUI PROPERTIES TIMEOUT 400 RUN_SERIAL ON SKIP_RETURN_CODE 77)
 endif()
 add_test(NAME Install.Example

@@ -31,6 +31,7 @@ for ini in ParaView5.11.0.ini ParaView5.11.ini ParaView.ini; do
 done
 export XDG_CONFIG_HOME="$CFG"
 export MM_TEST_DIR="$HERE"
+export MM_PYTHONPATH="${3:-}"
 timeout 300 xvfb-run -a -s '-screen 0 1400x900x24' bash /tmp/mm_gui_$$.sh
 rm -f /tmp/mm_gui_$$.sh
 rm -rf "$CFG"
@@ -38,6 +39,15 @@ rm -rf "$CFG"
 # The script ran to its end (mesh shown and rendered), and the window shows a coloured mesh:
 # the screenshot has many distinct colours (an empty view or a blocked dialog has a few).
 [ -f /tmp/mm_gui_ready ] || { echo "the GUI script did not finish"; exit 1; }
+# What the script checked in the real window: the plugin's reader opened the atlas, one block and
+# one legend annotation per material, named from the atlas's table.
+cat /tmp/mm_gui_ready
+if [ -f /usr/share/mricron/templates/aal.nii.gz ]; then
+  grep -q '^reader MultiMaterialLabelReader$' /tmp/mm_gui_ready || { echo "not opened by the plugin's reader"; exit 1; }
+  grep -q '^blocks 116$' /tmp/mm_gui_ready || { echo "expected 116 blocks"; exit 1; }
+  grep -q '^annotations 116$' /tmp/mm_gui_ready || { echo "expected 116 legend annotations"; exit 1; }
+  grep -q '^names Precentral_L Precentral_R Frontal_Sup_L Frontal_Sup_R$' /tmp/mm_gui_ready || { echo "legend names are not the table's"; exit 1; }
+fi
 COLOURS=$(identify -format %k "$OUT")
 [ "$COLOURS" -ge 1000 ] || { echo "screenshot has $COLOURS colours: no mesh shown?"; exit 1; }
 echo "screenshot: $OUT ($COLOURS colours)"
