@@ -173,6 +173,8 @@ void Flow::BuildGraphs()
     SurfaceGraph.Neighbours.insert(SurfaceGraph.Neighbours.end(), nbrs.begin(), nbrs.end());
     SurfaceGraph.Offsets.push_back(static_cast<std::int64_t>(SurfaceGraph.Neighbours.size()));
   }
+  CurveSystem.SetGraph(CurveGraph, np);
+  SurfaceSystem.SetGraph(SurfaceGraph, np);
 }
 
 } // namespace flow

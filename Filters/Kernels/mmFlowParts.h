@@ -164,6 +164,9 @@ struct Flow
   // two curve neighbours) and patch interiors (rows: surface vertices, neighbours: every vertex
   // sharing an edge with them; curve and fixed vertices are the patches' fixed boundary).
   FairingGraph CurveGraph, SurfaceGraph;
+  // Their solvers: the connectivity analysed once (in BuildGraphs), the values refilled by
+  // each step.
+  FairingSystem CurveSystem, SurfaceSystem;
   void BuildGraphs();
 
   // Cotangent weights (clamped to [0, 5], half per triangle) and vertex areas (a third of

@@ -113,10 +113,10 @@ double Flow::Step()
   const double tau = P.TimeStep;
   if (P.CurveSmoothing > 0)
     SolverIterations +=
-      ImplicitFairingStep(CurveGraph, x, P.CurveSmoothing * tau, 100, SolverTolerance).Iterations;
+      CurveSystem.Step(CurveGraph, x, P.CurveSmoothing * tau, 100, SolverTolerance).Iterations;
   UpdateSurfaceWeights();
   SolverIterations +=
-    ImplicitFairingStep(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance).Iterations;
+    SurfaceSystem.Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance).Iterations;
   // Proposals: the solves' positions plus the tangential regularisation (the paper's v t: a
   // share of the tangential offset to the ring's centroid, at the solved positions, tangential
   // to the current surface). The volume correction is computed at the proposed positions

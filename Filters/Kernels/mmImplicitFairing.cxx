@@ -48,10 +48,20 @@ struct System
   std::vector<std::int64_t> Off, TOff;  // B's off-diagonal rows and their transpose
   std::vector<std::int32_t> Col, TCol;  // row indices (unknowns only)
   std::vector<float> W, TW;             // their weights (float: half the operator's memory traffic)
-  bool Symmetric = false;               // B^T's rows are B's (the transpose arrays are not kept)
+  bool Symmetric = false;               // B^T equals B, weights included (Apply reads B twice)
   std::vector<double> M, S, InvM, Diag; // mass, sum of the row's weights, 1 / mass, diag of A
   double Tau = 0;
   std::vector<double> T; // work: (B x) / d, 3 per row
+
+  // The connectivity's analysis (FairingSystem::SetGraph), kept across steps.
+  std::size_t Vertices = 0;           // the vertex count it was made for
+  std::size_t Entries = 0;            // the graph's neighbour entries
+  std::vector<std::int32_t> EntryRow; // per graph entry: the neighbour's row, -1 when fixed
+  std::vector<std::int64_t> TPos;     // per entry of B: its position in the transpose
+  bool SymmetricPattern = false;      // TOff == Off and TCol == Col
+  // Work arrays of a step: fixed neighbours' sums, solution, right-hand side, M^-1 b,
+  // residual, preconditioned residual, search direction, A p (3 per row each).
+  std::vector<double> B, X, Rhs, Tb, Res, Z, P, Ap;
 
   // y = A x = M x + tau B^T M^-1 B x (3 columns); (B x)_r = sum_u w_ru x_u - S_r x_r.
   // Returns x . y per column (by fixed blocks of rows, the same bits for any thread count).
@@ -102,22 +112,101 @@ struct System
 };
 } // namespace
 
-FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& points, double tau,
+struct FairingSystem::Internals : System
+{
+};
+
+FairingSystem::FairingSystem()
+  : I(new Internals)
+{
+}
+
+FairingSystem::~FairingSystem() = default;
+
+void FairingSystem::SetGraph(const FairingGraph& g, std::size_t numberOfVertices)
+{
+  System& s = *this->I;
+  const std::size_t n = g.Rows.size();
+  s.N = static_cast<std::int64_t>(n);
+  s.Vertices = numberOfVertices;
+  s.Entries = g.Neighbours.size();
+  std::vector<std::int32_t> rowOf(numberOfVertices, -1);
+  for (std::size_t r = 0; r < n; ++r)
+    rowOf[static_cast<std::size_t>(g.Rows[r])] = static_cast<std::int32_t>(r);
+  // B's off-diagonal pattern (one entry per unknown neighbour, in the graph's order) and the
+  // row of each graph entry.
+  s.EntryRow.resize(s.Entries);
+  s.Off.assign(n + 1, 0);
+  std::vector<std::int64_t> tcount(n + 1, 0);
+  for (std::size_t r = 0; r < n; ++r)
+  {
+    std::int64_t unknown = 0;
+    for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
+    {
+      const std::size_t qq = static_cast<std::size_t>(q);
+      const std::int32_t c = rowOf[static_cast<std::size_t>(g.Neighbours[qq])];
+      s.EntryRow[qq] = c;
+      if (c >= 0)
+      {
+        ++unknown;
+        ++tcount[static_cast<std::size_t>(c) + 1];
+      }
+    }
+    s.Off[r + 1] = s.Off[r] + unknown;
+  }
+  s.Col.resize(static_cast<std::size_t>(s.Off[n]));
+  for (std::size_t r = 0; r < n; ++r)
+  {
+    std::int64_t w = s.Off[r];
+    for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
+    {
+      const std::int32_t c = s.EntryRow[static_cast<std::size_t>(q)];
+      if (c >= 0)
+        s.Col[static_cast<std::size_t>(w++)] = c;
+    }
+  }
+  // Transpose: for each unknown, the rows that list it (in row order); TPos maps B's entries
+  // to it, so that a step fills its weights by one scatter.
+  s.TOff.assign(n + 1, 0);
+  for (std::size_t r = 0; r < n; ++r)
+    s.TOff[r + 1] = s.TOff[r] + tcount[r + 1];
+  s.TCol.resize(static_cast<std::size_t>(s.TOff[n]));
+  s.TPos.resize(static_cast<std::size_t>(s.Off[n]));
+  {
+    std::vector<std::int64_t> fill(s.TOff.begin(), s.TOff.end() - 1);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::int64_t q = s.Off[r]; q < s.Off[r + 1]; ++q)
+      {
+        const std::size_t c = static_cast<std::size_t>(s.Col[static_cast<std::size_t>(q)]);
+        s.TPos[static_cast<std::size_t>(q)] = fill[c];
+        s.TCol[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(r);
+      }
+  }
+  s.SymmetricPattern = s.TOff == s.Off && s.TCol == s.Col;
+  s.W.resize(s.Col.size());
+  s.TW.resize(s.TCol.size());
+  s.M.resize(n);
+  s.S.resize(n);
+  s.InvM.resize(n);
+  s.Diag.resize(n);
+  for (std::vector<double>* a : { &s.T, &s.B, &s.X, &s.Rhs, &s.Tb, &s.Res, &s.Z, &s.P, &s.Ap })
+    a->resize(3 * n);
+}
+
+FairingResult FairingSystem::Step(const FairingGraph& g, std::vector<double>& points, double tau,
   int maxIterations, double tolerance)
 {
   FairingResult result;
-  System s;
-  s.N = static_cast<std::int64_t>(g.Rows.size());
   const std::size_t n = g.Rows.size();
   if (n == 0 || !(tau > 0))
     return result;
+  if (static_cast<std::size_t>(this->I->N) != n || this->I->Entries != g.Neighbours.size() ||
+    this->I->Vertices != points.size() / 3)
+    this->SetGraph(g, points.size() / 3);
+  System& s = *this->I;
   s.Tau = tau;
-  const std::size_t nv = points.size() / 3;
-  std::vector<std::int32_t> rowOf(nv, -1);
-  for (std::size_t r = 0; r < n; ++r)
-    rowOf[static_cast<std::size_t>(g.Rows[r])] = static_cast<std::int32_t>(r);
-  // B's off-diagonal entries (one per unknown neighbour), the fixed neighbours' weighted sums b,
-  // the rows' weight sums S and masses M.
+  // The values at the current positions, row by row (each row's sums in its entries' order):
+  // B's weights, the fixed neighbours' weighted sums b, the rows' weight sums S and masses M.
   const bool weighted = g.Weights.size() == g.Neighbours.size() && g.Mass.size() == n;
   auto weight = [&](std::int64_t q)
   {
@@ -125,108 +214,85 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
       ? static_cast<double>(static_cast<float>(g.Weights[static_cast<std::size_t>(q)]))
       : 1.0;
   };
-  s.Off.assign(n + 1, 0);
-  s.M.resize(n);
-  s.S.assign(n, 0.0);
-  s.InvM.resize(n);
-  std::vector<double> b(3 * n, 0.0);
-  for (std::size_t r = 0; r < n; ++r)
-  {
-    const std::int64_t q0 = g.Offsets[r], q1 = g.Offsets[r + 1];
-    std::int64_t unknown = 0;
-    for (std::int64_t q = q0; q < q1; ++q)
+  std::vector<double>&b = s.B, &x = s.X, &rhs = s.Rhs, &tb = s.Tb;
+  ParallelFor(s.N, 8192,
+    [&](int, std::int64_t r0, std::int64_t r1)
     {
-      const std::int32_t u = g.Neighbours[static_cast<std::size_t>(q)];
-      const double w = weight(q);
-      s.S[r] += w;
-      if (rowOf[static_cast<std::size_t>(u)] >= 0)
-        ++unknown;
-      else
+      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
+      {
+        const std::int64_t q0 = g.Offsets[r], q1 = g.Offsets[r + 1];
+        std::int64_t w = s.Off[r];
+        double sum = 0, br[3] = { 0, 0, 0 };
+        for (std::int64_t q = q0; q < q1; ++q)
+        {
+          const double wq = weight(q);
+          sum += wq;
+          if (s.EntryRow[static_cast<std::size_t>(q)] >= 0)
+            s.W[static_cast<std::size_t>(w++)] = static_cast<float>(wq);
+          else
+          {
+            const std::size_t u =
+              static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)]);
+            for (int k = 0; k < 3; ++k)
+              br[k] += wq * points[3 * u + k];
+          }
+        }
+        s.S[r] = sum;
         for (int k = 0; k < 3; ++k)
-          b[3 * r + k] += w * points[3 * static_cast<std::size_t>(u) + k];
-    }
-    s.M[r] = weighted ? g.Mass[r] : static_cast<double>(q1 - q0);
-    if (!(s.M[r] > 0))
-      s.M[r] = 1;
-    s.InvM[r] = 1.0 / s.M[r];
-    s.Off[r + 1] = s.Off[r] + unknown;
-  }
-  s.Col.resize(static_cast<std::size_t>(s.Off[n]));
-  s.W.resize(static_cast<std::size_t>(s.Off[n]));
-  std::vector<std::int64_t> tcount(n + 1, 0);
-  for (std::size_t r = 0; r < n; ++r)
-  {
-    std::int64_t w = s.Off[r];
-    for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
-    {
-      const std::int32_t c =
-        rowOf[static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)])];
-      if (c >= 0)
-      {
-        s.W[static_cast<std::size_t>(w)] = static_cast<float>(weight(q));
-        s.Col[static_cast<std::size_t>(w++)] = c;
-        ++tcount[static_cast<std::size_t>(c) + 1];
+          b[3 * r + k] = br[k];
+        s.M[r] = weighted ? g.Mass[r] : static_cast<double>(q1 - q0);
+        if (!(s.M[r] > 0))
+          s.M[r] = 1;
+        s.InvM[r] = 1.0 / s.M[r];
       }
-    }
-  }
-  // Transpose: for each unknown, the rows that list it (in row order) and their weights.
-  s.TOff.assign(n + 1, 0);
-  for (std::size_t r = 0; r < n; ++r)
-    s.TOff[r + 1] = s.TOff[r] + tcount[r + 1];
-  s.TCol.resize(static_cast<std::size_t>(s.TOff[n]));
-  s.TW.resize(static_cast<std::size_t>(s.TOff[n]));
-  {
-    std::vector<std::int64_t> fill(s.TOff.begin(), s.TOff.end() - 1);
-    for (std::size_t r = 0; r < n; ++r)
-      for (std::int64_t q = s.Off[r]; q < s.Off[r + 1]; ++q)
-      {
-        const std::size_t c = static_cast<std::size_t>(s.Col[static_cast<std::size_t>(q)]);
-        s.TW[static_cast<std::size_t>(fill[c])] = s.W[static_cast<std::size_t>(q)];
-        s.TCol[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(r);
-      }
-  }
-  s.Symmetric = s.TOff == s.Off && s.TCol == s.Col && s.TW == s.W;
-  // Jacobi diagonal: A_ss = m_s + tau (S_s^2 / m_s + sum over rows r listing s of w_rs^2 / m_r).
-  s.Diag.resize(n);
-  for (std::size_t r = 0; r < n; ++r)
-  {
-    double t = s.S[r] * s.S[r] * s.InvM[r];
-    for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
+    });
+  ParallelFor(static_cast<std::int64_t>(s.W.size()), 65536,
+    [&](int, std::int64_t q0, std::int64_t q1)
     {
-      const double w = s.TW[static_cast<std::size_t>(q)];
-      t += w * w * s.InvM[static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)])];
-    }
-    s.Diag[r] = s.M[r] + tau * t;
-    if (!(s.Diag[r] > 0))
-      s.Diag[r] = 1;
-  }
-  s.T.resize(3 * n);
+      for (std::size_t q = static_cast<std::size_t>(q0); q < static_cast<std::size_t>(q1); ++q)
+        s.TW[static_cast<std::size_t>(s.TPos[q])] = s.W[q];
+    });
+  s.Symmetric = s.SymmetricPattern && s.TW == s.W;
+  // Jacobi diagonal: A_ss = m_s + tau (S_s^2 / m_s + sum over rows r listing s of w_rs^2 / m_r);
+  // the start x = y and T = M^-1 b.
+  ParallelFor(s.N, 8192,
+    [&](int, std::int64_t r0, std::int64_t r1)
+    {
+      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
+      {
+        double t = s.S[r] * s.S[r] * s.InvM[r];
+        for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
+        {
+          const double w = s.TW[static_cast<std::size_t>(q)];
+          t += w * w * s.InvM[static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)])];
+        }
+        s.Diag[r] = s.M[r] + tau * t;
+        if (!(s.Diag[r] > 0))
+          s.Diag[r] = 1;
+        for (int k = 0; k < 3; ++k)
+        {
+          x[3 * r + k] = points[3 * static_cast<std::size_t>(g.Rows[r]) + k];
+          tb[3 * r + k] = b[3 * r + k] * s.InvM[r];
+        }
+      }
+    });
   // Right-hand side M y - tau B^T M^-1 b: with T = M^-1 b, (B^T T)_s = -S_s T_s + sum w_rs T_r.
-  std::vector<double> x(3 * n), rhs(3 * n), tb(3 * n);
-  for (std::size_t r = 0; r < n; ++r)
-    for (int k = 0; k < 3; ++k)
+  ParallelFor(s.N, 8192,
+    [&](int, std::int64_t r0, std::int64_t r1)
     {
-      x[3 * r + k] = points[3 * static_cast<std::size_t>(g.Rows[r]) + k];
-      tb[3 * r + k] = b[3 * r + k] * s.InvM[r];
-    }
-  for (std::size_t r = 0; r < n; ++r)
-    for (int k = 0; k < 3; ++k)
-    {
-      double t = -s.S[r] * tb[3 * r + k];
-      for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
-        t += s.TW[static_cast<std::size_t>(q)] *
-          tb[3 * static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)]) + k];
-      rhs[3 * r + k] = s.M[r] * x[3 * r + k] - tau * t;
-    }
-  if (s.Symmetric)
-  {
-    std::vector<std::int64_t>().swap(s.TOff);
-    std::vector<std::int32_t>().swap(s.TCol);
-    std::vector<float>().swap(s.TW);
-  }
+      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
+        for (int k = 0; k < 3; ++k)
+        {
+          double t = -s.S[r] * tb[3 * r + k];
+          for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
+            t += s.TW[static_cast<std::size_t>(q)] *
+              tb[3 * static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)]) + k];
+          rhs[3 * r + k] = s.M[r] * x[3 * r + k] - tau * t;
+        }
+    });
   // Preconditioned conjugate gradients, three columns in lockstep, each with its own scalars.
   // They start from y (the current positions) and stop at a residual relative to y's.
-  std::vector<double> res(3 * n), z(3 * n), p(3 * n), ap(3 * n);
+  std::vector<double>&res = s.Res, &z = s.Z, &p = s.P, &ap = s.Ap;
   s.Apply(x, ap);
   ParallelFor(s.N, 8192,
     [&](int, std::int64_t r0, std::int64_t r1)
@@ -318,10 +384,24 @@ FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& po
   for (int k = 0; k < 3; ++k)
     if (rrY[k] > 0)
       result.RelativeResidual = std::max(result.RelativeResidual, std::sqrt(rrLast[k] / rrY[k]));
-  for (std::size_t r = 0; r < n; ++r)
-    for (int k = 0; k < 3; ++k)
-      points[3 * static_cast<std::size_t>(g.Rows[r]) + k] = x[3 * r + k];
+  ParallelFor(s.N, 8192,
+    [&](int, std::int64_t r0, std::int64_t r1)
+    {
+      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
+        for (int k = 0; k < 3; ++k)
+          points[3 * static_cast<std::size_t>(g.Rows[r]) + k] = x[3 * r + k];
+    });
   return result;
+}
+
+FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& points, double tau,
+  int maxIterations, double tolerance)
+{
+  if (g.Rows.empty() || !(tau > 0))
+    return FairingResult();
+  FairingSystem system;
+  system.SetGraph(g, points.size() / 3);
+  return system.Step(g, points, tau, maxIterations, tolerance);
 }
 
 } // namespace mm

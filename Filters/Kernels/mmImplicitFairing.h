@@ -24,8 +24,10 @@
 #ifndef mmImplicitFairing_h
 #define mmImplicitFairing_h
 
-#include <cstdint>
-#include <vector>
+#include <cstddef> // For std::size_t
+#include <cstdint> // For std::int32_t
+#include <memory>  // For std::unique_ptr
+#include <vector>  // For std::vector
 
 namespace mm
 {
@@ -50,10 +52,41 @@ struct FairingResult
 };
 
 /**
+ * The solver of one fairing graph, for many steps: the graph's connectivity (Rows, Offsets,
+ * Neighbours) is analysed once (each vertex's row, B's pattern on the unknowns, its transpose,
+ * whether the pattern is symmetric) and the work arrays of conjugate gradients are kept; each
+ * Step only refills the values (weights, masses, the fixed neighbours' sums, the diagonal and the
+ * right-hand side) at the current positions. A step gives the same bits as ImplicitFairingStep
+ * on the same graph, for any thread count.
+ */
+class FairingSystem
+{
+public:
+  FairingSystem();
+  ~FairingSystem();
+  FairingSystem(const FairingSystem&) = delete;
+  FairingSystem& operator=(const FairingSystem&) = delete;
+
+  /// Analyses the connectivity of `g` for vertex ids below `numberOfVertices`. Weights and
+  /// Mass are not read here (they may change between steps, the connectivity may not).
+  void SetGraph(const FairingGraph& g, std::size_t numberOfVertices);
+
+  /// ImplicitFairingStep on `g`, which must have the connectivity given to SetGraph (a graph
+  /// with other row or entry counts, or points for another vertex count, is analysed anew).
+  FairingResult Step(const FairingGraph& g, std::vector<double>& points, double tau,
+    int maxIterations = 200, double tolerance = 1e-4);
+
+private:
+  struct Internals;
+  std::unique_ptr<Internals> I;
+};
+
+/**
  * One implicit step: replaces the rows' positions in `points` (3 doubles per vertex id, y) by
  * the minimiser of E. `tau` >= 0 (units: those of L^-2, e.g. length^4 for cotangent weights and
  * areas, edges^4 for the umbrella). Conjugate gradients start from y and stop when the residual
- * is `tolerance` times its start value, or after `maxIterations`.
+ * is `tolerance` times its start value, or after `maxIterations`. For repeated steps on one
+ * graph, FairingSystem keeps the analysis of its connectivity.
  */
 FairingResult ImplicitFairingStep(const FairingGraph& g, std::vector<double>& points, double tau,
   int maxIterations = 200, double tolerance = 1e-4);

@@ -2,7 +2,8 @@
 // mm::ImplicitFairingStep on graphs small enough to reason about: the minimiser of
 // sum m |x - y|^2 + tau sum m |L x|^2 against a dense solve of the normal equations, fixed
 // vertices untouched, planes (linear fields) reproduced exactly, noise damped as 1 / (1 + tau k^4),
-// the same bits for any thread count.
+// the same bits for any thread count, and a FairingSystem kept over steps the same bits as fresh
+// steps.
 #include "Kernels/mmImplicitFairing.h"
 #include "Kernels/mmParallel.h"
 
@@ -217,6 +218,64 @@ TEST(ImplicitFairing, SameBitsForAnyThreadCount)
   mm::SetNumberOfThreads(saved);
   for (std::size_t k = 1; k < out.size(); ++k)
     EXPECT_TRUE(out[k] == out[0]) << "thread count " << k;
+}
+
+TEST(ImplicitFairing, SystemStepsMatchFreshSteps)
+{
+  // One FairingSystem over several steps (weights and masses changed in between: uneven, none,
+  // symmetric) gives the bits of a fresh ImplicitFairingStep each time, for any thread count:
+  // nothing of a step's values stays in the system for the next.
+  const int n = 30000;
+  mm::FairingGraph g = Chain(n, false);
+  std::vector<double> p(3 * (n + 2));
+  for (int v = 0; v < n + 2; ++v)
+  {
+    p[3 * v] = v + ((v % 100) * 7919 % 13) * 0.03;
+    p[3 * v + 1] = ((v % 100) * 104729 % 11) * 0.05;
+    p[3 * v + 2] = ((v * 31) % 7) * 0.02;
+  }
+  auto weigh = [&](int step)
+  {
+    g.Weights.clear();
+    g.Mass.clear();
+    if (step == 1)
+      return; // the umbrella
+    for (std::size_t q = 0; q < g.Neighbours.size(); ++q)
+      g.Weights.push_back(step == 0 ? 0.5 + 0.25 * static_cast<double>((q * 7) % 5) : 1.5);
+    for (int r = 0; r < n; ++r)
+      g.Mass.push_back(0.3 + 0.1 * ((r + step) % 4));
+  };
+  const int saved = mm::GetNumberOfThreads();
+  std::vector<std::vector<double>> out;
+  for (const int threads : { 1, 3 })
+  {
+    mm::SetNumberOfThreads(threads);
+    std::vector<double> fresh = p, kept = p;
+    mm::FairingSystem system;
+    system.SetGraph(g, p.size() / 3);
+    for (int step = 0; step < 3; ++step)
+    {
+      SCOPED_TRACE(step);
+      weigh(step);
+      const mm::FairingResult a = mm::ImplicitFairingStep(g, fresh, 2.0, 40, 1e-8);
+      const mm::FairingResult b = system.Step(g, kept, 2.0, 40, 1e-8);
+      EXPECT_EQ(a.Iterations, b.Iterations);
+      EXPECT_EQ(a.RelativeResidual, b.RelativeResidual);
+      EXPECT_TRUE(fresh == kept);
+    }
+    out.push_back(kept);
+  }
+  mm::SetNumberOfThreads(saved);
+  EXPECT_TRUE(out[1] == out[0]);
+  // A graph with other counts is analysed anew by Step (one with the same counts is not told
+  // apart: the caller keeps the connectivity).
+  mm::FairingSystem system;
+  system.SetGraph(g, p.size() / 3);
+  mm::FairingGraph closed = Chain(n / 2, true);
+  std::vector<double> fresh = p, kept = p;
+  mm::ImplicitFairingStep(closed, fresh, 2.0, 40, 1e-8);
+  system.Step(closed, kept, 2.0, 40, 1e-8);
+  EXPECT_TRUE(fresh == kept);
 }
 
 TEST(ImplicitFairing, EmptyAndZeroStep)
