@@ -226,6 +226,8 @@ FlowResult RunGeometricFlow(
   ReportProgress(progress, 0.92);
   std::vector<double>().swap(f.Work);
   std::vector<double>().swap(f.WorkTangent);
+  f.CurveSystem.ReleaseMemory();
+  f.SurfaceSystem.ReleaseMemory();
   if (p.PreserveVolume)
     f.CorrectVolumes(30);
   for (int round = 0; round < 20; ++round)

@@ -59,9 +59,10 @@ struct System
   std::vector<std::int32_t> EntryRow; // per graph entry: the neighbour's row, -1 when fixed
   std::vector<std::int64_t> TPos;     // per entry of B: its position in the transpose
   bool SymmetricPattern = false;      // TOff == Off and TCol == Col
-  // Work arrays of a step: fixed neighbours' sums, solution, right-hand side, M^-1 b,
-  // residual, preconditioned residual, search direction, A p (3 per row each).
-  std::vector<double> B, X, Rhs, Tb, Res, Z, P, Ap;
+  // Work arrays of a step (3 per row each): solution, right-hand side, residual,
+  // preconditioned residual, search direction, A p. Before the iterations, Ap holds the fixed
+  // neighbours' sums b and Z holds M^-1 b.
+  std::vector<double> X, Rhs, Res, Z, P, Ap;
 
   // y = A x = M x + tau B^T M^-1 B x (3 columns); (B x)_r = sum_u w_ru x_u - S_r x_r.
   // Returns x . y per column (by fixed blocks of rows, the same bits for any thread count).
@@ -122,6 +123,11 @@ FairingSystem::FairingSystem()
 }
 
 FairingSystem::~FairingSystem() = default;
+
+void FairingSystem::ReleaseMemory()
+{
+  this->I.reset(new Internals);
+}
 
 void FairingSystem::SetGraph(const FairingGraph& g, std::size_t numberOfVertices)
 {
@@ -189,7 +195,7 @@ void FairingSystem::SetGraph(const FairingGraph& g, std::size_t numberOfVertices
   s.S.resize(n);
   s.InvM.resize(n);
   s.Diag.resize(n);
-  for (std::vector<double>* a : { &s.T, &s.B, &s.X, &s.Rhs, &s.Tb, &s.Res, &s.Z, &s.P, &s.Ap })
+  for (std::vector<double>* a : { &s.T, &s.X, &s.Rhs, &s.Res, &s.Z, &s.P, &s.Ap })
     a->resize(3 * n);
 }
 
@@ -214,7 +220,7 @@ FairingResult FairingSystem::Step(const FairingGraph& g, std::vector<double>& po
       ? static_cast<double>(static_cast<float>(g.Weights[static_cast<std::size_t>(q)]))
       : 1.0;
   };
-  std::vector<double>&b = s.B, &x = s.X, &rhs = s.Rhs, &tb = s.Tb;
+  std::vector<double>&b = s.Ap, &x = s.X, &rhs = s.Rhs, &tb = s.Z;
   ParallelFor(s.N, 8192,
     [&](int, std::int64_t r0, std::int64_t r1)
     {

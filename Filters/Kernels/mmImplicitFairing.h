@@ -76,6 +76,9 @@ public:
   FairingResult Step(const FairingGraph& g, std::vector<double>& points, double tau,
     int maxIterations = 200, double tolerance = 1e-4);
 
+  /// Frees the analysis and the work arrays (the next Step analyses its graph anew).
+  void ReleaseMemory();
+
 private:
   struct Internals;
   std::unique_ptr<Internals> I;
