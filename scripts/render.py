@@ -1,11 +1,12 @@
-"""Render a multi-material .vtm coloured by material (run with pvbatch).
+"""Render a multi-material .vtm coloured by material, the label table's colours and names in the
+legend (run with pvbatch).
 
 usage: pvbatch --force-offscreen-rendering scripts/render.py IN.vtm OUT.png
 """
+import os
 import sys
-from paraview.simple import (XMLMultiBlockDataReader, Show, GetActiveViewOrCreate, ColorBy,
-                             GetColorTransferFunction, SaveScreenshot, Render)
-from paraview.simple import MergeBlocks, GenerateIds  # noqa: F401
+from paraview.simple import (XMLMultiBlockDataReader, GetActiveViewOrCreate, GetScalarBar,
+                             SaveScreenshot, Render)
 
 src, png = sys.argv[1], sys.argv[2]
 reader = XMLMultiBlockDataReader(FileName=[src])
@@ -18,24 +19,20 @@ try:
     view.UseColorPaletteForBackground = 0
 except AttributeError:
     pass
-disp = Show(reader, view)
-# Colour by the material label (cell data BoundaryLabels component 0 = this material).
-ColorBy(disp, ('CELLS', 'BoundaryLabels', 'Component 0'))
-lut = GetColorTransferFunction('BoundaryLabels')
-lut.VectorMode = 'Component'
-lut.VectorComponent = 0
-# Categorical colours, golden-ratio hue steps: neighbouring labels get distinct colours.
-import colorsys
-info = reader.GetCellDataInformation().GetArray('BoundaryLabels')
-lo, hi = info.GetRange(0)
-annotations, colors = [], []
-for i, label in enumerate(range(int(lo), int(hi) + 1)):
-    r, g, b = colorsys.hsv_to_rgb((i * 0.61803398875) % 1.0, 0.55 + 0.35 * (i % 2), 0.95)
-    annotations += [str(label), str(label)]
-    colors += [r, g, b]
-lut.InterpretValuesAsCategories = 1
-lut.Annotations = annotations
-lut.IndexedColors = colors
+# One colour per material: the label table's (block field data Color, names in the legend),
+# a categorical colour where there is none (multimaterial.color_by_material).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'build', 'lib',
+                                'python3', 'dist-packages'))
+import multimaterial  # noqa: E402
+lut = multimaterial.color_by_material(reader, view)
+bar = GetScalarBar(lut, view)
+bar.Title = 'area'
+bar.ComponentTitle = ''
+bar.TitleColor = bar.LabelColor = [0.1, 0.1, 0.1]
+bar.TitleFontSize = bar.LabelFontSize = 11
+bar.WindowLocation = 'Any Location'
+bar.Position = [0.88, 0.05]
+bar.ScalarBarLength = 0.9
 # Lateral view of a head-first volume: look along +x, z up, a little from the front.
 view.ResetCamera()
 cam = view.GetActiveCamera()
