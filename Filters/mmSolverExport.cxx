@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
@@ -542,7 +543,9 @@ std::string Holes(const mmSolverComplex& cx)
   return s.str();
 }
 
-std::string Smesh(const mmSolverComplex& cx)
+/// TetGen's .smesh (`poly` false) or .poly: the same nodes, facets, holes and regions; a .poly
+/// facet is a polygon list of one triangle.
+std::string TetGenText(const mmSolverComplex& cx, bool poly)
 {
   std::ostringstream s;
   s << PatchTable(cx, "#");
@@ -550,24 +553,27 @@ std::string Smesh(const mmSolverComplex& cx)
   Nodes(s, cx, true, "");
   s << "# facets, with markers\n" << cx.Patch.size() << " 1\n";
   for (std::size_t t = 0; t < cx.Patch.size(); ++t)
-    s << "3 " << cx.Triangles[3 * t] + 1 << " " << cx.Triangles[3 * t + 1] + 1 << " "
-      << cx.Triangles[3 * t + 2] + 1 << " " << cx.Patch[t] + 1 << "\n";
+  {
+    const std::string corners = std::to_string(cx.Triangles[3 * t] + 1) + " " +
+      std::to_string(cx.Triangles[3 * t + 1] + 1) + " " +
+      std::to_string(cx.Triangles[3 * t + 2] + 1);
+    if (poly)
+      s << "1 0 " << cx.Patch[t] + 1 << "\n3 " << corners << "\n";
+    else
+      s << "3 " << corners << " " << cx.Patch[t] + 1 << "\n";
+  }
   s << Holes(cx) << Regions(cx);
   return s.str();
 }
 
+std::string Smesh(const mmSolverComplex& cx)
+{
+  return TetGenText(cx, false);
+}
+
 std::string Poly(const mmSolverComplex& cx)
 {
-  std::ostringstream s;
-  s << PatchTable(cx, "#");
-  s << "# nodes\n" << cx.Points.size() / 3 << " 3 0 0\n";
-  Nodes(s, cx, true, "");
-  s << "# facets, with markers\n" << cx.Patch.size() << " 1\n";
-  for (std::size_t t = 0; t < cx.Patch.size(); ++t)
-    s << "1 0 " << cx.Patch[t] + 1 << "\n3 " << cx.Triangles[3 * t] + 1 << " "
-      << cx.Triangles[3 * t + 1] + 1 << " " << cx.Triangles[3 * t + 2] + 1 << "\n";
-  s << Holes(cx) << Regions(cx);
-  return s.str();
+  return TetGenText(cx, true);
 }
 
 std::string Medit(const mmSolverComplex& cx)
@@ -584,7 +590,8 @@ std::string Medit(const mmSolverComplex& cx)
   return s.str();
 }
 
-std::string Msh(const mmSolverComplex& cx)
+/// The Gmsh 4.1 file; `volumes` false: the surfaces only (the volumes are then a .geo's).
+std::string MshText(const mmSolverComplex& cx, bool volumes)
 {
   // Physical tags: surfaces 1..P (patches), volumes P+1.. (one per material label).
   std::map<long long, int> volumeTag;
@@ -597,15 +604,17 @@ std::string Msh(const mmSolverComplex& cx)
   }
   std::ostringstream s;
   s << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
-  s << "$PhysicalNames\n" << cx.Patches.size() + volumeTag.size() << "\n";
+  s << "$PhysicalNames\n" << cx.Patches.size() + (volumes ? volumeTag.size() : 0) << "\n";
   for (std::size_t p = 0; p < cx.Patches.size(); ++p)
     s << "2 " << p + 1 << " \"" << cx.Patches[p].first << "|" << cx.Patches[p].second << "\"\n";
   for (const auto& v : volumeTag)
-    s << "3 " << v.second << " \"" << v.first << "\"\n";
+    if (volumes)
+      s << "3 " << v.second << " \"" << v.first << "\"\n";
   s << "$EndPhysicalNames\n";
   // Bounding boxes of the surface pieces and regions.
-  const std::size_t ns = cx.Pieces.size(), nr = cx.Regions.size();
-  std::vector<std::array<double, 6>> box(ns + nr, { 1e300, 1e300, 1e300, -1e300, -1e300, -1e300 });
+  const std::size_t ns = cx.Pieces.size(), nr = volumes ? cx.Regions.size() : 0;
+  std::vector<std::array<double, 6>> box(
+    ns + cx.Regions.size(), { 1e300, 1e300, 1e300, -1e300, -1e300, -1e300 });
   std::vector<std::vector<long long>> trianglesOfPiece(ns);
   for (std::size_t t = 0; t < cx.Piece.size(); ++t)
     trianglesOfPiece[static_cast<std::size_t>(cx.Piece[t])].push_back(static_cast<long long>(t));
@@ -617,7 +626,7 @@ std::string Msh(const mmSolverComplex& cx)
       box[b][3 + a] = std::max(box[b][3 + a], cx.Points[3 * v + a]);
     }
   };
-  std::vector<std::vector<int>> boundary(nr); // signed surface tags per region
+  std::vector<std::vector<int>> boundary(cx.Regions.size()); // signed surface tags per region
   for (std::size_t p = 0; p < ns; ++p)
   {
     for (const long long t : trianglesOfPiece[p])
@@ -696,10 +705,58 @@ std::string Msh(const mmSolverComplex& cx)
   return s.str();
 }
 
+std::string Msh(const mmSolverComplex& cx)
+{
+  return MshText(cx, true);
+}
+
+/// The surface pieces bounding each region, as signed tags (Gmsh's surface loops).
+std::vector<std::vector<int>> RegionBoundaries(const mmSolverComplex& cx)
+{
+  std::vector<std::vector<int>> boundary(cx.Regions.size());
+  for (std::size_t p = 0; p < cx.Pieces.size(); ++p)
+    for (int side = 0; side < 2; ++side)
+      if (cx.Pieces[p].Region[side] >= 0)
+        boundary[static_cast<std::size_t>(cx.Pieces[p].Region[side])].push_back(
+          side == 0 ? static_cast<int>(p) + 1 : -(static_cast<int>(p) + 1));
+  return boundary;
+}
+
+/// The Gmsh script of the `geo` format: merges `surfaces` (MshText without volumes) and defines
+/// one volume per region and the physical volumes, so that `gmsh -3 FILE.geo` meshes them.
+std::string GeoText(const mmSolverComplex& cx, const std::string& surfaces)
+{
+  std::ostringstream s;
+  s << "// MultiMaterialMeshing: the conforming multi-material complex for Gmsh.\n"
+    << "// gmsh -3 THIS.geo: one tetrahedral volume per material component, physical volumes\n"
+    << "// named by label, physical surfaces per patch (\"first|second\" label) from the .msh.\n"
+    << "Merge \"" << surfaces << "\";\n";
+  const std::vector<std::vector<int>> boundary = RegionBoundaries(cx);
+  std::map<long long, std::vector<std::size_t>> regionsOf;
+  for (std::size_t r = 0; r < cx.Regions.size(); ++r)
+  {
+    regionsOf[cx.Regions[r].Label].push_back(r);
+    s << "Surface Loop(" << r + 1 << ") = {";
+    for (std::size_t k = 0; k < boundary[r].size(); ++k)
+      s << (k ? ", " : "") << std::abs(boundary[r][k]);
+    s << "};\nVolume(" << r + 1 << ") = {" << r + 1 << "};\n";
+  }
+  int tag = static_cast<int>(cx.Patches.size()) + 1;
+  for (const auto& m : regionsOf)
+  {
+    s << "Physical Volume(\"" << m.first << "\", " << tag++ << ") = {";
+    for (std::size_t k = 0; k < m.second.size(); ++k)
+      s << (k ? ", " : "") << m.second[k] + 1;
+    s << "};\n";
+  }
+  return s.str();
+}
+
 const SolverFormat SolverFormats[] = {
   { "smesh", Smesh },
   { "poly", Poly },
   { "msh", Msh },
+  { "geo", nullptr }, // two files: written by mmWriteSolverComplex
   { "mesh", Medit },
 };
 
@@ -719,7 +776,7 @@ bool mmIsSolverFormat(const std::string& format)
 
 std::string mmSolverFormatList()
 {
-  return "smesh, poly, msh or mesh";
+  return "smesh, poly, msh, geo or mesh";
 }
 
 bool mmWriteSolverComplex(vtkMultiBlockDataSet* meshes, const std::string& file,
@@ -734,5 +791,17 @@ bool mmWriteSolverComplex(vtkMultiBlockDataSet* meshes, const std::string& file,
   mmSolverComplex cx;
   if (!mmBuildSolverComplex(meshes, cx, error))
     return false;
+  if (!f->Text)
+  {
+    // geo: FILE.geo and its surfaces, FILE-surfaces.msh beside it.
+    std::string stem = file;
+    if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".geo") == 0)
+      stem.resize(stem.size() - 4);
+    const std::string surfaces = stem + "-surfaces.msh";
+    const std::size_t slash = surfaces.rfind('/');
+    const std::string base = slash == std::string::npos ? surfaces : surfaces.substr(slash + 1);
+    return files.Write(surfaces, MshText(cx, false), error) &&
+      files.Write(file, GeoText(cx, base), error);
+  }
   return files.Write(file, f->Text(cx), error);
 }

@@ -19,6 +19,10 @@
  * - `msh`: Gmsh 4.1 ASCII. One discrete surface entity per connected piece of a patch, physical
  *   surfaces per patch ("A|B"), one volume entity per material component bounded by its surface
  *   entities, physical volumes per material (named by label).
+ * - `geo`: for tetrahedralizing with Gmsh (`gmsh -3 FILE.geo`): `FILE.geo` merges
+ *   `FILE-surfaces.msh` (the `msh` file's surfaces and physical surfaces, without volumes) and
+ *   defines one volume per material component and the physical volumes (Gmsh 4.8 meshes no
+ *   volume of discrete surfaces that a .msh defines itself).
  * - `mesh`: MEDIT. Triangles with the patch number as reference (the table in comments); the
  *   format has no regions or holes.
  *
@@ -73,9 +77,9 @@ struct MULTIMATERIALFILTERS_EXPORT mmSolverComplex
 MULTIMATERIALFILTERS_EXPORT bool mmBuildSolverComplex(
   vtkMultiBlockDataSet* meshes, mmSolverComplex& complex, std::string& error);
 
-/// True when `format` is a whole-complex format: smesh, poly, msh, mesh.
+/// True when `format` is a whole-complex format: smesh, poly, msh, geo, mesh.
 MULTIMATERIALFILTERS_EXPORT bool mmIsSolverFormat(const std::string& format);
-/// "smesh, poly, msh or mesh", for messages.
+/// "smesh, poly, msh, geo or mesh", for messages.
 MULTIMATERIALFILTERS_EXPORT std::string mmSolverFormatList();
 
 /**

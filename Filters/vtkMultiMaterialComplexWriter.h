@@ -10,6 +10,8 @@
  * - `.smesh` / `.poly`: TetGen (facet markers = patches, region attribute = label, holes in the
  *   background's cavities): `tetgen -pAY FILE` gives one tetrahedral region per material;
  * - `.msh`: Gmsh 4.1 (physical surfaces per patch, physical volumes per material);
+ * - `.geo`: a Gmsh script and `NAME-surfaces.msh` beside it: `gmsh -3 FILE.geo` meshes every
+ *   material;
  * - `.mesh`: MEDIT (triangle references = patches).
  *
  * The file appears only when it is completely written (a temporary name renamed into place).
@@ -37,7 +39,7 @@ public:
 
   ///@{
   /**
-   * `smesh`, `poly`, `msh` or `mesh`; empty (the default) takes the FileName's extension.
+   * `smesh`, `poly`, `msh`, `geo` or `mesh`; empty (the default) takes the FileName's extension.
    */
   vtkSetStringMacro(FileFormat);
   vtkGetStringMacro(FileFormat);

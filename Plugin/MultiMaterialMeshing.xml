@@ -237,7 +237,7 @@
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1">
         <Documentation>The file to write (.smesh, .poly, .msh or .mesh).</Documentation>
       </StringVectorProperty>
-      <Hints><WriterFactory extensions="smesh poly msh mesh" file_description="Multi-Material Complex" /></Hints>
+      <Hints><WriterFactory extensions="smesh poly msh geo mesh" file_description="Multi-Material Complex" /></Hints>
     </WriterProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

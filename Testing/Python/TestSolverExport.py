@@ -4,7 +4,8 @@ tetrahedra from the .smesh, .poly and .mesh: every material must become a tetrah
 (the region attribute is its label) whose volume is the material's mesh volume (--stats) within
 0.1 %, and every patch tag (facet marker) must survive on exactly the input's triangles. gmsh
 reads the .msh back: the physical surfaces (one per patch) and volumes (one per material) and
-the triangles of each patch. Skipped (77) without tetgen or gmsh, failed instead under
+the triangles of each patch; and gmsh -3 tetrahedralizes the --format geo pair: each physical
+volume (a material) with the material's volume within 0.1 %, every surface triangle kept. Skipped (77) without tetgen or gmsh, failed instead under
 MM_REQUIRE_ALL_TESTS=1 (CI).
 usage: TestSolverExport.py MMMESH MMPHANTOM"""
 import collections
@@ -97,9 +98,46 @@ try:
         stats = os.path.join(tmp, name + '.json')
         run([mmmesh, '--quiet', '--stats', stats, vti, os.path.join(tmp, name + '.vtm')])
         volume = {int(m['Label']): float(m['Volume']) for m in json.load(open(stats))['materials']}
-        for fmt in ('smesh', 'poly', 'mesh', 'msh'):
+        for fmt in ('smesh', 'poly', 'mesh', 'msh', 'geo'):
             out = os.path.join(tmp, '%s-%s.%s' % (name, fmt, fmt))
             run([mmmesh, '--quiet', '--format', fmt, vti, out])
+            if fmt == 'geo':
+                # gmsh -3 tetrahedralizes every material: tets per physical volume (named by
+                # label) with the material's volume, the patches' triangles kept.
+                tets = os.path.join(tmp, name + '-geo-tets.msh')
+                run(['gmsh', '-3', out, '-o', tets, '-format', 'msh22'], cwd=tmp)
+                r = rows(tets)
+                i = [k for k, x in enumerate(r) if x[0] == '$PhysicalNames'][0]
+                names = {(int(x[0]), int(x[1])): x[2].strip('"') for x in r[i + 2:i + 2 + int(r[i + 1][0])]}
+                n = [k for k, x in enumerate(r) if x[0] == '$Nodes'][0]
+                X = {int(x[0]): tuple(map(float, x[1:4])) for x in r[n + 2:n + 2 + int(r[n + 1][0])]}
+                j = [k for k, x in enumerate(r) if x[0] == '$Elements'][0]
+                vol = collections.defaultdict(float)
+                tri = collections.Counter()
+                for x in r[j + 2:j + 2 + int(r[j + 1][0])]:
+                    ntags = int(x[2])
+                    nodes = [int(v) for v in x[3 + ntags:]]
+                    physical = int(x[3])
+                    if x[1] == '4':
+                        a, b, c, d = (X[v] for v in nodes)
+                        u = [b[k] - a[k] for k in range(3)]
+                        v = [c[k] - a[k] for k in range(3)]
+                        w = [d[k] - a[k] for k in range(3)]
+                        det = (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
+                               + u[2] * (v[0] * w[1] - v[1] * w[0]))
+                        vol[int(names[(3, physical)])] += abs(det) / 6.0
+                    elif x[1] == '2':
+                        tri[names[(2, physical)]] += 1
+                for label, v in volume.items():
+                    if abs(vol.get(label, 0.0) - v) > 1e-3 * v:
+                        failures.append('%s geo: gmsh gives material %d a tet volume %.6g, mesh volume %.6g'
+                                        % (name, label, vol.get(label, 0.0), v))
+                if sorted(vol) != sorted(volume):
+                    failures.append('%s geo: physical volumes %s, materials %s' % (name, sorted(vol), sorted(volume)))
+                smesh_tri = input_markers(os.path.join(tmp, '%s-smesh.smesh' % name))
+                if sum(tri.values()) != sum(smesh_tri.values()):
+                    failures.append('%s geo: gmsh keeps %d boundary triangles of %d' % (name, sum(tri.values()), sum(smesh_tri.values())))
+                continue
             if fmt == 'msh':
                 back = os.path.join(tmp, name + '-back.msh')
                 run(['gmsh', out, '-0', '-o', back, '-format', 'msh22'])
