@@ -135,8 +135,14 @@ try:
                 if sorted(vol) != sorted(volume):
                     failures.append('%s geo: physical volumes %s, materials %s' % (name, sorted(vol), sorted(volume)))
                 smesh_tri = input_markers(os.path.join(tmp, '%s-smesh.smesh' % name))
-                if sum(tri.values()) != sum(smesh_tri.values()):
-                    failures.append('%s geo: gmsh keeps %d boundary triangles of %d' % (name, sum(tri.values()), sum(smesh_tri.values())))
+                table = {}
+                for line in open(os.path.join(tmp, '%s-smesh.smesh' % name)):
+                    if line.startswith('# patch ') and line[len('# patch ')].isdigit():
+                        k, v = line[len('# patch '):].split('=')
+                        table[v.strip()] = int(k)
+                if {table[nm]: c for nm, c in tri.items()} != dict(smesh_tri):
+                    failures.append('%s geo: the triangles per physical surface after gmsh -3 differ from '
+                                    'the .smesh markers' % name)
                 continue
             if fmt == 'msh':
                 back = os.path.join(tmp, name + '-back.msh')
