@@ -29,7 +29,8 @@ bool mmFileSystemFull(const std::string& file)
   struct statvfs fs;
   if (statvfs(Folder(file).c_str(), &fs) != 0)
     return false;
-  return (geteuid() == 0 ? fs.f_bfree : fs.f_bavail) == 0;
+  // ramfs and an unlimited tmpfs report no blocks at all: never full.
+  return fs.f_blocks > 0 && (geteuid() == 0 ? fs.f_bfree : fs.f_bavail) == 0;
 }
 
 std::string mmWriteFailure(const std::string& file, int err)
@@ -115,6 +116,16 @@ void mmOutputFiles::AddCreatedFolder(const std::string& folder)
 
 bool mmOutputFiles::Commit(std::string& error)
 {
+  // What would make a rename fail, checked before the first one: a target that is a folder.
+  for (const Entry& e : this->Files)
+  {
+    struct stat st;
+    if (stat(e.File.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    {
+      error = "cannot write '" + e.File + "': it is a directory";
+      return false;
+    }
+  }
   for (const bool last : { false, true })
     for (const Entry& e : this->Files)
       if (e.Last == last && std::rename(e.Temporary.c_str(), e.File.c_str()) != 0)

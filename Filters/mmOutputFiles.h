@@ -44,7 +44,11 @@ public:
   /// `folder` was created for these files: Abort removes it when it is empty.
   void AddCreatedFolder(const std::string& folder);
 
-  /// Rename every staged file into place (the `last` ones at the end). False with a reason.
+  /**
+   * Rename every staged file into place (the `last` ones at the end). A target that is a folder
+   * is refused before the first rename; a rename that fails after others (a disk removed
+   * meanwhile) leaves those in place. False with a reason.
+   */
   bool Commit(std::string& error);
 
   /// Remove the temporary files and the created folders left empty. Called by the destructor

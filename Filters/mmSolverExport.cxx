@@ -77,6 +77,8 @@ struct BlockTriangles
   std::vector<long long> Other;    ///< label on the other side
   std::vector<double> Points;      ///< per point of the block
   std::vector<long long> PointIds; ///< GlobalIds per point of the block
+  bool Closed = true;              ///< every edge in exactly two triangles
+  bool Bounded = true;             ///< encloses a positive volume
 };
 
 bool ReadBlock(vtkPolyData* pd, BlockTriangles& out, std::string& error)
@@ -111,8 +113,31 @@ bool ReadBlock(vtkPolyData* pd, BlockTriangles& out, std::string& error)
       return false;
     }
     out.Ids.push_back({ out.PointIds[pts[0]], out.PointIds[pts[1]], out.PointIds[pts[2]] });
-    out.Other.push_back(static_cast<long long>(bl->GetComponent(cell, 1)));
+    // Exact for every integral label type (through double, labels above 2^53 would merge).
+    out.Other.push_back(bl->GetVariantValue(2 * cell + 1).ToTypeInt64());
   }
+  // Closed (every edge in two of its triangles)? An open block, such as the background's with
+  // IncludeBackground (the image's outside counts as background), is no material region.
+  std::map<std::pair<long long, long long>, int> uses;
+  for (const Tri& t : out.Ids)
+    for (int e = 0; e < 3; ++e)
+      ++uses[std::minmax(t[e], t[(e + 1) % 3])];
+  out.Closed = true;
+  for (const auto& u : uses)
+    out.Closed = out.Closed && u.second == 2;
+  // A closed block that encloses no volume (its triangles face inwards) is the unbounded
+  // outside, e.g. the background around an object that does not touch the image border.
+  double volume = 0;
+  for (polys->InitTraversal(); polys->GetNextCell(n, pts);)
+  {
+    double a[3], b[3], c[3], bc[3];
+    pd->GetPoint(pts[0], a);
+    pd->GetPoint(pts[1], b);
+    pd->GetPoint(pts[2], c);
+    Cross(b, c, bc);
+    volume += Dot(a, bc) / 6.0;
+  }
+  out.Bounded = volume > 0;
   return true;
 }
 
@@ -194,9 +219,17 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
     vtkPolyData* pd = vtkPolyData::SafeDownCast(meshes->GetBlock(b));
     if (!pd || pd->GetNumberOfPolys() == 0)
       continue;
-    blocks.emplace_back();
-    if (!ReadBlock(pd, blocks.back(), error))
+    BlockTriangles one;
+    if (!ReadBlock(pd, one, error))
       return false;
+    if (one.Closed && one.Bounded)
+      blocks.push_back(std::move(one));
+  }
+  if (blocks.empty())
+  {
+    error = "no closed material mesh in the input (an empty volume, or not the blocks of "
+            "vtkMultiMaterialPartition / vtkConstrainedGeometricFlow)";
+    return false;
   }
   std::set<long long> meshed;
   for (const BlockTriangles& b : blocks)

@@ -70,8 +70,11 @@ struct MULTIMATERIALFILTERS_EXPORT mmSolverComplex
 };
 
 /**
- * Build the complex of `meshes`. Returns false with a one-line reason when a block lacks
- * GlobalIds, BoundaryLabels or Label, or a component has no triangle whose inward point can be
+ * Build the complex of `meshes`. Blocks that are not closed or enclose no volume (the
+ * background's, with the partition's IncludeBackground: open where it meets the image border,
+ * else the unbounded outside) are left out: their side of a triangle is unmeshed. Returns
+ * false with a one-line reason when a block lacks GlobalIds, BoundaryLabels or Label, when no
+ * closed block remains, or when a component has no triangle whose inward point can be
  * certified inside it.
  */
 MULTIMATERIALFILTERS_EXPORT bool mmBuildSolverComplex(

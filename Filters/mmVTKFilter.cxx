@@ -99,8 +99,19 @@ int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
     // and as warnings.
     vtkSmartPointer<vtkDataArray> values =
       vtkSmartPointer<vtkDataArray>::Take(field.Values->NewInstance());
-    values->SetName("VanishedLabels");
     vtkNew<vtkStringArray> reasons;
+    // An upstream cure's (TinyRegionCure -> NonManifoldCure) come first: copies, not the input's
+    // arrays, which the shallow copy shares.
+    vtkFieldData* fd = output->GetFieldData();
+    vtkDataArray* earlier = fd->GetArray("VanishedLabels");
+    vtkStringArray* earlierReasons =
+      vtkStringArray::SafeDownCast(fd->GetAbstractArray("VanishedLabelReasons"));
+    if (earlier && earlierReasons && earlier->GetDataType() == values->GetDataType())
+    {
+      values->DeepCopy(earlier);
+      reasons->DeepCopy(earlierReasons);
+    }
+    values->SetName("VanishedLabels");
     reasons->SetName("VanishedLabelReasons");
     const std::size_t shown = 20;
     for (std::size_t i = 0; i < result.VanishedLabels.size(); ++i)
@@ -121,8 +132,8 @@ int mmCureRequest(vtkAlgorithm* self, vtkDataArray* array, int association,
                                       << " more labels have no voxel left (field data "
                                          "VanishedLabels names them all)");
     }
-    output->GetFieldData()->AddArray(values);
-    output->GetFieldData()->AddArray(reasons);
+    fd->AddArray(values);
+    fd->AddArray(reasons);
   }
   return 2;
 }

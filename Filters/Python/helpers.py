@@ -1,6 +1,31 @@
 """One-call helpers of the multimaterial package (pure Python over the wrapped filters)."""
 
 
+def _watch(algorithm):
+    """The error messages of `algorithm` and its executive, collected in a list."""
+    from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand
+    from vtkmodules.util.misc import calldata_type
+
+    errors = []
+
+    @calldata_type(VTK_STRING)
+    def on_error(obj, event, message):
+        errors.append(message)
+
+    algorithm.AddObserver(vtkCommand.ErrorEvent, on_error)
+    algorithm.GetExecutive().AddObserver(vtkCommand.ErrorEvent, on_error)
+    return errors
+
+
+def _reason(errors):
+    """': the first message' (VTK's 'ERROR: In file, line N\nclass (ptr): ' prefix removed)."""
+    if not errors:
+        return ""
+    text = errors[0] or ""
+    text = text.split("): ", 1)[-1].strip().splitlines()[0] if text else ""
+    return ": " + text if text else ""
+
+
 def read_labels(path, label_table="", auto_detect_table=True):
     """Read a label volume and its label table.
 
@@ -15,20 +40,16 @@ def read_labels(path, label_table="", auto_detect_table=True):
     table). Raises ValueError (with the reader's reason) when the file cannot be read.
     """
     from .MultiMaterialFilters import vtkMultiMaterialLabelReader
-    from vtkmodules.vtkCommonCore import vtkCommand
 
     reader = vtkMultiMaterialLabelReader()
     reader.SetFileName(str(path))
     reader.SetLabelTableFileName(label_table)
     reader.SetAutoDetectLabelTable(bool(auto_detect_table))
-    errors = []
-    reader.AddObserver(vtkCommand.ErrorEvent, lambda obj, ev, data=None: errors.append(data))
-    reader.GetExecutive().AddObserver(vtkCommand.ErrorEvent,
-                                      lambda obj, ev, data=None: errors.append(data))
+    errors = _watch(reader)
     reader.Update()
     image = reader.GetOutput()
     if image.GetNumberOfPoints() == 0:
-        raise ValueError("cannot read label volume '%s'" % path)
+        raise ValueError("cannot read label volume '%s'%s" % (path, _reason(errors)))
     table = {}
     fd = image.GetFieldData()
     values = fd.GetArray("LabelTableValues")
@@ -62,7 +83,6 @@ def mesh(volume, smooth=True, cure=True, min_region=64, iterations=8, background
     stage parameter.
     """
     from .MultiMaterialFilters import vtkMultiMaterialMesh
-    from vtkmodules.vtkCommonCore import vtkCommand
     from vtkmodules.vtkCommonDataModel import vtkDataObject
 
     if isinstance(volume, (str, bytes)) or hasattr(volume, "__fspath__"):
@@ -85,13 +105,10 @@ def mesh(volume, smooth=True, cure=True, min_region=64, iterations=8, background
             raise ValueError("no stage has a parameter %s" % key)
         for s in setters:
             getattr(s, "Set" + key)(value)
-    errors = []
-    m.AddObserver(vtkCommand.ErrorEvent, lambda obj, ev, data=None: errors.append(data))
-    m.GetExecutive().AddObserver(vtkCommand.ErrorEvent,
-                                 lambda obj, ev, data=None: errors.append(data))
+    errors = _watch(m)
     m.Update()
     if errors:
-        raise ValueError("meshing failed: %s" % errors[0])
+        raise ValueError("meshing failed%s" % _reason(errors))
     out = m.GetOutput()
     result = type(out)()
     result.ShallowCopy(out)

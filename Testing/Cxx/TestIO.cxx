@@ -394,6 +394,16 @@ TEST(OutputFiles, StagedUntilCommit)
   EXPECT_EQ(Bytes(dir / "old.txt"), "new");
   struct stat st;
   EXPECT_NE(stat((dir / "made").c_str(), &st), 0) << "the created folder is still there";
+  // A target that is a folder is refused before the first rename: nothing of the set appears.
+  {
+    mmOutputFiles files;
+    std::string error;
+    ASSERT_TRUE(files.Write(dir / "first.txt", "1", error)) << error;
+    ASSERT_TRUE(files.Write(dir / "sub", "a folder's name", error)) << error;
+    EXPECT_FALSE(files.Commit(error));
+    EXPECT_NE(error.find("is a directory"), std::string::npos) << error;
+  }
+  EXPECT_EQ(Files(dir.Path), (std::vector<std::string>{ "c.vtm", "old.txt", "sub/p.vtp" }));
   // The temporary name keeps the extensions (writers choose by them) and hides the file.
   mmOutputFiles files;
   const std::string t = files.Stage(dir / "l.nii.gz");

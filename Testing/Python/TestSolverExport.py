@@ -64,6 +64,11 @@ def input_markers(path):
     return count
 
 
+def _read(reader):
+    reader.Update()
+    return reader.GetOutput()
+
+
 def tet_volumes(base):
     """Per region attribute, the volume of tetgen's tetrahedra; per marker, the boundary faces."""
     node = rows(base + '.node')
@@ -188,6 +193,7 @@ try:
               if not failures else '%s: checked' % name)
     # The writer class from Python gives the bytes mmmesh writes (same pipeline, defaults).
     sys.path.insert(0, os.environ.get('MM_PYTHONPATH', ''))
+    import multimaterial
     from multimaterial import vtkMultiMaterialComplexWriter, vtkMultiMaterialMesh
     from vtkmodules.vtkIOXML import vtkXMLImageDataReader
     reader = vtkXMLImageDataReader()
@@ -203,6 +209,28 @@ try:
         failures.append('vtkMultiMaterialComplexWriter and mmmesh --format smesh differ')
     else:
         print('vtkMultiMaterialComplexWriter (Python) writes the bytes of mmmesh --format smesh')
+    # With the background meshed too (IncludeBackground), its block is no region: open where it
+    # meets the image border, else the unbounded outside. The regions are the materials.
+    for name in ('nested-shells', 'capsid60'):
+        reader.SetFileName(os.path.join(tmp, name + '.vti'))
+        with_bg = multimaterial.mesh(_read(reader), IncludeBackground=True)
+        writer.SetInputData(with_bg)
+        bg_file = os.path.join(tmp, name + '-bg.smesh')
+        writer.SetFileName(bg_file)
+        if writer.Write() != 1:
+            failures.append('%s: the complex with the background block was not written' % name)
+            continue
+        run(['tetgen', '-pAYQ', bg_file])
+        vol, _ = tet_volumes(bg_file[:-len('.smesh')] + '.1')
+        labels = {int(m['Label']) for m in json.load(open(os.path.join(tmp, name + '.json')))['materials']}
+        if {int(a) for a in vol} != labels:
+            failures.append('%s with background: tetgen regions %s, materials %s' % (name, sorted(vol), sorted(labels)))
+    # An empty complex is an error, not an empty file.
+    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+    writer.SetInputData(vtkMultiBlockDataSet())
+    writer.SetFileName(os.path.join(tmp, 'empty.smesh'))
+    if writer.Write() != 0 or os.path.exists(os.path.join(tmp, 'empty.smesh')):
+        failures.append('an empty multiblock was written')
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 if failures:
