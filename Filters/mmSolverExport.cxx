@@ -27,6 +27,17 @@ namespace
 {
 using Tri = std::array<long long, 3>;
 
+/// Edges as keys of hash maps (lookups only: no iteration order is used).
+struct PairHash
+{
+  std::size_t operator()(const std::pair<long long, long long>& p) const
+  {
+    const unsigned long long h = static_cast<unsigned long long>(p.first) * 0x9E3779B97F4A7C15ull ^
+      (static_cast<unsigned long long>(p.second) + 0x7F4A7C159E3779B9ull);
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
 void Sub(const double* a, const double* b, double* o)
 {
   o[0] = a[0] - b[0];
@@ -118,7 +129,7 @@ bool ReadBlock(vtkPolyData* pd, BlockTriangles& out, std::string& error)
   }
   // Closed (every edge in two of its triangles)? An open block, such as the background's with
   // IncludeBackground (the image's outside counts as background), is no material region.
-  std::map<std::pair<long long, long long>, int> uses;
+  std::unordered_map<std::pair<long long, long long>, int, PairHash> uses;
   for (const Tri& t : out.Ids)
     for (int e = 0; e < 3; ++e)
       ++uses[std::minmax(t[e], t[(e + 1) % 3])];
@@ -183,12 +194,23 @@ bool InsidePoint(
     const double point[3] = { centre[0] - step * n[0], centre[1] - step * n[1],
       centre[2] - step * n[2] };
     bool clear = true;
+    double lo[3], hi[3]; // the segment's box: triangles apart from it cannot cross it
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(centre[a], point[a]);
+      hi[a] = std::max(centre[a], point[a]);
+    }
     for (std::size_t u = 0; u < nt && clear; ++u)
     {
       if (static_cast<long long>(u) == t)
         continue;
       const long long* w = &cx.Triangles[3 * u];
-      clear = !SegmentHitsTriangle(centre, point, P + 3 * w[0], P + 3 * w[1], P + 3 * w[2]);
+      const double *p0 = P + 3 * w[0], *p1 = P + 3 * w[1], *p2 = P + 3 * w[2];
+      bool apart = false;
+      for (int a = 0; a < 3 && !apart; ++a)
+        apart =
+          std::max({ p0[a], p1[a], p2[a] }) < lo[a] || std::min({ p0[a], p1[a], p2[a] }) > hi[a];
+      clear = apart || !SegmentHitsTriangle(centre, point, p0, p1, p2);
     }
     if (clear)
     {
@@ -313,7 +335,7 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
     const std::vector<long long>& tris = trianglesOfBlock[bi];
     mm::UnionFind<std::int64_t> uf;
     uf.Reset(tris.size());
-    std::map<std::pair<long long, long long>, long long> edgeOwner;
+    std::unordered_map<std::pair<long long, long long>, long long, PairHash> edgeOwner;
     for (std::size_t k = 0; k < tris.size(); ++k)
     {
       const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(tris[k])];
@@ -459,7 +481,7 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
         open.push_back(static_cast<long long>(t));
     mm::UnionFind<std::int64_t> uf;
     uf.Reset(open.size());
-    std::map<std::pair<long long, long long>, long long> edgeOwner;
+    std::unordered_map<std::pair<long long, long long>, long long, PairHash> edgeOwner;
     for (std::size_t k = 0; k < open.size(); ++k)
     {
       const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(open[k])];
