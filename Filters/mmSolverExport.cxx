@@ -221,6 +221,49 @@ bool InsidePoint(
   return false;
 }
 
+/// The signed volume of the tetrahedron of triangle `t` of `cx` and the origin.
+double TriangleVolume(const mmSolverComplex& cx, long long t)
+{
+  const double* P = cx.Points.data();
+  const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(t)];
+  double bc[3];
+  Cross(P + 3 * v[1], P + 3 * v[2], bc);
+  return Dot(P + 3 * v[0], bc) / 6.0;
+}
+
+/**
+ * The components of the triangles `tris` of `cx` joined through shared edges: per triangle,
+ * its component, numbered in the order of their first triangle. `count` gets their number.
+ */
+std::vector<int> EdgeComponents(
+  const mmSolverComplex& cx, const std::vector<long long>& tris, int& count)
+{
+  mm::UnionFind<std::int64_t> uf;
+  uf.Reset(tris.size());
+  std::unordered_map<std::pair<long long, long long>, long long, PairHash> edgeOwner;
+  for (std::size_t k = 0; k < tris.size(); ++k)
+  {
+    const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(tris[k])];
+    for (int e = 0; e < 3; ++e)
+    {
+      auto ins = edgeOwner.emplace(std::minmax(v[e], v[(e + 1) % 3]), static_cast<long long>(k));
+      if (!ins.second)
+        uf.Unite(static_cast<std::int64_t>(k), static_cast<std::int64_t>(ins.first->second));
+    }
+  }
+  // A root is its component's smallest index, so a root's number is given at its first triangle.
+  std::vector<int> component(tris.size()), number(tris.size(), -1);
+  count = 0;
+  for (std::size_t k = 0; k < tris.size(); ++k)
+  {
+    const std::size_t root = static_cast<std::size_t>(uf.Find(static_cast<std::int64_t>(k)));
+    if (number[root] < 0)
+      number[root] = count++;
+    component[k] = number[root];
+  }
+  return component;
+}
+
 std::string LabelText(long long l)
 {
   return std::to_string(l);
@@ -333,33 +376,16 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
   for (std::size_t bi = 0; bi < blocks.size(); ++bi)
   {
     const std::vector<long long>& tris = trianglesOfBlock[bi];
-    mm::UnionFind<std::int64_t> uf;
-    uf.Reset(tris.size());
-    std::unordered_map<std::pair<long long, long long>, long long, PairHash> edgeOwner;
+    int shells = 0;
+    const std::vector<int> shellOf = EdgeComponents(cx, tris, shells);
+    const int first = static_cast<int>(cx.Regions.size());
+    mmSolverComplex::Region r;
+    r.Label = blocks[bi].Label;
+    cx.Regions.resize(cx.Regions.size() + static_cast<std::size_t>(shells), r);
     for (std::size_t k = 0; k < tris.size(); ++k)
     {
-      const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(tris[k])];
-      for (int e = 0; e < 3; ++e)
-      {
-        const std::pair<long long, long long> edge = std::minmax(v[e], v[(e + 1) % 3]);
-        auto ins = edgeOwner.emplace(edge, static_cast<long long>(k));
-        if (!ins.second)
-          uf.Unite(static_cast<std::int64_t>(k), static_cast<std::int64_t>(ins.first->second));
-      }
-    }
-    std::map<std::int64_t, int> regionOfRoot;
-    for (std::size_t k = 0; k < tris.size(); ++k)
-    {
-      const std::int64_t root = uf.Find(static_cast<std::int64_t>(k));
-      auto ins = regionOfRoot.emplace(root, static_cast<int>(cx.Regions.size()));
-      if (ins.second)
-      {
-        mmSolverComplex::Region r;
-        r.Label = blocks[bi].Label;
-        cx.Regions.push_back(r);
-      }
       const std::size_t t = static_cast<std::size_t>(tris[k]);
-      regionOf[t][sideBlock[t][0] == static_cast<long long>(bi) ? 0 : 1] = ins.first->second;
+      regionOf[t][sideBlock[t][0] == static_cast<long long>(bi) ? 0 : 1] = first + shellOf[k];
     }
   }
   // So far one "region" per closed surface component (shell) of each material. A material's
@@ -382,12 +408,8 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
     std::vector<double> shellVolume(nshell, 0.0);
     for (std::size_t r = 0; r < nshell; ++r)
       for (std::size_t k = 0; k < trianglesOfShell[r].size(); ++k)
-      {
-        const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(trianglesOfShell[r][k])];
-        double bc[3];
-        Cross(X + 3 * v[1], X + 3 * v[2], bc);
-        shellVolume[r] += (sideOfShell[r][k] == 0 ? 1 : -1) * Dot(X + 3 * v[0], bc) / 6.0;
-      }
+        shellVolume[r] +=
+          (sideOfShell[r][k] == 0 ? 1 : -1) * TriangleVolume(cx, trianglesOfShell[r][k]);
     // Parity of the crossings of a ray from `q` in a fixed, generic direction with a shell.
     auto inside = [&](const double* q, std::size_t shell)
     {
@@ -444,20 +466,13 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
       if (regionOf[t][s] >= 0)
         trianglesOfRegion[static_cast<std::size_t>(regionOf[t][s])].push_back(
           static_cast<long long>(t));
-  const double* P = cx.Points.data();
   for (std::size_t r = 0; r < cx.Regions.size(); ++r)
   {
     mmSolverComplex::Region& region = cx.Regions[r];
     double volume = 0;
     for (const long long t : trianglesOfRegion[r])
-    {
-      const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(t)];
-      const double sign = regionOf[static_cast<std::size_t>(t)][0] == static_cast<int>(r) ? 1 : -1;
-      const double *a = P + 3 * v[0], *b = P + 3 * v[1], *c = P + 3 * v[2];
-      double bc[3];
-      Cross(b, c, bc);
-      volume += sign * Dot(a, bc) / 6.0;
-    }
+      volume += (regionOf[static_cast<std::size_t>(t)][0] == static_cast<int>(r) ? 1 : -1) *
+        TriangleVolume(cx, t);
     region.Volume = volume;
     // Triangles whose first side is this region point out of it: step against their normal.
     std::vector<long long> outward, inward;
@@ -479,36 +494,20 @@ bool mmBuildSolverComplex(vtkMultiBlockDataSet* meshes, mmSolverComplex& cx, std
     for (std::size_t t = 0; t < nt; ++t)
       if (regionOf[t][1] < 0)
         open.push_back(static_cast<long long>(t));
-    mm::UnionFind<std::int64_t> uf;
-    uf.Reset(open.size());
-    std::unordered_map<std::pair<long long, long long>, long long, PairHash> edgeOwner;
+    int count = 0;
+    const std::vector<int> shellOf = EdgeComponents(cx, open, count);
+    std::vector<std::vector<long long>> shells(static_cast<std::size_t>(count));
     for (std::size_t k = 0; k < open.size(); ++k)
-    {
-      const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(open[k])];
-      for (int e = 0; e < 3; ++e)
-      {
-        auto ins = edgeOwner.emplace(std::minmax(v[e], v[(e + 1) % 3]), static_cast<long long>(k));
-        if (!ins.second)
-          uf.Unite(static_cast<std::int64_t>(k), static_cast<std::int64_t>(ins.first->second));
-      }
-    }
-    std::map<std::int64_t, std::vector<long long>> shells;
-    for (std::size_t k = 0; k < open.size(); ++k)
-      shells[uf.Find(static_cast<std::int64_t>(k))].push_back(open[k]);
-    for (const auto& shell : shells)
+      shells[static_cast<std::size_t>(shellOf[k])].push_back(open[k]);
+    for (const std::vector<long long>& shell : shells)
     {
       double volume = 0;
-      for (const long long t : shell.second)
-      {
-        const long long* v = &cx.Triangles[3 * static_cast<std::size_t>(t)];
-        double bc[3];
-        Cross(P + 3 * v[1], P + 3 * v[2], bc);
-        volume += Dot(P + 3 * v[0], bc) / 6.0;
-      }
+      for (const long long t : shell)
+        volume += TriangleVolume(cx, t);
       if (volume >= 0)
         continue; // the outer skin (or an island's): not a cavity
       double point[3];
-      if (!InsidePoint(cx, shell.second, -1.0, point))
+      if (!InsidePoint(cx, shell, -1.0, point))
       {
         error = "no point found inside a cavity of the background";
         return false;
