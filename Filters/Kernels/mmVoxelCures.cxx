@@ -611,6 +611,179 @@ TinyRegionResult CureTinyRegions(std::int32_t* ids, const Dims& d, int numLabels
   return result;
 }
 
+/**
+ * The monotone phase's cure of the bad cube `c` around lattice vertex (i, j, k) when no single
+ * raise helps (CureNonManifold). `distinct` holds the cube's `nd` labels; `count`, `ids`,
+ * `rescues`, `lost` and `changed` are updated.
+ */
+static void MonotoneCubeFallback(std::int32_t* ids, const Dims& d, int i, int j, int k,
+  std::int32_t background, const std::int32_t c[8], const std::int32_t distinct[8], int nd,
+  const std::vector<std::int32_t>& priority, std::vector<std::int64_t>& count,
+  std::int64_t& rescues, std::vector<LostLabel>& lost, std::vector<std::int64_t>& changed)
+{
+  // No single raise helps: raise the cube's voxels to its top label. Inside voxels all
+  // of one label and outside ones background split the cube into two boxes, which is
+  // manifold, so the cube is cured. A material whose voxels all lie in this cube keeps
+  // one of them: the first choice (in cube order) that leaves the cube manifold. Only
+  // when no choice does are they raised too, and those materials are lost.
+  std::int32_t top = c[0];
+  for (int q = 1; q < 8; ++q)
+    if (priority[c[q]] > priority[top])
+      top = c[q];
+  bool inside[8];
+  int endangered[8]; // per voxel: index of its endangered label, or -1
+  int choices[8], numEndangered = 0;
+  std::int32_t endangeredLabel[8];
+  for (int q = 0; q < 8; ++q)
+  {
+    inside[q] = d.Inside(i - 1 + (q & 1), j - 1 + ((q >> 1) & 1), k - 1 + ((q >> 2) & 1));
+    endangered[q] = -1;
+  }
+  for (int q = 0; q < 8; ++q)
+  {
+    const std::int32_t l = c[q];
+    if (!inside[q] || l == background)
+      continue;
+    int here = 0, first = -1;
+    for (int r = 0; r < 8; ++r)
+      if (inside[r] && c[r] == l)
+      {
+        here++;
+        first = first < 0 ? r : first;
+      }
+    if (count[l] != here || first != q)
+      continue;
+    for (int r = 0; r < 8; ++r)
+      if (inside[r] && c[r] == l)
+        endangered[r] = numEndangered;
+    endangeredLabel[numEndangered] = l;
+    choices[numEndangered++] = here;
+  }
+  // First, the smallest set of 2 or 3 raises (each voxel to a higher label of the cube)
+  // that cures the cube and empties no material, in a fixed order.
+  std::int32_t trial[8];
+  std::memcpy(trial, c, sizeof(trial));
+  int found = 0;
+  std::function<bool(int, int)> raise = [&](int from, int todo) -> bool
+  {
+    if (todo == 0)
+      return !EvaluateCube(trial).Bad();
+    for (int q = from; q < 8; ++q)
+    {
+      const std::int32_t old = c[q];
+      if (!inside[q])
+        continue;
+      int raised = 0; // voxels of `old` already raised in this trial
+      for (int r = 0; r < q; ++r)
+        raised += c[r] == old && trial[r] != old ? 1 : 0;
+      if (old != background && count[old] - raised <= 1)
+        continue;
+      for (int b = 0; b < nd; ++b)
+      {
+        const std::int32_t l = distinct[b];
+        if (priority[l] <= priority[old])
+          continue;
+        trial[q] = l;
+        if (raise(q + 1, todo - 1))
+          return true;
+      }
+      trial[q] = old;
+    }
+    return false;
+  };
+  for (int size = 2; size <= 3 && !found; ++size)
+    found = raise(0, size) ? size : 0;
+  // Then the top label. Mixed-radix enumeration: digit e picks which voxel of endangered
+  // label e stays, or (digit == choices[e]) none. The good combination with the fewest
+  // labels lost wins; all lost always works (the cube becomes two boxes).
+  if (!found)
+  {
+    int combinations = 1;
+    for (int e = 0; e < numEndangered; ++e)
+      combinations *= choices[e] + 1;
+    // The good combination with the fewest losses when the cube's voxels go to `t`.
+    auto search = [&](std::int32_t t, int& bestOut)
+    {
+      int bestLost = 9;
+      for (int comb = 0; comb < combinations && bestLost > 0; ++comb)
+      {
+        int digit[8], rest = comb, seen[8] = { 0 }, lost = 0;
+        for (int e = 0; e < numEndangered; ++e)
+        {
+          digit[e] = rest % (choices[e] + 1);
+          rest /= choices[e] + 1;
+          lost += digit[e] == choices[e] && endangeredLabel[e] != t ? 1 : 0;
+        }
+        if (lost >= bestLost)
+          continue;
+        for (int q = 0; q < 8; ++q)
+        {
+          trial[q] = c[q];
+          const int e = inside[q] && c[q] != t ? endangered[q] : -2;
+          if (e == -2)
+            continue;
+          if (e < 0 || seen[e]++ != digit[e])
+            trial[q] = t;
+        }
+        if (!EvaluateCube(trial).Bad())
+        {
+          bestOut = comb;
+          bestLost = lost;
+        }
+      }
+      return bestLost;
+    };
+    int best = -1;
+    int bestLost = search(top, best);
+    // A loss is the last resort: first a bounded number of rescues, which give the cube
+    // to a lower label of it (not a raise; the budget keeps the cure finite).
+    for (int b = 0; b < nd && bestLost > 0 && rescues > 0; ++b)
+    {
+      const std::int32_t t = distinct[b];
+      int comb = -1;
+      if (t != top && search(t, comb) == 0)
+      {
+        top = t;
+        best = comb;
+        bestLost = 0;
+        --rescues;
+      }
+    }
+    int rest = best, seen[8] = { 0 };
+    for (int e = 0; e < numEndangered; ++e)
+    {
+      const int digit = rest % (choices[e] + 1);
+      rest /= choices[e] + 1;
+      for (int q = 0; q < 8; ++q)
+        if (inside[q] && endangered[q] == e && endangeredLabel[e] != top &&
+          seen[e]++ == (digit == choices[e] ? 0 : -1))
+          lost.push_back({ endangeredLabel[e], i - 1 + (q & 1), j - 1 + ((q >> 1) & 1),
+            k - 1 + ((q >> 2) & 1) });
+      seen[e] = 0;
+      for (int q = 0; q < 8; ++q)
+      {
+        if (!inside[q] || c[q] == top)
+          trial[q] = c[q];
+        else if (endangered[q] == e)
+          trial[q] = seen[e]++ == digit ? c[q] : top;
+      }
+    }
+    for (int q = 0; q < 8; ++q)
+      if (inside[q] && c[q] != top && endangered[q] < 0)
+        trial[q] = top;
+  }
+  for (int q = 0; q < 8; ++q)
+  {
+    if (trial[q] == c[q])
+      continue;
+    const std::int64_t v = d.Index(i - 1 + (q & 1), j - 1 + ((q >> 1) & 1), k - 1 + ((q >> 2) & 1));
+    --count[c[q]];
+    ++count[trial[q]];
+    ids[v] = trial[q];
+    changed.push_back(v);
+  }
+}
+
 //---------------------------------------------------------------- public: non-manifold cure
 NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t background,
   int numLabels, const NonManifoldParameters& p, const ProgressFunction& progress)
@@ -795,170 +968,8 @@ NonManifoldResult CureNonManifold(std::int32_t* ids, const Dims& d, std::int32_t
         changed.push_back(v);
       }
       else if (monotone)
-      {
-        // No single raise helps: raise the cube's voxels to its top label. Inside voxels all
-        // of one label and outside ones background split the cube into two boxes, which is
-        // manifold, so the cube is cured. A material whose voxels all lie in this cube keeps
-        // one of them: the first choice (in cube order) that leaves the cube manifold. Only
-        // when no choice does are they raised too, and those materials are lost.
-        std::int32_t top = c[0];
-        for (int q = 1; q < 8; ++q)
-          if (priority[c[q]] > priority[top])
-            top = c[q];
-        bool inside[8];
-        int endangered[8]; // per voxel: index of its endangered label, or -1
-        int choices[8], numEndangered = 0;
-        std::int32_t endangeredLabel[8];
-        for (int q = 0; q < 8; ++q)
-        {
-          inside[q] = d.Inside(i - 1 + (q & 1), j - 1 + ((q >> 1) & 1), k - 1 + ((q >> 2) & 1));
-          endangered[q] = -1;
-        }
-        for (int q = 0; q < 8; ++q)
-        {
-          const std::int32_t l = c[q];
-          if (!inside[q] || l == background)
-            continue;
-          int here = 0, first = -1;
-          for (int r = 0; r < 8; ++r)
-            if (inside[r] && c[r] == l)
-            {
-              here++;
-              first = first < 0 ? r : first;
-            }
-          if (count[l] != here || first != q)
-            continue;
-          for (int r = 0; r < 8; ++r)
-            if (inside[r] && c[r] == l)
-              endangered[r] = numEndangered;
-          endangeredLabel[numEndangered] = l;
-          choices[numEndangered++] = here;
-        }
-        // First, the smallest set of 2 or 3 raises (each voxel to a higher label of the cube)
-        // that cures the cube and empties no material, in a fixed order.
-        std::int32_t trial[8];
-        std::memcpy(trial, c, sizeof(trial));
-        int found = 0;
-        std::function<bool(int, int)> raise = [&](int from, int todo) -> bool
-        {
-          if (todo == 0)
-            return !EvaluateCube(trial).Bad();
-          for (int q = from; q < 8; ++q)
-          {
-            const std::int32_t old = c[q];
-            if (!inside[q])
-              continue;
-            int raised = 0; // voxels of `old` already raised in this trial
-            for (int r = 0; r < q; ++r)
-              raised += c[r] == old && trial[r] != old ? 1 : 0;
-            if (old != background && count[old] - raised <= 1)
-              continue;
-            for (int b = 0; b < nd; ++b)
-            {
-              const std::int32_t l = distinct[b];
-              if (priority[l] <= priority[old])
-                continue;
-              trial[q] = l;
-              if (raise(q + 1, todo - 1))
-                return true;
-            }
-            trial[q] = old;
-          }
-          return false;
-        };
-        for (int size = 2; size <= 3 && !found; ++size)
-          found = raise(0, size) ? size : 0;
-        // Then the top label. Mixed-radix enumeration: digit e picks which voxel of endangered
-        // label e stays, or (digit == choices[e]) none. The good combination with the fewest
-        // labels lost wins; all lost always works (the cube becomes two boxes).
-        if (!found)
-        {
-          int combinations = 1;
-          for (int e = 0; e < numEndangered; ++e)
-            combinations *= choices[e] + 1;
-          // The good combination with the fewest losses when the cube's voxels go to `t`.
-          auto search = [&](std::int32_t t, int& bestOut)
-          {
-            int bestLost = 9;
-            for (int comb = 0; comb < combinations && bestLost > 0; ++comb)
-            {
-              int digit[8], rest = comb, seen[8] = { 0 }, lost = 0;
-              for (int e = 0; e < numEndangered; ++e)
-              {
-                digit[e] = rest % (choices[e] + 1);
-                rest /= choices[e] + 1;
-                lost += digit[e] == choices[e] && endangeredLabel[e] != t ? 1 : 0;
-              }
-              if (lost >= bestLost)
-                continue;
-              for (int q = 0; q < 8; ++q)
-              {
-                trial[q] = c[q];
-                const int e = inside[q] && c[q] != t ? endangered[q] : -2;
-                if (e == -2)
-                  continue;
-                if (e < 0 || seen[e]++ != digit[e])
-                  trial[q] = t;
-              }
-              if (!EvaluateCube(trial).Bad())
-              {
-                bestOut = comb;
-                bestLost = lost;
-              }
-            }
-            return bestLost;
-          };
-          int best = -1;
-          int bestLost = search(top, best);
-          // A loss is the last resort: first a bounded number of rescues, which give the cube
-          // to a lower label of it (not a raise; the budget keeps the cure finite).
-          for (int b = 0; b < nd && bestLost > 0 && rescues > 0; ++b)
-          {
-            const std::int32_t t = distinct[b];
-            int comb = -1;
-            if (t != top && search(t, comb) == 0)
-            {
-              top = t;
-              best = comb;
-              bestLost = 0;
-              --rescues;
-            }
-          }
-          int rest = best, seen[8] = { 0 };
-          for (int e = 0; e < numEndangered; ++e)
-          {
-            const int digit = rest % (choices[e] + 1);
-            rest /= choices[e] + 1;
-            for (int q = 0; q < 8; ++q)
-              if (inside[q] && endangered[q] == e && endangeredLabel[e] != top &&
-                seen[e]++ == (digit == choices[e] ? 0 : -1))
-                result.Lost.push_back({ endangeredLabel[e], i - 1 + (q & 1), j - 1 + ((q >> 1) & 1),
-                  k - 1 + ((q >> 2) & 1) });
-            seen[e] = 0;
-            for (int q = 0; q < 8; ++q)
-            {
-              if (!inside[q] || c[q] == top)
-                trial[q] = c[q];
-              else if (endangered[q] == e)
-                trial[q] = seen[e]++ == digit ? c[q] : top;
-            }
-          }
-          for (int q = 0; q < 8; ++q)
-            if (inside[q] && c[q] != top && endangered[q] < 0)
-              trial[q] = top;
-        }
-        for (int q = 0; q < 8; ++q)
-        {
-          if (trial[q] == c[q])
-            continue;
-          const std::int64_t v =
-            d.Index(i - 1 + (q & 1), j - 1 + ((q >> 1) & 1), k - 1 + ((q >> 2) & 1));
-          --count[c[q]];
-          ++count[trial[q]];
-          ids[v] = trial[q];
-          changed.push_back(v);
-        }
-      }
+        MonotoneCubeFallback(ids, d, i, j, k, background, c, distinct, nd, priority, count, rescues,
+          result.Lost, changed);
     }
     stats.VoxelsRelabelled = static_cast<std::int64_t>(changed.size());
     result.VoxelsRelabelled += stats.VoxelsRelabelled;
