@@ -111,6 +111,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   p.TimeStep = this->TimeStep;
   p.TangentialWeight = this->TangentialWeight;
   p.BandHalfWidth = this->BandHalfWidth;
+  p.ExactVoxelCentres = this->ExactVoxelCentres;
   p.HasLattice = mapping.HasLattice;
   p.Lattice = mapping.Lattice;
   p.CurveSmoothing = this->CurveSmoothing;
@@ -189,6 +190,7 @@ void vtkConstrainedGeometricFlow::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TimeStep: " << this->TimeStep << "\n";
   os << indent << "TangentialWeight: " << this->TangentialWeight << "\n";
   os << indent << "BandHalfWidth: " << this->BandHalfWidth << "\n";
+  os << indent << "ExactVoxelCentres: " << this->ExactVoxelCentres << "\n";
   os << indent << "CurveSmoothing: " << this->CurveSmoothing << "\n";
   os << indent << "PreserveVolume: " << this->PreserveVolume << "\n";
   os << indent << "MaximumDisplacement: " << this->MaximumDisplacement << "\n";

@@ -16,8 +16,10 @@
  *   neighbours: fixed.
  * Every shared vertex moves once, so all blocks holding it get the same new position.
  *
- * Constraints: the voxel band (BandHalfWidth: each vertex stays within its box around its
- * start corner, which keeps every voxel centre inside its own material), fold-over and collapse
+ * Constraints: every voxel centre stays inside its own material's mesh and no other (the voxel
+ * band, BandHalfWidth: a box around each start corner where no triangle can reach a centre;
+ * with ExactVoxelCentres a vertex may leave it, up to MaximumDisplacement, wherever an exact
+ * test shows that no voxel centre changes side), fold-over and collapse
  * (no triangle turns more than ~87 degrees from its start), the quality guard (MinimumAngle;
  * moves are halved, then rejected, counted in NumberOfRejectedMoves), per-material volumes
  * (PreserveVolume: within 0.1 % guaranteed, about 1e-8 typical) and no self-intersection
@@ -100,13 +102,24 @@ public:
   ///@}
 
   ///@{
-  /// The voxel band: every vertex stays in the box of this half-width (in voxels, along the
-  /// lattice axes of field data "LatticeToWorld", else along the world axes) around its start.
-  /// For the partition's output this keeps every triangle inside the voxels of the face it
-  /// came from, so no voxel centre ever crosses a surface: each stays inside its own material.
-  /// Default 0.49; range [0, 0.499]; 0 disables.
+  /// The voxel band: the box of this half-width (in voxels, along the lattice axes of field data
+  /// "LatticeToWorld", else along the world axes) around each vertex's start. For the
+  /// partition's output a triangle whose corners are in their boxes stays between the voxel
+  /// centres beside the face it came from, so no voxel centre crosses a surface: each stays
+  /// inside its own material. Default 0.49; range [0, 0.499]; 0 disables.
   vtkSetClampMacro(BandHalfWidth, double, 0.0, 0.499);
   vtkGetMacro(BandHalfWidth, double);
+  ///@}
+
+  ///@{
+  /// With field data "LatticeToWorld" (the partition's output): a vertex may leave its band, up
+  /// to MaximumDisplacement, wherever no voxel centre would change side (an exact test of the
+  /// voxel centres in the convex hull of each such triangle's start and new corners), so the
+  /// surfaces can reach what the voxels sample. Off, or without a lattice: every vertex stays
+  /// in its band. Default on.
+  vtkSetMacro(ExactVoxelCentres, bool);
+  vtkGetMacro(ExactVoxelCentres, bool);
+  vtkBooleanMacro(ExactVoxelCentres, bool);
   ///@}
 
   ///@{
@@ -166,6 +179,7 @@ protected:
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true;
   double BandHalfWidth = 0.49;
+  bool ExactVoxelCentres = true;
   double MaximumDisplacement = 1.0;
   double ConvergenceTolerance = 1e-4;
   bool PreventIntersections = true;

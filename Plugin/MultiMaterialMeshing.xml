@@ -126,15 +126,19 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="BandHalfWidth" label="Voxel Band" command="SetBandHalfWidth" number_of_elements="1" default_values="0.49" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="0.499" />
-        <Documentation>Every vertex stays in the box of this half-width (voxels, lattice axes) around its start corner, so every voxel centre stays inside its own material. Default 0.49; 0 disables.</Documentation>
+        <Documentation>The box of this half-width (voxels, lattice axes) around each vertex's start corner, where no triangle can reach a voxel centre: every voxel centre stays inside its own material. Default 0.49; 0 disables.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ExactVoxelCentres" label="Exact Voxel Centres" command="SetExactVoxelCentres" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>On the partition's output (field data LatticeToWorld): a vertex may leave its voxel band, up to Maximum Displacement, wherever an exact test shows no voxel centre changes side, so the surfaces can reach what the voxels sample. Off: every vertex stays in its band. Default on.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PreserveVolume" label="Preserve Volume" command="SetPreserveVolume" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool" />
         <Documentation>Keep every material's enclosed volume. Default on.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaximumDisplacement" label="Maximum Displacement" command="SetMaximumDisplacement" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.01" max="10.0" />
-        <Documentation>No vertex ends farther than this from its start, in voxels (the voxel band already bounds it by 0.85). Default 1.</Documentation>
+        <Documentation>No vertex ends farther than this from its start, in voxels. Default 1.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ConvergenceTolerance" label="Convergence Tolerance" command="SetConvergenceTolerance" number_of_elements="1" default_values="0.0001" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />

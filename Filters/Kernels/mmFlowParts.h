@@ -19,6 +19,7 @@
 #include "mmGeometricFlow.h"
 #include "mmImplicitFairing.h"
 
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -71,6 +72,12 @@ struct StepControlLimits
   static constexpr double QualitySlack = 1e-3;
   /// The end phase pulls a vertex halfway back to its start this many rounds, then all the way.
   static constexpr int HalfwayRounds = 2;
+  /// A vertex that may leave its voxel band (ExactVoxelCentres) stays within this many lattice
+  /// units of its start corner along each axis.
+  static constexpr double OuterHalfWidth = 1.0;
+  /// A triangle's hull holding more candidate voxel centres than this (only on degenerate
+  /// lattices) counts as sweeping one.
+  static constexpr long MaximumHullCentres = 125;
 };
 
 struct Flow
@@ -95,7 +102,8 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross, WorkTangent;
+  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross, WorkTangent,
+    WorkSheet;
   std::vector<std::int32_t> WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
   std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
@@ -119,7 +127,8 @@ struct Flow
   }
 
   // The voxel band: world = A u + t (u lattice coordinates, A the lattice axes); each vertex
-  // stays in the box |u - u0| <= BandHalfWidth (per lattice axis) around its start u0.
+  // stays in the box |u - u0| <= BandHalfWidth (per lattice axis) around its start u0, unless
+  // it may leave it (MayLeave, below).
   double A[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, Ainv[3][3] = {}, T[3] = { 0, 0, 0 };
   bool Band = false;
   void SetUpBand();
@@ -130,6 +139,18 @@ struct Flow
   // box keeps its place across the surface and gives up sliding along it.
   std::vector<double> Dir;
   void ClampToBand(std::size_t v, double* p) const;
+
+  // Beyond the band, where the lattice is the voxel grid (Exact): a vertex with MayLeave set is
+  // not held in its box; a triangle with a vertex out of its box is accepted only if no voxel
+  // centre (lattice points + 1/2) lies in the convex hull of its start and current corners
+  // (SweepsVoxelCentre). Then along the straight path from the start to the current positions
+  // every triangle stays in that hull or (all corners in their boxes) in its slab between two
+  // voxel centres, so no surface ever crosses a voxel centre: every centre keeps its material.
+  // Moves back toward the start only shrink the hulls, so the end phase's repairs keep this.
+  bool Exact = false;
+  std::vector<std::uint8_t> MayLeave;
+  bool InBox(std::size_t v, const double* x) const;
+  bool SweepsVoxelCentre(const double* const x[3], std::int32_t t) const;
 
   // mmFlowClassify.cxx: vertex classes and curve neighbours; start positions, normals, volumes,
   // the voxel size h.
@@ -151,6 +172,9 @@ struct Flow
   // soon as it is below the guard.
   bool TriangleBad(const std::vector<double>& pts, const std::vector<double>& ref, std::int32_t t,
     double slack = 1e-6) const;
+  // The same with the triangle's corners at x.
+  bool TriangleBadAt(const double* const x[3], const std::vector<double>& ref, std::int32_t t,
+    double slack = 1e-6) const;
   double Sin2Guard = 0;
 
   // Step control: apply the batch of proposals (MovedList, positions in Proposed). Every move is
@@ -168,6 +192,26 @@ struct Flow
   // each step.
   FairingSystem CurveSystem, SurfaceSystem;
   void BuildGraphs();
+
+  // The sheet a junction curve lies in. Where three patches meet on a curve, the two of one
+  // material often continue each other smoothly (a T-junction: a wall meeting a smooth surface,
+  // the cortex cut by the boundary of two areas). Sheet[v] is that material for curve vertex v
+  // (its two patches' start normals, averaged over two rings, within 60 degrees of each other:
+  // SheetCos), else NoSheet. Such a curve vertex is also a row of the surface graph (its neighbours: the
+  // sheet's triangles), and each step takes its motion across the sheet from that solve and the
+  // rest from the curve solve: the curve settles where the smooth sheet runs, not where the
+  // voxel staircase put it.
+  static constexpr std::int32_t NoSheet = INT32_MIN;
+  static constexpr double SheetCos = 0.5;
+  std::vector<std::int32_t> Sheet;
+  std::vector<std::int32_t> SheetRows; // curve vertices with a sheet, ascending
+  void ChooseSheets();
+  bool InSheet(std::size_t v, std::size_t t) const
+  {
+    return Class[v] != Curve || C.Inner[t] == Sheet[v] || C.Outer[t] == Sheet[v];
+  }
+  // Unit normal of v's sheet triangles at the current positions (zero if degenerate).
+  void SheetNormal(std::size_t v, double* n) const;
 
   // Cotangent weights (clamped to [0, 5], half per triangle) and vertex areas (a third of
   // each incident triangle's) of the patch interiors at the current positions.

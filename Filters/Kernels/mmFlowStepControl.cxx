@@ -36,6 +36,11 @@ void Flow::SetUpBand()
     Band = false;
     return;
   }
+  Exact = P.HasLattice && P.ExactVoxelCentres;
+  MayLeave.assign(C.NumberOfPoints(), 0);
+  if (Exact)
+    for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
+      MayLeave[v] = Class[v] != Fixed;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
     {
@@ -51,10 +56,150 @@ void Flow::ToLattice(const double* x, double* u) const
     u[r] = Ainv[r][0] * d[0] + Ainv[r][1] * d[1] + Ainv[r][2] * d[2];
 }
 
+bool Flow::InBox(std::size_t v, const double* x) const
+{
+  if (!Band)
+    return false;
+  double u[3], u0[3];
+  ToLattice(x, u);
+  ToLattice(&X0[3 * v], u0);
+  const double w = P.BandHalfWidth * (1 + 1e-12);
+  return std::fabs(u[0] - u0[0]) <= w && std::fabs(u[1] - u0[1]) <= w &&
+    std::fabs(u[2] - u0[2]) <= w;
+}
+
+namespace
+{
+// 6 x the signed volume of (a, b, c, d), from differences (lattice coordinates, about 1).
+double Orient(const double* a, const double* b, const double* c, const double* d)
+{
+  const double b0 = b[0] - a[0], b1 = b[1] - a[1], b2 = b[2] - a[2];
+  const double c0 = c[0] - a[0], c1 = c[1] - a[1], c2 = c[2] - a[2];
+  const double d0 = d[0] - a[0], d1 = d[1] - a[1], d2 = d[2] - a[2];
+  return b0 * (c1 * d2 - c2 * d1) - b1 * (c0 * d2 - c2 * d0) + b2 * (c0 * d1 - c1 * d0);
+}
+
+// Whether p may lie in the closed tetrahedron (q0, q1, q2, q3), conservatively: the four
+// volumes with p in place of one corner all of one sign, within eps (a flat tetrahedron flags
+// the points near its plane).
+bool MayContain(const double* q0, const double* q1, const double* q2, const double* q3,
+  const double* p)
+{
+  constexpr double eps = 1e-9;
+  const double d0 = Orient(p, q1, q2, q3), d1 = Orient(q0, p, q2, q3),
+               d2 = Orient(q0, q1, p, q3), d3 = Orient(q0, q1, q2, p);
+  return (d0 >= -eps && d1 >= -eps && d2 >= -eps && d3 >= -eps) ||
+    (d0 <= eps && d1 <= eps && d2 <= eps && d3 <= eps);
+}
+} // namespace
+
+bool Flow::SweepsVoxelCentre(const double* const x[3], std::int32_t t) const
+{
+  const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+  bool allIn = true;
+  for (int a = 0; a < 3 && allIn; ++a)
+    allIn = InBox(static_cast<std::size_t>(tri[a]), x[a]);
+  if (allIn)
+    return false;
+  // The six corners in lattice coordinates; voxel centres are at integers + 1/2 there.
+  double q[6][3], lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    ToLattice(&X0[3 * static_cast<std::size_t>(tri[a])], q[a]);
+    ToLattice(x[a], q[a + 3]);
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    lo[k] = hi[k] = q[0][k];
+    for (int a = 1; a < 6; ++a)
+    {
+      lo[k] = std::min(lo[k], q[a][k]);
+      hi[k] = std::max(hi[k], q[a][k]);
+    }
+  }
+  // Two cheap separating directions first: the start and the current triangle's normals (most
+  // centres near a triangle lie clearly on one side of both hulls' planes).
+  double dirs[2][3];
+  for (int h = 0; h < 2; ++h)
+  {
+    double e1[3], e2[3];
+    Sub(q[3 * h + 1], q[3 * h], e1);
+    Sub(q[3 * h + 2], q[3 * h], e2);
+    Cross(e1, e2, dirs[h]);
+  }
+  auto separated = [&](const double* p)
+  {
+    for (const double* n : dirs)
+    {
+      const double len = Norm(n);
+      if (!(len > 0))
+        continue;
+      const double tol = 1e-9 * len;
+      int above = 0, below = 0;
+      for (int a = 0; a < 6; ++a)
+      {
+        const double s = n[0] * (q[a][0] - p[0]) + n[1] * (q[a][1] - p[1]) + n[2] * (q[a][2] - p[2]);
+        above += s > tol;
+        below += s < -tol;
+      }
+      if (above == 6 || below == 6)
+        return true;
+    }
+    return false;
+  };
+  const double m = 1e-9;
+  const long i0 = static_cast<long>(std::ceil(lo[0] - 0.5 - m)),
+             i1 = static_cast<long>(std::floor(hi[0] - 0.5 + m));
+  const long j0 = static_cast<long>(std::ceil(lo[1] - 0.5 - m)),
+             j1 = static_cast<long>(std::floor(hi[1] - 0.5 + m));
+  const long k0 = static_cast<long>(std::ceil(lo[2] - 0.5 - m)),
+             k1 = static_cast<long>(std::floor(hi[2] - 0.5 + m));
+  // Vertices leave their band by at most StepControlLimits::OuterHalfWidth lattice units, so
+  // a hull spans a few voxels at most; more (rounding on extreme lattices) counts as swept.
+  if ((i1 - i0 + 1) * (j1 - j0 + 1) * (k1 - k0 + 1) > StepControlLimits::MaximumHullCentres)
+    return true;
+  for (long k = k0; k <= k1; ++k)
+    for (long j = j0; j <= j1; ++j)
+      for (long i = i0; i <= i1; ++i)
+      {
+        const double p[3] = { i + 0.5, j + 0.5, k + 0.5 };
+        if (separated(p))
+          continue;
+        // Caratheodory: p is in the hull of the six corners iff it is in one of the
+        // tetrahedra of four of them.
+        for (int a = 0; a < 6; ++a)
+          for (int b = a + 1; b < 6; ++b)
+            for (int c = b + 1; c < 6; ++c)
+              for (int d = c + 1; d < 6; ++d)
+                if (MayContain(q[a], q[b], q[c], q[d], p))
+                  return true;
+      }
+  return false;
+}
+
 void Flow::ClampToBand(std::size_t v, double* p) const
 {
   if (!Band)
     return;
+  if (Exact && MayLeave[v])
+  {
+    // The outer box: the hull test then sees a few voxel centres at most.
+    double u[3], u0[3];
+    ToLattice(p, u);
+    ToLattice(&X0[3 * v], u0);
+    const double w = StepControlLimits::OuterHalfWidth;
+    bool clamp = false;
+    for (int a = 0; a < 3; ++a)
+      if (u[a] < u0[a] - w || u[a] > u0[a] + w)
+      {
+        u[a] = std::min(u0[a] + w, std::max(u0[a] - w, u[a]));
+        clamp = true;
+      }
+    if (clamp)
+      for (int r = 0; r < 3; ++r)
+        p[r] = A[r][0] * u[0] + A[r][1] * u[1] + A[r][2] * u[2] + T[r];
+    return;
+  }
   double u[3], u0[3];
   ToLattice(p, u);
   ToLattice(&X0[3 * v], u0);
@@ -147,20 +292,32 @@ bool Flow::TriangleBad(const std::vector<double>& pts, const std::vector<double>
   std::int32_t t, double slack) const
 {
   const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+  const double* x[3];
+  for (int a = 0; a < 3; ++a)
+    x[a] = &pts[3 * static_cast<std::size_t>(tri[a])];
+  return TriangleBadAt(x, ref, t, slack);
+}
+
+bool Flow::TriangleBadAt(
+  const double* const x[3], const std::vector<double>& ref, std::int32_t t, double slack) const
+{
+  const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
   auto at = [&](const std::vector<double>& q, int a)
   { return &q[3 * static_cast<std::size_t>(tri[a])]; };
   double e1[3], e2[3], n[3];
-  Sub(at(pts, 1), at(pts, 0), e1);
-  Sub(at(pts, 2), at(pts, 0), e2);
+  Sub(x[1], x[0], e1);
+  Sub(x[2], x[0], e2);
   Cross(e1, e2, n);
   const double n2 = Dot(n, n);
   const double d = Dot(n, &N0[3 * static_cast<std::size_t>(t)]);
   const double minArea2 = StepControlLimits::CollapsedArea * H * H;
   if (n2 < minArea2 * minArea2 || d < 0 || d * d < StepControlLimits::FoldedCos2 * n2)
     return true;
+  if (Exact && SweepsVoxelCentre(x, t))
+    return true;
   if (!(P.MinimumAngle > 0))
     return false;
-  const double den = LongerEdgesProduct(at(pts, 0), at(pts, 1), at(pts, 2));
+  const double den = LongerEdgesProduct(x[0], x[1], x[2]);
   if (n2 >= Sin2Guard * den)
     return false; // smallest angle at or above the guard
   double f1[3], f2[3], m[3];

@@ -63,6 +63,8 @@ void Flow::UpdateSurfaceWeights()
         for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
         {
           const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+          if (!InSheet(static_cast<std::size_t>(v), t))
+            continue;
           const std::int32_t* tri = &C.Triangles[3 * t];
           const int s = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
           const int j = (s + 1) % 3, k = (s + 2) % 3;
@@ -115,8 +117,28 @@ double Flow::Step()
     SolverIterations +=
       CurveSystem.Step(CurveGraph, x, P.CurveSmoothing * tau, 100, SolverTolerance).Iterations;
   UpdateSurfaceWeights();
+  // Curve vertices in a sheet are rows of the surface solve too: keep their curve-solve
+  // positions, then take from the surface solve only the part across the sheet.
+  std::vector<double>& xc = WorkSheet;
+  xc.resize(3 * SheetRows.size());
+  for (std::size_t i = 0; i < SheetRows.size(); ++i)
+    std::copy_n(&x[3 * static_cast<std::size_t>(SheetRows[i])], 3, &xc[3 * i]);
   SolverIterations +=
     SurfaceSystem.Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance).Iterations;
+  ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
+    [&](int, std::int64_t i0, std::int64_t i1)
+    {
+      for (std::int64_t i = i0; i < i1; ++i)
+      {
+        const std::size_t v = static_cast<std::size_t>(SheetRows[static_cast<std::size_t>(i)]);
+        double n[3], d[3];
+        SheetNormal(v, n);
+        Sub(&x[3 * v], &xc[3 * static_cast<std::size_t>(i)], d);
+        const double across = Dot(d, n);
+        for (int k = 0; k < 3; ++k)
+          x[3 * v + k] = xc[3 * static_cast<std::size_t>(i) + k] + across * n[k];
+      }
+    });
   // Proposals: the solves' positions plus the tangential regularisation (the paper's v t: a
   // share of the tangential offset to the ring's centroid, at the solved positions, tangential
   // to the current surface). The volume correction is computed at the proposed positions
@@ -134,6 +156,11 @@ double Flow::Step()
         for (std::int64_t r = r0; r < r1; ++r)
         {
           const std::size_t v = static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)]);
+          if (Class[v] != Surface)
+          {
+            t[3 * v] = t[3 * v + 1] = t[3 * v + 2] = 0;
+            continue;
+          }
           const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)],
                              q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
           double c[3] = { 0, 0, 0 };
@@ -204,6 +231,10 @@ FlowResult RunGeometricFlow(
   f.SetUpBand();
   f.BuildGraphs();
   const double tSetup = stopwatch.Lap("setup");
+  if (timing)
+    std::fprintf(stderr, "flow: %lld surface, %lld curve (%zu in a sheet), %lld fixed vertices\n",
+      static_cast<long long>(r.SurfaceVertices), static_cast<long long>(r.CurveVertices),
+      f.SheetRows.size(), static_cast<long long>(r.FixedVertices));
   const int n = std::max(0, p.NumberOfIterations);
   for (int it = 0; it < n; ++it)
   {

@@ -13,17 +13,27 @@
  *   regularisation (a share of the tangential offset to the ring's centroid);
  * - curve vertices (3 labels, exactly 2 junction neighbours): the same implicit step along the
  *   curve with the curve umbrella ((a + b) / 2 - x; the paper's 0.2 / 0.6 / 0.2 average is its
- *   explicit step of weight 0.4), processed before the surface vertices;
+ *   explicit step of weight 0.4), processed before the surface vertices. Where two of the three
+ *   patches at a curve vertex continue each other (one material's two patches, start normals
+ *   within 60 degrees: a T-junction, a wall meeting a smooth sheet) the vertex is also a row of
+ *   the patches' solve over that sheet's triangles, and takes its motion across the sheet from
+ *   it: the curve lies where the smooth sheet runs, not where the voxel staircase put it;
  * - fixed vertices (4 or more labels, or curve vertices without exactly 2 curve neighbours).
  * Each vertex of the complex moves once, so every material sharing it sees the same position.
  *
  * Constraints, applied to every move by the step control:
- * - the voxel band: each vertex stays in the box of half-width BandHalfWidth < 1/2 voxel (along
- *   the lattice axes) around its start corner. A triangle of the partition lies on one voxel
- *   face; its corners' boxes span a slab strictly between the two voxel centres beside the face
- *   and no other, so no triangle ever reaches a voxel centre, at any time: every voxel centre
- *   stays inside its own material's mesh and outside every other (the winding number cannot
- *   change while no surface crosses the point). A move that leaves the band is shortened.
+ * - voxel centres: every voxel centre stays inside its own material's mesh and outside every
+ *   other. The voxel band: the box of half-width BandHalfWidth < 1/2 voxel (along the lattice
+ *   axes) around each vertex's start corner. A triangle of the partition lies on one voxel face;
+ *   its corners' boxes span a slab strictly between the two voxel centres beside the face and no
+ *   other, so a triangle whose corners are in their boxes never reaches a voxel centre. With
+ *   ExactVoxelCentres and a voxel lattice, a vertex may leave its box (up to
+ *   MaximumDisplacement): a triangle with a corner out of its box is then accepted only if no
+ *   voxel centre lies in the convex hull of its start and new corners (an exact test of the
+ *   centres there). Along the straight path from the start every triangle stays in that hull
+ *   or in its slab, so no surface ever crosses a voxel centre and no centre's winding number
+ *   changes. Moves back toward the start only shrink the hulls: the end phase keeps this.
+ *   Otherwise a move that leaves the band is shortened.
  * - fold-over and collapse: no triangle turns more than ~87 degrees from its start normal;
  * - quality: no triangle's smallest angle goes below MinimumAngle (or below its start value when
  *   that is lower); offending moves are halved twice, then rejected (RejectedMoves).
@@ -57,10 +67,14 @@ struct FlowParameters
   /// The junction curves' tau as a fraction of TimeStep; 0 keeps the curves fixed. [0, 1].
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true; ///< Per-material volume correction.
-  /// The voxel band: every vertex stays in the box of this half-width (in voxels, along the
-  /// lattice axes) around its start corner, so no triangle ever reaches a voxel centre.
-  /// Range [0, 0.499]; 0 disables.
+  /// The voxel band: the box of this half-width (in voxels, along the lattice axes) around each
+  /// vertex's start corner, where no triangle can reach a voxel centre. Range [0, 0.499]; 0
+  /// disables the band and the voxel-centre guarantee.
   double BandHalfWidth = 0.49;
+  /// With a voxel lattice (HasLattice): a vertex may leave its band, up to MaximumDisplacement,
+  /// wherever no voxel centre would change side (an exact test of the centres near each moved
+  /// triangle). Off, or without a lattice: every vertex stays in its band.
+  bool ExactVoxelCentres = true;
   bool HasLattice = false;            ///< Lattice below is the voxel grid (else boxes along
   LatticeToWorld Lattice;             ///< the world axes, VoxelSize wide).
   double MaximumDisplacement = 1.0;   ///< Bound on |x - x0|, in voxels. Range (0, 10].

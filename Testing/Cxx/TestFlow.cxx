@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // vtkConstrainedGeometricFlow on phantoms and the atlases: closed manifold shared meshes after
 // the flow, volumes kept, displacement bound, no fold-over, no self-intersection (test-side
-// grid + Moller-Trumbore check, independent of the filter's own), a sphere getting rounder, a
-// flat interface staying flat, junction points fixed, generic multiblocks without global ids.
+// grid + Moller-Trumbore check, independent of the filter's own), every voxel centre inside its
+// own material's mesh and no other (test-side ray parity, mmVoxelSides.h, and winding numbers),
+// a sphere getting rounder, a flat interface staying flat, junction points fixed, generic
+// multiblocks without global ids.
 #include "mmIntersections.h"
 #include "mmMeshChecker.h"
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
+#include "mmVoxelSides.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -16,6 +19,7 @@
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
@@ -74,10 +78,49 @@ std::vector<Mesh> Meshes(vtkMultiBlockDataSet* mb)
   return out;
 }
 
-// Every invariant the flow promises, on one run. `band`: the voxel band's half-width (each
-// vertex within it of its start along every axis, in voxels; the test images are axis-aligned).
+// Every voxel centre of `labels` (the cured image the partition meshed: axis-aligned, point
+// data) inside its own material's mesh in `out` and outside every other's.
+void CheckVoxelCentres(vtkImageData* labels, vtkMultiBlockDataSet* out)
+{
+  ASSERT_NE(labels, nullptr);
+  const double* dir = labels->GetDirectionMatrix()->GetData();
+  for (int r = 0; r < 9; ++r)
+    ASSERT_EQ(dir[r], r % 4 == 0 ? 1.0 : 0.0) << "the check needs an axis-aligned image";
+  int dims[3];
+  double origin[3], spacing[3];
+  labels->GetDimensions(dims);
+  labels->GetOrigin(origin);
+  labels->GetSpacing(spacing);
+  for (int a = 0; a < 3; ++a)
+    ASSERT_GT(spacing[a], 0);
+  vtkDataArray* arr = labels->GetPointData()->GetScalars();
+  ASSERT_NE(arr, nullptr);
+  std::vector<long long> values(static_cast<std::size_t>(arr->GetNumberOfTuples()));
+  for (vtkIdType p = 0; p < arr->GetNumberOfTuples(); ++p)
+    values[static_cast<std::size_t>(p)] = static_cast<long long>(arr->GetComponent(p, 0));
+  std::vector<Mesh> meshes;
+  std::vector<long long> labelOfMesh;
+  for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(out->GetBlock(b));
+    ASSERT_NE(pd, nullptr);
+    meshes.emplace_back();
+    ASSERT_TRUE(mmtest::ExtractTriangles(pd, meshes.back()));
+    labelOfMesh.push_back(
+      static_cast<long long>(pd->GetFieldData()->GetArray("Label")->GetComponent(0, 0)));
+  }
+  const mmcheck::VoxelSides r =
+    mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing);
+  std::cout << r.Tested << " (voxel centre, material) pairs by ray parity, " << r.Wrong
+            << " wrong\n";
+  EXPECT_EQ(r.Tested, static_cast<long long>(values.size() * meshes.size()));
+  EXPECT_EQ(r.Wrong, 0) << "first wrong voxel " << r.FirstWrongVoxel;
+}
+
+// Every invariant the flow promises, on one run. `reach`: the flow's MaximumDisplacement (each
+// vertex within it of its start, in voxels).
 void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, double voxel,
-  double band, bool checkIntersections)
+  double reach, bool checkIntersections)
 {
   ASSERT_EQ(before->GetNumberOfBlocks(), after->GetNumberOfBlocks());
   const std::vector<Mesh> m0 = Meshes(before), m1 = Meshes(after);
@@ -97,11 +140,14 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
       vtkPolyData::SafeDownCast(after->GetBlock(b))->GetFieldData()->GetArray("VoxelVolume");
     ASSERT_NE(vv, nullptr);
     EXPECT_LT(std::fabs(r.SignedVolume - vv->GetComponent(0, 0)) / vv->GetComponent(0, 0), 0.005);
-    // The voxel band (per axis), no normal flipped against its start.
+    // The displacement bound, no normal flipped against its start.
     for (std::size_t p = 0; p < m1[b].NumberOfPoints(); ++p)
+    {
+      double d2 = 0;
       for (int a = 0; a < 3; ++a)
-        EXPECT_LE(
-          std::fabs(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a]), band * voxel * (1 + 1e-9));
+        d2 += std::pow(m1[b].Points[3 * p + a] - m0[b].Points[3 * p + a], 2);
+      EXPECT_LE(std::sqrt(d2), reach * voxel * (1 + 1e-9));
+    }
     for (std::size_t t = 0; t < m1[b].NumberOfTriangles(); ++t)
     {
       double n[2][3];
@@ -166,7 +212,8 @@ TEST(Flow, SphereGetsRounderAndKeepsVolume)
   c.Flow->Update();
   vtkMultiBlockDataSet* before = c.Partition->GetOutput(0);
   vtkMultiBlockDataSet* after = c.Flow->GetOutput();
-  CheckFlowOutput(before, after, 1.0, c.Flow->GetBandHalfWidth(), true);
+  CheckFlowOutput(before, after, 1.0, c.Flow->GetMaximumDisplacement(), true);
+  CheckVoxelCentres(c.Cure->GetOutput(), after);
   // Rounder: the spread of the vertices' distances to the centre drops.
   auto spread = [](vtkPolyData* pd)
   {
@@ -219,13 +266,18 @@ TEST(Flow, FlatInterfaceStaysFlat)
     for (int k = 0; k < 3; ++k)
     {
       if (lc->GetComponent(pts[k], 0) != 2)
-        continue; // curve vertices move along the curve, which lies in the plane too
-      EXPECT_NEAR(one->GetPoint(pts[k])[0], 9.5, 1e-9);
+        continue;
+      // The rim is a junction curve in the sheet of the two boxes' side walls, and follows that
+      // sheet's smoothing across it; the walls' triangles (fixed diagonals) are not mirror
+      // images of each other, so the rim, and the interface with it, may drift off the plane by
+      // a few thousandths of a voxel (2.7e-3 measured), never more than 5e-3.
+      EXPECT_NEAR(one->GetPoint(pts[k])[0], 9.5, 5e-3);
       ++checked;
     }
   }
   EXPECT_GT(checked, 50);
-  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.49, true);
+  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 1.0, true);
+  CheckVoxelCentres(c.Cure->GetOutput(), c.Flow->GetOutput());
 }
 
 TEST(Flow, JunctionPointsDoNotMove)
@@ -252,7 +304,8 @@ TEST(Flow, JunctionPointsDoNotMove)
       }
   }
   EXPECT_GT(fixedSeen, 0);
-  CheckFlowOutput(before, after, 0.8, 0.49, true);
+  CheckFlowOutput(before, after, 0.8, 1.0, true);
+  CheckVoxelCentres(c.Cure->GetOutput(), after);
 }
 
 TEST(Flow, GenericMultiblockWithoutGlobalIds)
@@ -282,7 +335,8 @@ TEST(Flow, GenericMultiblockWithoutGlobalIds)
       for (int a = 0; a < 3; ++a)
         EXPECT_NEAR(p0->GetPoint(p)[a], p1->GetPoint(p)[a], 1e-6);
   }
-  CheckFlowOutput(c.Partition->GetOutput(0), generic->GetOutput(), 1.0, 0.49, true);
+  CheckFlowOutput(c.Partition->GetOutput(0), generic->GetOutput(), 1.0, 1.0, true);
+  CheckVoxelCentres(c.Cure->GetOutput(), generic->GetOutput());
 }
 
 // Blocks whose cell arrays use 32-bit storage (as many VTK filters and readers produce) give
@@ -372,7 +426,8 @@ TEST(Flow, Capsid60)
   auto img = ToImage(v);
   Chain c(img);
   c.Flow->Update();
-  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 0.49, true);
+  CheckFlowOutput(c.Partition->GetOutput(0), c.Flow->GetOutput(), 1.0, 1.0, true);
+  CheckVoxelCentres(c.Cure->GetOutput(), c.Flow->GetOutput());
   EXPECT_EQ(c.Flow->GetOutput()->GetNumberOfBlocks(), 60u);
 }
 
@@ -504,8 +559,52 @@ TEST(Flow, VoxelCentresStayInTheirMaterial)
     std::cout << tested << " (voxel centre, material) pairs, " << wrong << " wrong; largest move "
               << maxMoved / 0.8 << " voxel\n";
     EXPECT_EQ(wrong, 0);
+    CheckVoxelCentres(cured, out); // the ray-parity check used on the atlases agrees
     EXPECT_GT(maxMoved, 0.3 * 0.8);
   }
+}
+
+// The ray-parity check fails where it should: one voxel centre given another label than the
+// one the mesh was made from is reported once per mesh that disagrees.
+TEST(Flow, VoxelCentreCheckCatchesAWrongCentre)
+{
+  mmdata::LabelVolume v = mmdata::NestedShells(14, 3);
+  auto img = ToImage(v, 0.8);
+  Chain c(img);
+  c.Partition->Update();
+  vtkNew<vtkImageData> wrong;
+  wrong->DeepCopy(c.Cure->GetOutput());
+  vtkDataArray* a = wrong->GetPointData()->GetScalars();
+  // The centre voxel (inside the innermost material) relabelled to the next one outward.
+  const vtkIdType centre = (7 * 14 + 7) * 14 + 7;
+  const double own = a->GetComponent(centre, 0);
+  ASSERT_NE(own, 0.0);
+  vtkMultiBlockDataSet* out = c.Partition->GetOutput(0);
+  std::vector<Mesh> meshes = Meshes(out);
+  std::vector<long long> labelOfMesh;
+  double other = -1;
+  for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+  {
+    labelOfMesh.push_back(static_cast<long long>(
+      vtkPolyData::SafeDownCast(out->GetBlock(b))->GetFieldData()->GetArray("Label")->GetComponent(0, 0)));
+    if (labelOfMesh.back() != own && other < 0)
+      other = labelOfMesh.back();
+  }
+  ASSERT_GE(other, 0);
+  int dims[3];
+  double origin[3], spacing[3];
+  wrong->GetDimensions(dims);
+  wrong->GetOrigin(origin);
+  wrong->GetSpacing(spacing);
+  std::vector<long long> values(static_cast<std::size_t>(a->GetNumberOfTuples()));
+  for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
+    values[static_cast<std::size_t>(p)] = static_cast<long long>(a->GetComponent(p, 0));
+  EXPECT_EQ(mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing).Wrong, 0);
+  values[static_cast<std::size_t>(centre)] = static_cast<long long>(other);
+  const mmcheck::VoxelSides r =
+    mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing);
+  EXPECT_EQ(r.Wrong, 2); // inside its own mesh, expected in the other's
+  EXPECT_EQ(r.FirstWrongVoxel, centre);
 }
 
 TEST(Flow, AtlasesKeepEveryInvariant)
@@ -533,6 +632,7 @@ TEST(Flow, AtlasesKeepEveryInvariant)
     EXPECT_GE(fd->GetArray("MinimumAngleAfter")->GetComponent(0, 0), 25.0 - 1e-9);
     EXPECT_EQ(fd->GetArray("ShareBelow25DegreesAfter")->GetComponent(0, 0), 0.0);
     // The test-side intersection check is quadratic per cell; on the atlases it runs too.
-    CheckFlowOutput(part->GetOutput(0), flow->GetOutput(), 1.0, 0.49, true);
+    CheckFlowOutput(part->GetOutput(0), flow->GetOutput(), 1.0, 1.0, true);
+    CheckVoxelCentres(cure->GetOutput(), flow->GetOutput());
   }
 }
