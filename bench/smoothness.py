@@ -25,12 +25,10 @@ import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPolyData
+from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkFiltersCore import vtkTriangleFilter, vtkWindowedSincPolyDataFilter
 from vtkmodules.vtkFiltersGeneral import vtkDiscreteFlyingEdges3D, vtkDiscreteMarchingCubes
-from vtkmodules.vtkFiltersModeling import vtkSelectEnclosedPoints
 from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLImageDataWriter, vtkXMLMultiBlockDataReader
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -497,36 +495,87 @@ def min_filter(a, r):
     return a
 
 
+def winding_rows(P, T, dims):
+    """Winding number of a closed outward mesh (points P, triangles T) at every voxel centre
+    (i, j, k) of a grid of `dims` (spacing 1, origin 0), and where a centre lies on a triangle:
+    the crossings of the lines through the centres along +x, each line perturbed to
+    (y + e, z + e^2) so that a line through an edge or a vertex is counted once (each edge's
+    test computed in a canonical vertex order). Returns (W, on) as (nz, ny, nx) arrays."""
+    nx, ny, nz = dims
+    W = np.zeros((nz, ny, nx + 1), np.int64)
+    on = np.zeros((nz, ny, nx), bool)
+    a, b, c = T[:, 0], T[:, 1], T[:, 2]
+    Y, Z = P[:, 1], P[:, 2]
+    area = (Y[b] - Y[a]) * (Z[c] - Z[a]) - (Z[b] - Z[a]) * (Y[c] - Y[a])
+    keep = area != 0
+    a, b, c, area = a[keep], b[keep], c[keep], area[keep]
+    want = np.sign(area).astype(np.int64)
+    ylo = np.floor(np.minimum(np.minimum(Y[a], Y[b]), Y[c])).astype(np.int64)
+    zlo = np.floor(np.minimum(np.minimum(Z[a], Z[b]), Z[c])).astype(np.int64)
+    yhi = np.ceil(np.maximum(np.maximum(Y[a], Y[b]), Y[c])).astype(np.int64)
+    zhi = np.ceil(np.maximum(np.maximum(Z[a], Z[b]), Z[c])).astype(np.int64)
+
+    def edge(u, v, py, pz):
+        flip = u > v
+        u, v = np.where(flip, v, u), np.where(flip, u, v)
+        e = (Y[v] - Y[u]) * (pz - Z[u]) - (Z[v] - Z[u]) * (py - Y[u])
+        s = np.sign(e)
+        s = np.where(s == 0, np.sign(-(Z[v] - Z[u])), s)
+        s = np.where(s == 0, np.sign(Y[v] - Y[u]), s)
+        return np.where(flip, -s, s).astype(np.int64), np.where(flip, -e, e)
+
+    span = int(max((yhi - ylo).max(initial=0), (zhi - zlo).max(initial=0))) + 1
+    for dk in range(span):
+        for dj in range(span):
+            j, k = ylo + dj, zlo + dk
+            ok = (j <= yhi) & (k <= zhi) & (j >= 0) & (j < ny) & (k >= 0) & (k < nz)
+            if not ok.any():
+                continue
+            aa, bb, cc, ww, jj, kk = a[ok], b[ok], c[ok], want[ok], j[ok], k[ok]
+            py, pz = jj.astype(float), kk.astype(float)
+            sab, eab = edge(aa, bb, py, pz)
+            sbc, ebc = edge(bb, cc, py, pz)
+            sca, eca = edge(cc, aa, py, pz)
+            hit = (sab == ww) & (sbc == ww) & (sca == ww)
+            if not hit.any():
+                continue
+            x = (ebc * P[aa, 0] + eca * P[bb, 0] + eab * P[cc, 0]) / (ebc + eca + eab)
+            x, ww, jj, kk = x[hit], ww[hit], jj[hit], kk[hit]
+            # the crossing counts for every centre i < x
+            last = np.clip(np.ceil(x).astype(np.int64) - 1, -1, nx - 1)
+            np.add.at(W, (kk, jj, last + 1), ww)  # shifted by one: index 0 = no centre
+            exact = (x == np.round(x)) & (x >= 0) & (x < nx)
+            on[kk[exact], jj[exact], np.round(x[exact]).astype(np.int64)] = True
+    W = np.cumsum(W[:, :, ::-1], axis=2)[:, :, ::-1][:, :, 1:]
+    return W, on
+
+
 def wrong_side(ph, X, labels, blocks, cured=None, background=0):
     """Voxel centres within 2 voxels of a label change that are outside their own material's
     mesh or inside another material's mesh (the background has no mesh of its own), against the
-    phantom's labels; also how many of those the cures relabelled (cured: mmmesh --write-labels)."""
+    phantom's labels, by exact winding numbers (winding_rows); also how many of those the cures
+    relabelled (cured: mmmesh --write-labels)."""
     nx, ny, nz = ph.dims
     L = labels.reshape(nz, ny, nx)
     pad = np.pad(L, 3, constant_values=background)  # the outside counts as background
-    near = (min_filter(pad, 2) != -min_filter(-pad, 2))[3:-3, 3:-3, 3:-3].ravel()
-    idx = np.flatnonzero(near)
-    pts = vtkPoints()
-    pts.SetData(numpy_to_vtk(X[idx], deep=1))
-    pd = vtkPolyData()
-    pd.SetPoints(pts)
-    lab = labels[idx]
-    own_in = np.zeros(len(idx), bool)
-    other_in = np.zeros(len(idx), bool)
-    for m, surf in blocks.items():
+    near = (min_filter(pad, 2) != -min_filter(-pad, 2))[3:-3, 3:-3, 3:-3]
+    wrong = np.zeros((nz, ny, nx), bool)
+    own_in = np.zeros((nz, ny, nx), bool)
+    for m, pd in blocks.items():
         if m == background:
             continue
-        sel = vtkSelectEnclosedPoints()
-        sel.SetInputData(pd)
-        sel.SetSurfaceData(surf)
-        sel.CheckSurfaceOff()
-        sel.Update()
-        ins = vtk_to_numpy(sel.GetOutput().GetPointData().GetArray("SelectedPoints")).astype(bool)
-        own_in |= ins & (lab == m)
-        other_in |= ins & (lab != m)
-    wrong = other_in | (~own_in & (lab != background))
-    relabelled = 0 if cured is None else int((cured[idx][wrong] != lab[wrong]).sum())
-    return int(wrong.sum()), len(idx), relabelled
+        Pm = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
+        Tm = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).astype(np.int64).reshape(-1, 3)
+        W, on = winding_rows(Pm, Tm, ph.dims)
+        wrong |= on | ((W != 0) & (W != 1)) | ((W == 1) & (L != m))
+        own_in |= (W == 1) & (L == m)
+    wrong |= ~own_in & (L != background)
+    wrong &= near
+    idx = np.flatnonzero(near.ravel())
+    w = wrong.ravel()[idx]
+    lab = labels[idx]
+    relabelled = 0 if cured is None else int((cured[idx][w] != lab[w]).sum())
+    return int(w.sum()), len(idx), relabelled
 
 
 # ----------------------------------------------------------------------------------------------
@@ -601,7 +650,7 @@ def benchmark(argv):
              "Against the exact analytic interfaces. Normal error: angle between each triangle's "
              "normal and the true normal at the closest point of its true interface (orientation "
              "ignored), area-weighted. Distances: mesh vertices to the true surface, in voxels. "
-             "Wrong side: voxel centres within 2 voxels of a label change that lie outside their "
+             "Wrong side (exact winding numbers by ray parity): voxel centres within 2 voxels of a label change that lie outside their "
              "own material's mesh or inside another's / centres tested (in brackets: of those, voxels the "
              "cures relabelled; ours only). Peers mirror "
              "bench/mmpeers.cxx; slicer gives each interface twice (one surface per label), dmc's "
