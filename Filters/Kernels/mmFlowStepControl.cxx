@@ -409,18 +409,39 @@ double Flow::Apply()
       });
     for (const std::int64_t n : checkedByChunk)
       Checked += n;
+    // The vertices to hold back: of a bad triangle with several moved corners, those whose
+    // move alone, undone, makes it good (the others keep theirs); all of them if none does.
     bad.clear();
     for (const auto& f : found)
       for (const std::int32_t t : f)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+        int blame = 0, count = 0;
+        for (int a = 0; a < 3; ++a)
+          count += moved[tri[a]] != 0;
+        if (count > 1)
+          for (int a = 0; a < 3; ++a)
+          {
+            if (!moved[tri[a]])
+              continue;
+            const double* x[3];
+            for (int b = 0; b < 3; ++b)
+              x[b] = &(b == a ? C.Points : Proposed)[3 * static_cast<std::size_t>(tri[b])];
+            if (!TriangleBadAt(x, X0, t, StepControlLimits::QualitySlack))
+              blame |= 1 << a;
+          }
+        if (blame == 0)
+          blame = 7;
         for (int a = 0; a < 3; ++a)
         {
-          const std::int32_t v = C.Triangles[3 * static_cast<std::size_t>(t) + a];
-          if (moved[v] && vertStamp[v] != stamp)
+          const std::int32_t v = tri[a];
+          if ((blame >> a & 1) && moved[v] && vertStamp[v] != stamp)
           {
             vertStamp[v] = stamp;
             bad.push_back(v);
           }
         }
+      }
     if (bad.empty())
       break;
     // In vertex order, so that the next round walks the mesh arrays in order: a short list is
