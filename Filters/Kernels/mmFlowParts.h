@@ -149,6 +149,11 @@ struct Flow
   // Moves back toward the start only shrink the hulls, so the end phase's repairs keep this.
   bool Exact = false;
   std::vector<std::uint8_t> MayLeave;
+  std::vector<double> U0; // start positions in lattice coordinates
+  // Whether Proposed[v] is out of v's band (kept by Apply and CorrectVolumes).
+  std::vector<std::uint8_t> OutProposed;
+  // Proposed = the current positions (after the end phase's repairs moved vertices directly).
+  void SyncProposed();
   bool InBox(std::size_t v, const double* x) const;
   bool SweepsVoxelCentre(const double* const x[3], std::int32_t t) const;
 

@@ -36,7 +36,7 @@ void Flow::SetUpBand()
     Band = false;
     return;
   }
-  Exact = P.HasLattice && P.ExactVoxelCentres;
+  Exact = Band && P.HasLattice && P.ExactVoxelCentres;
   MayLeave.assign(C.NumberOfPoints(), 0);
   if (Exact)
     for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
@@ -47,6 +47,10 @@ void Flow::SetUpBand()
       const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
       Ainv[r][c] = (A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1]) / det;
     }
+  U0.resize(X0.size());
+  for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
+    ToLattice(&X0[3 * v], &U0[3 * v]);
+  OutProposed.assign(C.NumberOfPoints(), 0);
 }
 
 void Flow::ToLattice(const double* x, double* u) const
@@ -60,9 +64,9 @@ bool Flow::InBox(std::size_t v, const double* x) const
 {
   if (!Band)
     return false;
-  double u[3], u0[3];
+  double u[3];
   ToLattice(x, u);
-  ToLattice(&X0[3 * v], u0);
+  const double* u0 = &U0[3 * v];
   const double w = P.BandHalfWidth * (1 + 1e-12);
   return std::fabs(u[0] - u0[0]) <= w && std::fabs(u[1] - u0[1]) <= w &&
     std::fabs(u[2] - u0[2]) <= w;
@@ -86,10 +90,15 @@ bool MayContain(const double* q0, const double* q1, const double* q2, const doub
   const double* p)
 {
   constexpr double eps = 1e-9;
-  const double d0 = Orient(p, q1, q2, q3), d1 = Orient(q0, p, q2, q3),
-               d2 = Orient(q0, q1, p, q3), d3 = Orient(q0, q1, q2, p);
-  return (d0 >= -eps && d1 >= -eps && d2 >= -eps && d3 >= -eps) ||
-    (d0 <= eps && d1 <= eps && d2 <= eps && d3 <= eps);
+  bool pos = true, neg = true; // all of one sign so far (within eps), either way
+  auto take = [&](double d)
+  {
+    pos = pos && d >= -eps;
+    neg = neg && d <= eps;
+    return pos || neg;
+  };
+  return take(Orient(p, q1, q2, q3)) && take(Orient(q0, p, q2, q3)) &&
+    take(Orient(q0, q1, p, q3)) && take(Orient(q0, q1, q2, p));
 }
 } // namespace
 
@@ -98,14 +107,17 @@ bool Flow::SweepsVoxelCentre(const double* const x[3], std::int32_t t) const
   const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
   bool allIn = true;
   for (int a = 0; a < 3 && allIn; ++a)
-    allIn = InBox(static_cast<std::size_t>(tri[a]), x[a]);
+  {
+    const std::size_t v = static_cast<std::size_t>(tri[a]);
+    allIn = x[a] == &Proposed[3 * v] ? !OutProposed[v] : InBox(v, x[a]);
+  }
   if (allIn)
     return false;
   // The six corners in lattice coordinates; voxel centres are at integers + 1/2 there.
   double q[6][3], lo[3], hi[3];
   for (int a = 0; a < 3; ++a)
   {
-    ToLattice(&X0[3 * static_cast<std::size_t>(tri[a])], q[a]);
+    std::copy_n(&U0[3 * static_cast<std::size_t>(tri[a])], 3, q[a]);
     ToLattice(x[a], q[a + 3]);
   }
   for (int k = 0; k < 3; ++k)
@@ -184,9 +196,9 @@ void Flow::ClampToBand(std::size_t v, double* p) const
   if (Exact && MayLeave[v])
   {
     // The outer box: the hull test then sees a few voxel centres at most.
-    double u[3], u0[3];
+    double u[3];
     ToLattice(p, u);
-    ToLattice(&X0[3 * v], u0);
+    const double* u0 = &U0[3 * v];
     const double w = StepControlLimits::OuterHalfWidth;
     bool clamp = false;
     for (int a = 0; a < 3; ++a)
@@ -262,6 +274,19 @@ void Flow::ClampToBand(std::size_t v, double* p) const
     p[r] = A[r][0] * u[0] + A[r][1] * u[1] + A[r][2] * u[2] + T[r];
 }
 
+void Flow::SyncProposed()
+{
+  Proposed = C.Points;
+  if (Exact)
+    ParallelFor(static_cast<std::int64_t>(C.NumberOfPoints()), 20000,
+      [&](int, std::int64_t v0, std::int64_t v1)
+      {
+        for (std::int64_t v = v0; v < v1; ++v)
+          OutProposed[static_cast<std::size_t>(v)] = !InBox(
+            static_cast<std::size_t>(v), &Proposed[3 * static_cast<std::size_t>(v)]);
+      });
+}
+
 void Flow::Propose(std::int32_t v, const double* p)
 {
   MarkMoved(v);
@@ -313,13 +338,12 @@ bool Flow::TriangleBadAt(
   const double minArea2 = StepControlLimits::CollapsedArea * H * H;
   if (n2 < minArea2 * minArea2 || d < 0 || d * d < StepControlLimits::FoldedCos2 * n2)
     return true;
-  if (Exact && SweepsVoxelCentre(x, t))
-    return true;
+  // The quality guard before the voxel-centre test (cheaper, and most bad triangles fail it).
   if (!(P.MinimumAngle > 0))
-    return false;
+    return Exact && SweepsVoxelCentre(x, t);
   const double den = LongerEdgesProduct(x[0], x[1], x[2]);
   if (n2 >= Sin2Guard * den)
-    return false; // smallest angle at or above the guard
+    return Exact && SweepsVoxelCentre(x, t); // smallest angle at or above the guard
   double f1[3], f2[3], m[3];
   Sub(at(ref, 1), at(ref, 0), f1);
   Sub(at(ref, 2), at(ref, 0), f2);
@@ -330,7 +354,7 @@ bool Flow::TriangleBadAt(
     return true; // would cross the guard from above: never
   // Below the guard at ref already (anisotropic voxels, a generic input): bad only if worse
   // than at ref by more than the slack.
-  return n2 * den0 < m2 * den * (1 - slack);
+  return n2 * den0 < m2 * den * (1 - slack) || (Exact && SweepsVoxelCentre(x, t));
 }
 
 double Flow::Apply()
@@ -354,6 +378,8 @@ double Flow::Apply()
         if (len > maxD)
           for (int a = 0; a < 3; ++a)
             Proposed[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
+        if (Exact)
+          OutProposed[v] = !InBox(v, &Proposed[3 * v]);
       }
     });
   changed.assign(MovedList.begin(), MovedList.end());
@@ -479,6 +505,8 @@ double Flow::Apply()
         moved[v] = 0;
         ++R.RejectedMoves;
       }
+      if (Exact)
+        OutProposed[v] = !InBox(static_cast<std::size_t>(v), p);
     }
     changed.swap(bad);
   }

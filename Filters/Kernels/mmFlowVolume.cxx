@@ -155,6 +155,7 @@ bool Flow::ComputeCorrection(std::vector<double>& offset, const double* crosses,
 
 void Flow::CorrectVolumes(int passes)
 {
+  SyncProposed();
   UpdateDirections();
   std::vector<double> offset;
   for (int pass = 0; pass < passes; ++pass)
