@@ -261,22 +261,30 @@ FlowResult RunGeometricFlow(
   f.SurfaceSystem.ReleaseMemory();
   if (p.PreserveVolume)
     f.CorrectVolumes(30);
+  bool pulledBack = false; // by the last round's quality check
   for (int round = 0; round < 20; ++round)
   {
     bool changed = false;
+    bool repaired = false;
     if (p.PreventIntersections)
     {
       const std::int64_t before = r.IntersectionRepairs;
       f.RepairIntersections();
-      changed = changed || r.IntersectionRepairs != before;
-      // The correction moves vertices away from their start: only in the first rounds, so
-      // that the later ones only pull back.
-      if (p.PreserveVolume && r.IntersectionRepairs != before && round < 3)
-        f.CorrectVolumes(30);
+      repaired = r.IntersectionRepairs != before;
+      changed = changed || repaired;
+    }
+    // The correction moves vertices away from their start: only in the first rounds, so that
+    // the later ones only pull back. It restores what the pull-backs of the repairs (this
+    // round's intersections, the last round's quality) took from the volumes.
+    if (p.PreserveVolume && (repaired || pulledBack) && round < 3)
+    {
+      f.CorrectVolumes(30);
+      changed = true; // the next round checks the corrected positions for intersections
     }
     if (p.PreserveVolume)
       changed = f.EnforceVolumeTolerance(1e-3) || changed;
-    changed = f.EnforceQuality() || changed;
+    pulledBack = f.EnforceQuality();
+    changed = pulledBack || changed;
     if (timing)
       std::fprintf(stderr,
         "flow: end round %d: %lld intersection, %d volume, %lld quality repairs\n", round,
