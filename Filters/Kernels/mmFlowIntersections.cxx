@@ -16,8 +16,12 @@ namespace flow
 void Flow::RepairIntersections()
 {
   const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
+  // After a search that found none, only pairs with a triangle moved since can intersect.
+  const bool partial = IntersectionVerified.size() == C.Points.size();
   std::vector<std::uint8_t> only;
-  bool first = true;
+  if (partial)
+    only = TrianglesMovedSince(IntersectionVerified);
+  bool first = !partial;
   for (int round = 0; round < 1000; ++round)
   {
     const auto t0 = std::chrono::steady_clock::now();
@@ -28,7 +32,10 @@ void Flow::RepairIntersections()
       std::fprintf(stderr, "flow: intersection repair round %d: %zu pairs, %.3f s\n", round,
         pairs.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (pairs.empty())
+    {
+      IntersectionVerified = C.Points;
       return;
+    }
     std::vector<std::uint8_t> mark(np, 0);
     for (const auto& pr : pairs)
       for (const std::int32_t t : { pr.first, pr.second })

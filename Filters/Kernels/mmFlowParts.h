@@ -265,6 +265,12 @@ struct Flow
 
   // Pull vertices of intersecting triangles back toward their start until none intersect.
   void RepairIntersections();
+
+  // The positions at which the last intersection search (quality check) found nothing: the
+  // next one looks only at the triangles moved since (empty: everything).
+  std::vector<double> IntersectionVerified, QualityVerified;
+  // Per triangle: has a corner moved since `ref` (all, when `ref` is empty)?
+  std::vector<std::uint8_t> TrianglesMovedSince(const std::vector<double>& ref) const;
 };
 } // namespace flow
 } // namespace mm

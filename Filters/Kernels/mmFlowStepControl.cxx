@@ -538,11 +538,36 @@ double Flow::Apply()
   return maxMove;
 }
 
+std::vector<std::uint8_t> Flow::TrianglesMovedSince(const std::vector<double>& ref) const
+{
+  const std::size_t nt = C.NumberOfTriangles();
+  std::vector<std::uint8_t> out(nt, 1);
+  if (ref.size() != C.Points.size())
+    return out;
+  ParallelFor(static_cast<std::int64_t>(nt), 20000,
+    [&](int, std::int64_t t0, std::int64_t t1)
+    {
+      for (std::int64_t t = t0; t < t1; ++t)
+      {
+        bool moved = false;
+        for (int a = 0; a < 3 && !moved; ++a)
+        {
+          const std::size_t v = static_cast<std::size_t>(C.Triangles[3 * static_cast<std::size_t>(t) + a]);
+          moved = C.Points[3 * v] != ref[3 * v] || C.Points[3 * v + 1] != ref[3 * v + 1] ||
+            C.Points[3 * v + 2] != ref[3 * v + 2];
+        }
+        out[static_cast<std::size_t>(t)] = moved;
+      }
+    });
+  return out;
+}
+
 bool Flow::EnforceQuality()
 {
   const std::size_t np = C.NumberOfPoints(), nt = C.NumberOfTriangles();
   bool any = false;
-  std::vector<std::uint8_t> mark(np, 0), check(nt, 1);
+  // Only the triangles that moved since the last check found none bad need a look.
+  std::vector<std::uint8_t> mark(np, 0), check = TrianglesMovedSince(QualityVerified);
   for (int round = 0; round < 1000; ++round)
   {
     const int chunks = ParallelChunks(static_cast<std::int64_t>(nt), 20000);
@@ -589,6 +614,7 @@ bool Flow::EnforceQuality()
       for (int a = 0; a < 3; ++a)
         check[t] = check[t] || mark[C.Triangles[3 * t + a]];
   }
+  QualityVerified = C.Points;
   return any;
 }
 
