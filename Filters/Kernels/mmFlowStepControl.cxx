@@ -435,8 +435,11 @@ double Flow::Apply()
       });
     for (const std::int64_t n : checkedByChunk)
       Checked += n;
-    // The vertices to hold back: of a bad triangle with several moved corners, those whose
-    // move alone, undone, makes it good (the others keep theirs); all of them if none does.
+    // The vertices to hold back: every moved corner of a bad triangle while moves are halved;
+    // when they are rejected, of a bad triangle with several moved corners only those whose
+    // move alone, undone, makes it good (the others keep theirs), all of them if none does.
+    // (Blaming in the halving rounds too gave the phantoms 0.1 degree and Brodmann 0.8 degree
+    // more dihedral angle: single held corners make creases.)
     bad.clear();
     for (const auto& f : found)
       for (const std::int32_t t : f)
@@ -445,7 +448,7 @@ double Flow::Apply()
         int blame = 0, count = 0;
         for (int a = 0; a < 3; ++a)
           count += moved[tri[a]] != 0;
-        if (count > 1)
+        if (count > 1 && round > StepControlLimits::Halvings)
           for (int a = 0; a < 3; ++a)
           {
             if (!moved[tri[a]])
