@@ -16,6 +16,7 @@
 
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
+#include "vtkMultiMaterialRemesh.h"
 #include "vtkImageData.h"
 #include "vtkLogger.h"
 #include "vtkMultiBlockDataSet.h"
@@ -51,6 +52,8 @@ const char* Usage =
   "  --min-region N       tiny-region threshold in voxels (default 64; 1 disables)\n"
   "  --iterations N       geometric flow iterations (default 8)\n"
   "  --no-smooth          stop after the partition (voxel-face meshes)\n"
+  "  --edge-length L      remesh after the flow: conforming isotropic remeshing with target\n"
+  "                       edge length L voxels (0.5 to 100; default: no remeshing)\n"
   "  --no-cure            skip the tiny-region and non-manifold cures\n"
   "  --background L       background label (default 0)\n"
   "  --format F           per-material file format for a directory OUTPUT: vtp|stl|ply|obj;\n"
@@ -120,6 +123,7 @@ struct Options
 {
   long long MinRegion = 64;
   int Iterations = -1; // -1: the flow filter's default
+  double EdgeLength = 0; // --edge-length; 0: no remeshing
   bool Smooth = true, Cure = true, Quiet = false, NoLabelTables = false;
   std::vector<std::string> LabelTables; // --labels-table, in order
   long long Background = 0;
@@ -171,6 +175,15 @@ int Parse(int argc, char* argv[], Options& o)
       err = number(i, a, 1, 1LL << 40, o.MinRegion);
     else if (a == "--iterations")
       err = number(i, a, 0, 10000, v), o.Iterations = static_cast<int>(v);
+    else if (a == "--edge-length")
+    {
+      char* end = nullptr;
+      const double v = i + 1 < argc ? std::strtod(argv[++i], &end) : 0;
+      if (!end || *end || !(v >= 0.5 && v <= 100))
+        err = a + " needs a number of voxels in [0.5, 100]";
+      else
+        o.EdgeLength = v;
+    }
     else if (a == "--threads")
       err = number(i, a, 1, 1024, v), o.Threads = static_cast<int>(v);
     else if (a == "--background")
@@ -354,9 +367,38 @@ int Run(int argc, char* argv[])
   report.Times.emplace_back("partition", mesh->GetPartitionTime());
   if (o.Smooth)
     report.Times.emplace_back("flow", mesh->GetFlowTime());
+  vtkMultiBlockDataSet* meshes = mesh->GetOutput();
+  vtkNew<vtkMultiMaterialRemesh> remesh;
+  if (o.EdgeLength > 0)
+  {
+    if (!o.Smooth)
+      return Fail(2, "--edge-length remeshes the flow's output: it cannot go with --no-smooth");
+    clock.Lap("pipeline");
+    remesh->SetInputData(mesh->GetOutput());
+    remesh->SetTargetEdgeLength(o.EdgeLength);
+    remesh->SetBackgroundLabel(o.Background);
+    vtkNew<mmErrorCatcher> remeshErrors;
+    remeshErrors->Watch(remesh);
+    if (!o.Quiet && isatty(2))
+      ProgressBar::On(remesh, "multi-material remesh");
+    remesh->Update();
+    report.Times.emplace_back("remesh", clock.Lap("remesh"));
+    if (!remeshErrors->Message.empty() || !remesh->GetValid())
+      return Fail(1, "remesh: " + remeshErrors->Message);
+    meshes = remesh->GetOutput();
+    if (!o.Quiet)
+      std::printf("remesh: %lld -> %lld triangles, smallest angle %.2f deg, %.3f %% below 30 deg, "
+                  "worst volume error %.4f %%, max vertex distance %.3f voxel, %lld "
+                  "intersecting pairs\n",
+        static_cast<long long>(remesh->GetNumberOfInputTriangles()),
+        static_cast<long long>(remesh->GetNumberOfOutputTriangles()),
+        remesh->GetRemeshedMinimumAngle(), 100 * remesh->GetShareBelow30Degrees(),
+        100 * remesh->GetMaximumRelativeVolumeError(), remesh->GetMaximumDistanceDone(),
+        static_cast<long long>(remesh->GetNumberOfIntersections()));
+  }
   report.Cure = o.Cure ? mesh->GetCureFilter() : nullptr;
   report.Flow = o.Smooth ? mesh->GetFlowFilter() : nullptr;
-  report.Meshes = mesh->GetOutput();
+  report.Meshes = meshes;
   report.Quality = mesh->GetQuality();
   report.LabelTables = tables;
   report.NamedMaterials = mesh->GetPartitionFilter()->GetNumberOfNamedMaterials();
@@ -370,10 +412,10 @@ int Run(int argc, char* argv[])
     return Fail(2, error);
   if (mmIsSolverFormat(o.Format))
   {
-    if (!mmWriteSolverComplex(mesh->GetOutput(), o.Output, o.Format, files, error))
+    if (!mmWriteSolverComplex(meshes, o.Output, o.Format, files, error))
       return Fail(2, error);
   }
-  else if (!mmWriteMeshes(mesh->GetOutput(), o.Output, o.Format, files, error))
+  else if (!mmWriteMeshes(meshes, o.Output, o.Format, files, error))
     return Fail(2, error);
   lap("write");
   report.Times.emplace_back("check", mesh->GetQualityTime());

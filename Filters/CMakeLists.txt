@@ -7,6 +7,7 @@ set(classes
   vtkNonManifoldCure
   vtkMultiMaterialPartition
   vtkConstrainedGeometricFlow
+  vtkMultiMaterialRemesh
   vtkMultiMaterialMeshQuality
   vtkMultiMaterialMesh
   vtkMultiMaterialComplexWriter
@@ -28,6 +29,7 @@ add_library(mmKernels STATIC
   "${_mm_dir}/Kernels/mmFlowParts.h"
   "${_mm_dir}/Kernels/mmImplicitFairing.cxx"
   "${_mm_dir}/Kernels/mmMeshChecks.cxx"
+  "${_mm_dir}/Kernels/mmRemesh.cxx"
   "${_mm_dir}/Kernels/mmParallel.cxx")
 find_package(Threads REQUIRED) # mmParallel: std::thread
 target_link_libraries(mmKernels PUBLIC Threads::Threads)
@@ -54,6 +56,7 @@ set(mm_kernel_headers
   "${_mm_dir}/Kernels/mmGeometricFlow.h"
   "${_mm_dir}/Kernels/mmImplicitFairing.h"
   "${_mm_dir}/Kernels/mmMeshChecks.h"
+  "${_mm_dir}/Kernels/mmRemesh.h"
   "${_mm_dir}/Kernels/mmParallel.h"
   "${_mm_dir}/Kernels/mmUnionFind.h")
 vtk_module_add_module(MultiMaterial::Filters

@@ -1,0 +1,1404 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Conforming isotropic remeshing of the shared interface complex (see mmRemesh.h).
+#include "mmRemesh.h"
+
+#include "mmMeshChecks.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+namespace mm
+{
+namespace
+{
+using P3 = std::array<double, 3>;
+
+inline P3 Sub(const P3& a, const P3& b)
+{
+  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+}
+inline P3 Add(const P3& a, const P3& b)
+{
+  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
+}
+inline P3 Scale(const P3& a, double s)
+{
+  return { a[0] * s, a[1] * s, a[2] * s };
+}
+inline double Dot(const P3& a, const P3& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline P3 Cross(const P3& a, const P3& b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+inline double Norm(const P3& a)
+{
+  return std::sqrt(Dot(a, a));
+}
+inline double Dist2(const P3& a, const P3& b)
+{
+  const P3 d = Sub(a, b);
+  return Dot(d, d);
+}
+inline P3 Unit(const P3& a)
+{
+  const double n = Norm(a);
+  return n > 0 ? Scale(a, 1.0 / n) : P3{ 0, 0, 0 };
+}
+inline double MinAngle(const P3& a, const P3& b, const P3& c)
+{
+  return MinimumAngle(a.data(), b.data(), c.data());
+}
+
+/// Closest point to p on triangle (a, b, c) (Voronoi regions of the vertices, edges, face).
+P3 ClosestOnTriangle(const P3& p, const P3& a, const P3& b, const P3& c)
+{
+  const P3 ab = Sub(b, a), ac = Sub(c, a), ap = Sub(p, a);
+  const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    return a;
+  const P3 bp = Sub(p, b);
+  const double d3 = Dot(ab, bp), d4 = Dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3)
+    return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return Add(a, Scale(ab, d1 / (d1 - d3)));
+  const P3 cp = Sub(p, c);
+  const double d5 = Dot(ab, cp), d6 = Dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6)
+    return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return Add(a, Scale(ac, d2 / (d2 - d6)));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return Add(b, Scale(Sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+  const double den = 1.0 / (va + vb + vc);
+  return Add(a, Add(Scale(ab, vb * den), Scale(ac, vc * den)));
+}
+
+P3 ClosestOnSegment(const P3& p, const P3& a, const P3& b)
+{
+  const P3 ab = Sub(b, a);
+  const double l2 = Dot(ab, ab);
+  double t = l2 > 0 ? Dot(Sub(p, a), ab) / l2 : 0;
+  t = std::min(1.0, std::max(0.0, t));
+  return Add(a, Scale(ab, t));
+}
+
+/// Uniform grid of primitives (triangles or segments) by bounding box, compressed rows.
+struct UniformGrid
+{
+  double Cell = 1;
+  P3 Origin{ 0, 0, 0 };
+  int N[3] = { 1, 1, 1 };
+  std::vector<std::int64_t> Offsets;
+  std::vector<std::int32_t> Items;
+
+  void CellOf(const P3& p, int c[3]) const
+  {
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::min(N[k] - 1, std::max(0, static_cast<int>((p[k] - Origin[k]) / Cell)));
+  }
+  /// boxes: 6 per item (min, max).
+  void Build(const std::vector<double>& boxes, double cell)
+  {
+    const std::size_t n = boxes.size() / 6;
+    Cell = cell;
+    P3 lo{ std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+      std::numeric_limits<double>::max() };
+    P3 hi = Scale(lo, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], boxes[6 * i + k]);
+        hi[k] = std::max(hi[k], boxes[6 * i + 3 + k]);
+      }
+    if (n == 0)
+      lo = hi = P3{ 0, 0, 0 };
+    for (int k = 0; k < 3; ++k)
+    {
+      Origin[k] = lo[k] - cell;
+      N[k] = std::max(1, static_cast<int>((hi[k] - Origin[k]) / cell) + 2);
+    }
+    const std::size_t cells = static_cast<std::size_t>(N[0]) * N[1] * N[2];
+    Offsets.assign(cells + 1, 0);
+    auto visit = [&](std::size_t i, auto&& f)
+    {
+      int a[3], b[3];
+      CellOf({ boxes[6 * i], boxes[6 * i + 1], boxes[6 * i + 2] }, a);
+      CellOf({ boxes[6 * i + 3], boxes[6 * i + 4], boxes[6 * i + 5] }, b);
+      for (int z = a[2]; z <= b[2]; ++z)
+        for (int y = a[1]; y <= b[1]; ++y)
+          for (int x = a[0]; x <= b[0]; ++x)
+            f((static_cast<std::size_t>(z) * N[1] + y) * N[0] + x);
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      visit(i, [&](std::size_t c) { ++Offsets[c + 1]; });
+    for (std::size_t c = 0; c < cells; ++c)
+      Offsets[c + 1] += Offsets[c];
+    Items.resize(static_cast<std::size_t>(Offsets[cells]));
+    std::vector<std::int64_t> fill(Offsets.begin(), Offsets.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      visit(i, [&](std::size_t c) { Items[fill[c]++] = static_cast<std::int32_t>(i); });
+  }
+  /// Visit the items of the cells within Chebyshev ring r of p's cell.
+  template <typename F>
+  void Ring(const P3& p, int r, F&& f) const
+  {
+    int c[3];
+    CellOf(p, c);
+    for (int z = c[2] - r; z <= c[2] + r; ++z)
+      for (int y = c[1] - r; y <= c[1] + r; ++y)
+        for (int x = c[0] - r; x <= c[0] + r; ++x)
+        {
+          if (x < 0 || y < 0 || z < 0 || x >= N[0] || y >= N[1] || z >= N[2])
+            continue;
+          if (std::max({ std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2]) }) != r)
+            continue;
+          const std::size_t cell = (static_cast<std::size_t>(z) * N[1] + y) * N[0] + x;
+          for (std::int64_t q = Offsets[cell]; q < Offsets[cell + 1]; ++q)
+            f(Items[q]);
+        }
+  }
+};
+
+enum VertexClass : std::uint8_t
+{
+  Surface = 0,
+  Curve = 1,
+  Fixed = 2
+};
+
+/// The input: its triangles by patch, its junction segments by curve, the vertex classes.
+struct Reference
+{
+  const InterfaceComplex* In = nullptr;
+  std::vector<std::pair<std::int32_t, std::int32_t>> PatchPairs;
+  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> PatchOfPair;
+  std::map<std::vector<std::int32_t>, std::int32_t> CurveOfSignature;
+  std::vector<std::int32_t> TriPatch;
+  std::vector<P3> TriNormal;
+  std::vector<std::int32_t> Segments; // 2 per segment
+  std::vector<std::int32_t> SegCurve;
+  std::vector<std::uint8_t> Class;
+  std::vector<std::int32_t> ClassId; // patch (Surface) or curve (Curve) id; -1 for Fixed
+  UniformGrid TriGrid, SegGrid;
+
+  P3 X(std::int32_t v) const
+  {
+    const double* p = &In->Points[3 * static_cast<std::size_t>(v)];
+    return { p[0], p[1], p[2] };
+  }
+
+  /// Nearest point of the input triangles of `patch` (-1: any) to p, searching up to `radius`.
+  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
+  {
+    d2 = std::numeric_limits<double>::max();
+    const int rmax = static_cast<int>(std::ceil(radius / TriGrid.Cell)) + 1;
+    bool found = false;
+    for (int r = 0; r <= rmax; ++r)
+    {
+      TriGrid.Ring(p, r,
+        [&](std::int32_t t)
+        {
+          if (patch >= 0 && TriPatch[t] != patch)
+            return;
+          const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
+          const P3 q = ClosestOnTriangle(p, X(tri[0]), X(tri[1]), X(tri[2]));
+          const double e = Dist2(p, q);
+          if (e < d2)
+          {
+            d2 = e;
+            out = q;
+            found = true;
+          }
+        });
+      // Everything within r cells of p's cell has been seen.
+      if (found && std::sqrt(d2) <= r * TriGrid.Cell)
+        break;
+    }
+    return found && d2 <= radius * radius;
+  }
+
+  bool NearestOnCurve(const P3& p, std::int32_t curve, double radius, P3& out) const
+  {
+    double d2 = std::numeric_limits<double>::max();
+    const int rmax = static_cast<int>(std::ceil(radius / SegGrid.Cell)) + 1;
+    bool found = false;
+    for (int r = 0; r <= rmax; ++r)
+    {
+      SegGrid.Ring(p, r,
+        [&](std::int32_t s)
+        {
+          if (SegCurve[s] != curve)
+            return;
+          const P3 q = ClosestOnSegment(p, X(Segments[2 * s]), X(Segments[2 * s + 1]));
+          const double e = Dist2(p, q);
+          if (e < d2)
+          {
+            d2 = e;
+            out = q;
+            found = true;
+          }
+        });
+      if (found && std::sqrt(d2) <= r * SegGrid.Cell)
+        break;
+    }
+    return found && d2 <= radius * radius;
+  }
+};
+
+bool Contains(const std::int32_t* t, std::int32_t v)
+{
+  return t[0] == v || t[1] == v || t[2] == v;
+}
+
+/// The mesh being remeshed, with its vertex -> triangle lists.
+struct Remesher
+{
+  const Reference& R;
+  const RemeshParameters& Par;
+  double H = 1;             // voxel size
+  double L = 2, Lo = 1.6, Hi = 2.67; // world units
+  double Guard = 20;
+  RemeshResult& Res;
+
+  std::vector<double> P;
+  std::vector<std::uint8_t> Cls;
+  std::vector<std::int32_t> Id;
+  std::vector<std::uint8_t> VAlive, Frozen;
+  std::vector<std::int32_t> Origin; // input vertex id, -1 for new vertices
+  std::vector<std::int32_t> T, TPatch;
+  std::vector<std::uint8_t> TAlive;
+  std::vector<P3> TRef;
+  std::vector<std::vector<std::int32_t>> VT;
+  std::vector<std::int64_t> PatchTriangles;
+
+  Remesher(const Reference& r, const RemeshParameters& p, RemeshResult& res)
+    : R(r)
+    , Par(p)
+    , Res(res)
+  {
+  }
+
+  P3 X(std::int32_t v) const
+  {
+    const double* p = &P[3 * static_cast<std::size_t>(v)];
+    return { p[0], p[1], p[2] };
+  }
+  void SetX(std::int32_t v, const P3& x)
+  {
+    std::copy(x.begin(), x.end(), &P[3 * static_cast<std::size_t>(v)]);
+  }
+  const std::int32_t* Tri(std::int32_t t) const { return &T[3 * static_cast<std::size_t>(t)]; }
+  P3 TriCross(std::int32_t t) const
+  {
+    const std::int32_t* q = Tri(t);
+    return Cross(Sub(X(q[1]), X(q[0])), Sub(X(q[2]), X(q[0])));
+  }
+
+  void Init(const std::vector<std::uint8_t>& frozen)
+  {
+    const InterfaceComplex& in = *R.In;
+    P = in.Points;
+    T = in.Triangles;
+    const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
+    Cls = R.Class;
+    Id = R.ClassId;
+    VAlive.assign(np, 1);
+    Frozen = frozen;
+    Origin.resize(np);
+    for (std::size_t v = 0; v < np; ++v)
+      Origin[v] = static_cast<std::int32_t>(v);
+    TPatch = R.TriPatch;
+    TAlive.assign(nt, 1);
+    TRef = R.TriNormal;
+    VT.assign(np, {});
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k)
+        VT[T[3 * t + k]].push_back(static_cast<std::int32_t>(t));
+    PatchTriangles.assign(R.PatchPairs.size(), 0);
+    for (std::size_t t = 0; t < nt; ++t)
+      ++PatchTriangles[TPatch[t]];
+  }
+
+  void EdgeTris(std::int32_t a, std::int32_t b, std::vector<std::int32_t>& out) const
+  {
+    out.clear();
+    for (const std::int32_t t : VT[a])
+      if (Contains(Tri(t), b))
+        out.push_back(t);
+  }
+  bool IsFeature(const std::vector<std::int32_t>& e) const
+  {
+    return !(e.size() == 2 && TPatch[e[0]] == TPatch[e[1]]);
+  }
+  std::int32_t CurveOf(const std::vector<std::int32_t>& e) const
+  {
+    std::vector<std::int32_t> sig;
+    for (const std::int32_t t : e)
+      sig.push_back(TPatch[t]);
+    std::sort(sig.begin(), sig.end());
+    sig.erase(std::unique(sig.begin(), sig.end()), sig.end());
+    const auto it = R.CurveOfSignature.find(sig);
+    return it == R.CurveOfSignature.end() ? -1 : it->second;
+  }
+  void Neighbours(std::int32_t v, std::vector<std::int32_t>& out) const
+  {
+    out.clear();
+    for (const std::int32_t t : VT[v])
+      for (int k = 0; k < 3; ++k)
+        if (Tri(t)[k] != v)
+          out.push_back(Tri(t)[k]);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+  bool AnyFrozen(const std::vector<std::int32_t>& tris) const
+  {
+    for (const std::int32_t t : tris)
+      for (int k = 0; k < 3; ++k)
+        if (Frozen[Tri(t)[k]])
+          return true;
+    return false;
+  }
+
+  /// Project x onto the input where vertex class / id says it belongs.
+  bool Project(std::uint8_t cls, std::int32_t id, const P3& x, P3& out) const
+  {
+    const double radius = 2 * L + H;
+    if (cls == Surface)
+    {
+      double d2;
+      return R.NearestOnPatch(x, id, radius, out, d2);
+    }
+    if (cls == Curve)
+      return R.NearestOnCurve(x, id, radius, out);
+    return false;
+  }
+
+  /// A triangle after an operation: its vertex positions, the normal it had before (unit) and
+  /// its input normal.
+  struct Candidate
+  {
+    P3 A, B, C;
+    P3 Before, Ref;
+  };
+  /// The guards of every operation.
+  bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
+  {
+    const double need = std::min(guard, oldMin) - 1e-9;
+    const double tiny = 1e-12 * L * L;
+    for (const Candidate& c : cands)
+    {
+      const P3 n = Cross(Sub(c.B, c.A), Sub(c.C, c.A));
+      const double len = Norm(n);
+      if (len <= tiny)
+        return false;
+      const P3 u = Scale(n, 1.0 / len);
+      if (Dot(u, c.Before) < 0.5 || Dot(u, c.Ref) < 0.2)
+        return false;
+      if (MinAngle(c.A, c.B, c.C) < need)
+        return false;
+    }
+    return true;
+  }
+  double MinAngleOf(const std::vector<std::int32_t>& tris) const
+  {
+    double m = 180;
+    for (const std::int32_t t : tris)
+    {
+      const std::int32_t* q = Tri(t);
+      m = std::min(m, MinAngle(X(q[0]), X(q[1]), X(q[2])));
+    }
+    return m;
+  }
+
+  void RemoveFrom(std::int32_t v, std::int32_t t)
+  {
+    auto& l = VT[v];
+    l.erase(std::find(l.begin(), l.end(), t));
+  }
+
+  //------------------------------------------------------------------ edges of the mesh
+  void Edges(std::vector<std::pair<std::int32_t, std::int32_t>>& out) const
+  {
+    out.clear();
+    for (std::size_t t = 0; t < TAlive.size(); ++t)
+    {
+      if (!TAlive[t])
+        continue;
+      const std::int32_t* q = &T[3 * t];
+      for (int k = 0; k < 3; ++k)
+      {
+        const std::int32_t a = q[k], b = q[(k + 1) % 3];
+        out.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+  //------------------------------------------------------------------ split
+  bool Split(std::int32_t a, std::int32_t b)
+  {
+    std::vector<std::int32_t> e;
+    EdgeTris(a, b, e);
+    if (e.empty() || AnyFrozen(e))
+      return false;
+    std::uint8_t cls;
+    std::int32_t id;
+    if (IsFeature(e))
+    {
+      if (Cls[a] == Surface || Cls[b] == Surface)
+        return false;
+      cls = Curve;
+      id = CurveOf(e);
+      if (id < 0)
+        return false;
+    }
+    else
+    {
+      cls = Surface;
+      id = TPatch[e[0]];
+    }
+    P3 m;
+    if (!Project(cls, id, Scale(Add(X(a), X(b)), 0.5), m))
+      return false;
+    std::vector<Candidate> cands;
+    for (const std::int32_t t : e)
+    {
+      const std::int32_t* q = Tri(t);
+      int i = 0;
+      while (!((q[i] == a || q[i] == b) && (q[(i + 1) % 3] == a || q[(i + 1) % 3] == b)))
+        ++i;
+      const P3 before = Unit(TriCross(t));
+      const P3 u = X(q[i]), w = X(q[(i + 1) % 3]), o = X(q[(i + 2) % 3]);
+      cands.push_back({ u, m, o, before, TRef[t] });
+      cands.push_back({ m, w, o, before, TRef[t] });
+    }
+    if (!Acceptable(cands, MinAngleOf(e), Guard))
+      return false;
+    const std::int32_t mv = static_cast<std::int32_t>(VAlive.size());
+    P.insert(P.end(), m.begin(), m.end());
+    Cls.push_back(cls);
+    Id.push_back(id);
+    VAlive.push_back(1);
+    Frozen.push_back(0);
+    Origin.push_back(-1);
+    VT.emplace_back();
+    for (const std::int32_t t : e)
+    {
+      std::int32_t q[3] = { Tri(t)[0], Tri(t)[1], Tri(t)[2] };
+      int i = 0;
+      while (!((q[i] == a || q[i] == b) && (q[(i + 1) % 3] == a || q[(i + 1) % 3] == b)))
+        ++i;
+      const std::int32_t u = q[i], w = q[(i + 1) % 3], o = q[(i + 2) % 3];
+      const std::int32_t nt = static_cast<std::int32_t>(TAlive.size());
+      T[3 * static_cast<std::size_t>(t) + (i + 1) % 3] = mv; // (u, m, o)
+      (void)u;
+      const std::int32_t add[3] = { mv, w, o };
+      T.insert(T.end(), add, add + 3);
+      TPatch.push_back(TPatch[t]);
+      TAlive.push_back(1);
+      TRef.push_back(TRef[t]);
+      ++PatchTriangles[TPatch[t]];
+      RemoveFrom(w, t);
+      VT[w].push_back(nt);
+      VT[o].push_back(nt);
+      VT[mv].push_back(t);
+      VT[mv].push_back(nt);
+    }
+    return true;
+  }
+
+  //------------------------------------------------------------------ collapse
+  /// Collapse a into b, the kept vertex b ending at x.
+  bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
+  {
+    if (Cls[a] == Fixed || Frozen[a] || Frozen[b])
+      return false;
+    std::vector<std::int32_t> e;
+    EdgeTris(a, b, e);
+    if (e.empty())
+      return false;
+    const bool feature = IsFeature(e);
+    if (Cls[a] == Curve)
+    {
+      if (!feature || Cls[b] == Surface)
+        return false;
+      if (Cls[b] == Curve && Id[b] != Id[a])
+        return false;
+      if (CurveOf(e) != Id[a])
+        return false;
+    }
+    else if (feature)
+      return false;
+    const bool moveB = x != X(b);
+    if (moveB && Cls[b] == Fixed)
+      return false;
+    if (AnyFrozen(VT[a]) || (moveB && AnyFrozen(VT[b])))
+      return false;
+    // Link condition: the common neighbours of a and b are the opposite vertices of the edge.
+    std::vector<std::int32_t> na, nb, common, opposite;
+    Neighbours(a, na);
+    Neighbours(b, nb);
+    std::set_intersection(
+      na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    for (const std::int32_t t : e)
+      for (int k = 0; k < 3; ++k)
+        if (Tri(t)[k] != a && Tri(t)[k] != b)
+          opposite.push_back(Tri(t)[k]);
+    std::sort(opposite.begin(), opposite.end());
+    if (std::adjacent_find(opposite.begin(), opposite.end()) != opposite.end())
+      return false;
+    if (common != opposite)
+      return false;
+    // A curve shorter than 4 edges would degenerate.
+    if (Cls[a] == Curve)
+      for (const std::int32_t o : opposite)
+        if (Cls[o] != Surface)
+        {
+          std::vector<std::int32_t> oa;
+          EdgeTris(a, o, oa);
+          if (IsFeature(oa))
+            return false;
+        }
+    // No patch may vanish.
+    {
+      std::map<std::int32_t, int> lost;
+      for (const std::int32_t t : e)
+        ++lost[TPatch[t]];
+      for (const auto& kv : lost)
+        if (PatchTriangles[kv.first] - kv.second < 2)
+          return false;
+    }
+    // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
+    // link condition; no edge may grow longer than Hi.
+    for (const std::int32_t v : na)
+      if (v != b && Dist2(X(v), x) > Hi * Hi)
+        return false;
+    if (moveB)
+      for (const std::int32_t v : nb)
+        if (v != a && Dist2(X(v), x) > Hi * Hi)
+          return false;
+    std::vector<Candidate> cands;
+    std::vector<std::int32_t> changed;
+    auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
+    for (const std::int32_t t : VT[a])
+      if (std::find(e.begin(), e.end(), t) == e.end())
+        changed.push_back(t);
+    if (moveB)
+      for (const std::int32_t t : VT[b])
+        if (std::find(e.begin(), e.end(), t) == e.end())
+          changed.push_back(t);
+    for (const std::int32_t t : changed)
+    {
+      const std::int32_t* q = Tri(t);
+      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+    }
+    std::vector<std::int32_t> old = changed;
+    old.insert(old.end(), e.begin(), e.end());
+    if (!Acceptable(cands, MinAngleOf(old), Guard))
+      return false;
+    // No triangle may become a copy of another.
+    for (const std::int32_t t : VT[a])
+    {
+      if (std::find(e.begin(), e.end(), t) != e.end())
+        continue;
+      std::array<std::int32_t, 3> s{ Tri(t)[0], Tri(t)[1], Tri(t)[2] };
+      for (auto& v : s)
+        if (v == a)
+          v = b;
+      std::sort(s.begin(), s.end());
+      for (const std::int32_t u : VT[b])
+      {
+        std::array<std::int32_t, 3> r{ Tri(u)[0], Tri(u)[1], Tri(u)[2] };
+        std::sort(r.begin(), r.end());
+        if (r == s)
+          return false;
+      }
+    }
+    // Apply.
+    for (const std::int32_t t : e)
+    {
+      TAlive[t] = 0;
+      --PatchTriangles[TPatch[t]];
+      for (int k = 0; k < 3; ++k)
+        RemoveFrom(Tri(t)[k], t);
+    }
+    for (const std::int32_t t : VT[a])
+    {
+      for (int k = 0; k < 3; ++k)
+        if (T[3 * static_cast<std::size_t>(t) + k] == a)
+          T[3 * static_cast<std::size_t>(t) + k] = b;
+      VT[b].push_back(t);
+    }
+    VT[a].clear();
+    VAlive[a] = 0;
+    SetX(b, x);
+    return true;
+  }
+
+  bool TryCollapse(std::int32_t a, std::int32_t b)
+  {
+    if (Cls[a] > Cls[b])
+      std::swap(a, b);
+    if (Cls[a] == Fixed)
+      return false;
+    if (Cls[a] < Cls[b])
+      return Collapse(a, b, X(b));
+    // Same class: the midpoint on the input, else either end.
+    P3 m;
+    if (Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m) && Collapse(a, b, m))
+      return true;
+    return Collapse(a, b, X(b)) || Collapse(b, a, X(a));
+  }
+
+  //------------------------------------------------------------------ flip
+  bool Flip(std::int32_t a, std::int32_t b)
+  {
+    std::vector<std::int32_t> e;
+    EdgeTris(a, b, e);
+    if (e.size() != 2 || IsFeature(e) || AnyFrozen(e))
+      return false;
+    // t1 holds the directed edge a -> b.
+    std::int32_t t1 = e[0], t2 = e[1];
+    auto hasDirected = [&](std::int32_t t, std::int32_t u, std::int32_t w)
+    {
+      const std::int32_t* q = Tri(t);
+      for (int k = 0; k < 3; ++k)
+        if (q[k] == u && q[(k + 1) % 3] == w)
+          return true;
+      return false;
+    };
+    if (!hasDirected(t1, a, b))
+      std::swap(t1, t2);
+    if (!hasDirected(t1, a, b) || !hasDirected(t2, b, a))
+      return false;
+    auto third = [&](std::int32_t t)
+    {
+      const std::int32_t* q = Tri(t);
+      for (int k = 0; k < 3; ++k)
+        if (q[k] != a && q[k] != b)
+          return q[k];
+      return std::int32_t(-1);
+    };
+    const std::int32_t c = third(t1), d = third(t2);
+    if (c == d || c < 0 || d < 0)
+      return false;
+    if ((Cls[a] == Surface && VT[a].size() <= 3) || (Cls[b] == Surface && VT[b].size() <= 3))
+      return false;
+    for (const std::int32_t t : VT[c])
+      if (Contains(Tri(t), d))
+        return false; // c-d is already an edge
+    const P3 xa = X(a), xb = X(b), xc = X(c), xd = X(d);
+    const double oldMin = std::min(MinAngle(xa, xb, xc), MinAngle(xb, xa, xd));
+    const double newMin = std::min(MinAngle(xc, xa, xd), MinAngle(xd, xb, xc));
+    if (newMin <= oldMin + 0.5)
+      return false;
+    const P3 n1 = Unit(TriCross(t1)), n2 = Unit(TriCross(t2));
+    const P3 before = Unit(Add(n1, n2));
+    const P3 ref = Unit(Add(TRef[t1], TRef[t2]));
+    const P3 m1 = Unit(Cross(Sub(xa, xc), Sub(xd, xc))), m2 = Unit(Cross(Sub(xb, xd), Sub(xc, xd)));
+    if (Dot(m1, m2) < 0.5 || Dot(m1, before) < 0.7 || Dot(m2, before) < 0.7)
+      return false;
+    if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, Guard))
+      return false;
+    // (a, b, c), (b, a, d) -> (c, a, d), (d, b, c)
+    const std::int32_t q1[3] = { c, a, d }, q2[3] = { d, b, c };
+    std::copy(q1, q1 + 3, &T[3 * static_cast<std::size_t>(t1)]);
+    std::copy(q2, q2 + 3, &T[3 * static_cast<std::size_t>(t2)]);
+    TRef[t1] = TRef[t2] = ref;
+    RemoveFrom(a, t2);
+    RemoveFrom(b, t1);
+    VT[c].push_back(t2);
+    VT[d].push_back(t1);
+    return true;
+  }
+
+  //------------------------------------------------------------------ relaxation
+  bool Relax(std::int32_t v)
+  {
+    if (Cls[v] == Fixed || Frozen[v] || VT[v].empty())
+      return false;
+    std::vector<std::int32_t> nb;
+    Neighbours(v, nb);
+    for (const std::int32_t u : nb)
+      if (Frozen[u])
+        return false;
+    const P3 x = X(v);
+    P3 target;
+    if (Cls[v] == Surface)
+    {
+      // Area-weighted centroid of the ring's triangles, moved in the tangent plane.
+      P3 c{ 0, 0, 0 }, n{ 0, 0, 0 };
+      double w = 0;
+      for (const std::int32_t t : VT[v])
+      {
+        const std::int32_t* q = Tri(t);
+        const P3 cr = TriCross(t);
+        const double area = Norm(cr);
+        c = Add(c, Scale(Add(Add(X(q[0]), X(q[1])), X(q[2])), area / 3.0));
+        w += area;
+        n = Add(n, cr);
+      }
+      if (w <= 0)
+        return false;
+      c = Scale(c, 1.0 / w);
+      n = Unit(n);
+      const P3 d = Sub(c, x);
+      target = Add(x, Sub(d, Scale(n, Dot(d, n))));
+    }
+    else
+    {
+      std::vector<std::int32_t> curveNb, e;
+      for (const std::int32_t u : nb)
+      {
+        EdgeTris(v, u, e);
+        if (IsFeature(e))
+          curveNb.push_back(u);
+      }
+      if (curveNb.size() != 2)
+        return false;
+      target = Add(x, Scale(Sub(Scale(Add(X(curveNb[0]), X(curveNb[1])), 0.5), x), 0.5));
+    }
+    const double oldMin = MinAngleOf(VT[v]);
+    for (double lambda : { 1.0, 0.5 })
+    {
+      P3 y;
+      if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), lambda)), y))
+        continue;
+      if (Dist2(x, y) < 1e-12 * L * L)
+        return false;
+      std::vector<Candidate> cands;
+      for (const std::int32_t t : VT[v])
+      {
+        const std::int32_t* q = Tri(t);
+        auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
+        cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+      }
+      if (Acceptable(cands, oldMin, Guard))
+      {
+        SetX(v, y);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  //------------------------------------------------------------------ the loop
+  bool Run(const ProgressFunction& progress, double lo, double hi)
+  {
+    std::vector<std::pair<std::int32_t, std::int32_t>> edges;
+    const int n = Par.Iterations;
+    for (int it = 0; it < n; ++it)
+    {
+      auto report = [&](int phase)
+      { return ReportProgress(progress, lo + (hi - lo) * (it * 4 + phase) / (4.0 * n)); };
+      if (!report(0))
+        return false;
+      // Split long edges, longest first.
+      Edges(edges);
+      {
+        std::vector<std::tuple<double, std::int32_t, std::int32_t>> order;
+        for (const auto& ab : edges)
+        {
+          const double l2 = Dist2(X(ab.first), X(ab.second));
+          if (l2 > Hi * Hi)
+            order.emplace_back(-l2, ab.first, ab.second);
+        }
+        std::sort(order.begin(), order.end());
+        for (const auto& o : order)
+        {
+          const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
+          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) <= Hi * Hi)
+            continue;
+          if (Split(a, b))
+            ++Res.Splits;
+          else
+            ++Res.RejectedOperations;
+        }
+      }
+      if (!report(1))
+        return false;
+      // Collapse short edges, shortest first.
+      Edges(edges);
+      {
+        std::vector<std::tuple<double, std::int32_t, std::int32_t>> order;
+        for (const auto& ab : edges)
+        {
+          const double l2 = Dist2(X(ab.first), X(ab.second));
+          if (l2 < Lo * Lo)
+            order.emplace_back(l2, ab.first, ab.second);
+        }
+        std::sort(order.begin(), order.end());
+        for (const auto& o : order)
+        {
+          const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
+          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) >= Lo * Lo)
+            continue;
+          if (TryCollapse(a, b))
+            ++Res.Collapses;
+          else
+            ++Res.RejectedOperations;
+        }
+      }
+      if (!report(2))
+        return false;
+      // Flips that raise the smallest angle.
+      for (int pass = 0; pass < 2; ++pass)
+      {
+        Edges(edges);
+        for (const auto& ab : edges)
+          if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
+            ++Res.Flips;
+      }
+      if (!report(3))
+        return false;
+      // Tangential relaxation with projection.
+      for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t v = 0; v < VAlive.size(); ++v)
+          if (VAlive[v] && Relax(static_cast<std::int32_t>(v)))
+            ++Res.Relaxations;
+    }
+    // Clean-up: triangles still below the guard get flips and relaxations around them.
+    for (int pass = 0; pass < 3; ++pass)
+    {
+      Edges(edges);
+      bool any = false;
+      for (const auto& ab : edges)
+        if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
+        {
+          ++Res.Flips;
+          any = true;
+        }
+      for (std::size_t t = 0; t < TAlive.size(); ++t)
+      {
+        if (!TAlive[t])
+          continue;
+        const std::int32_t* q = &T[3 * t];
+        if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= Guard)
+          continue;
+        const std::int32_t vs[3] = { q[0], q[1], q[2] };
+        for (const std::int32_t v : vs)
+          if (Relax(v))
+          {
+            ++Res.Relaxations;
+            any = true;
+          }
+      }
+      if (!any)
+        break;
+    }
+    return ReportProgress(progress, hi);
+  }
+
+  /// Compact into `out`; origins of the kept vertices.
+  void Extract(InterfaceComplex& out, std::vector<std::int32_t>& origin,
+    std::vector<std::uint8_t>& cls) const
+  {
+    const InterfaceComplex& in = *R.In;
+    out.Clear();
+    out.NumberOfLabels = in.NumberOfLabels;
+    std::vector<std::int32_t> map(VAlive.size(), -1);
+    origin.clear();
+    cls.clear();
+    for (std::size_t v = 0; v < VAlive.size(); ++v)
+      if (VAlive[v] && !VT[v].empty())
+      {
+        map[v] = static_cast<std::int32_t>(origin.size());
+        origin.push_back(Origin[v]);
+        cls.push_back(Cls[v]);
+        out.Points.insert(out.Points.end(), &P[3 * v], &P[3 * v] + 3);
+      }
+    for (std::size_t t = 0; t < TAlive.size(); ++t)
+      if (TAlive[t])
+      {
+        for (int k = 0; k < 3; ++k)
+          out.Triangles.push_back(map[T[3 * t + k]]);
+        out.Inner.push_back(R.PatchPairs[TPatch[t]].first);
+        out.Outer.push_back(R.PatchPairs[TPatch[t]].second);
+      }
+    VertexTriangles vt;
+    BuildVertexTriangles(out, vt);
+    ComputeLabelCounts(out, vt);
+  }
+};
+
+/// Vertex classes and the curves of the input.
+void Classify(const InterfaceComplex& in, Reference& R)
+{
+  const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
+  R.In = &in;
+  R.TriPatch.resize(nt);
+  R.TriNormal.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    const auto key = std::make_pair(in.Inner[t], in.Outer[t]);
+    auto it = R.PatchOfPair.find(key);
+    if (it == R.PatchOfPair.end())
+    {
+      it = R.PatchOfPair.emplace(key, static_cast<std::int32_t>(R.PatchPairs.size())).first;
+      R.PatchPairs.push_back(key);
+    }
+    R.TriPatch[t] = it->second;
+    const std::int32_t* q = &in.Triangles[3 * t];
+    R.TriNormal[t] = Unit(Cross(Sub(R.X(q[1]), R.X(q[0])), Sub(R.X(q[2]), R.X(q[0]))));
+  }
+  // Edges with their triangles.
+  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
+  e.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
+      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
+    }
+  std::sort(e.begin(), e.end());
+  std::vector<int> featureCount(np, 0);
+  std::vector<std::int32_t> firstCurve(np, -1);
+  std::vector<std::uint8_t> mixed(np, 0);
+  for (std::size_t i = 0; i < e.size();)
+  {
+    std::size_t j = i;
+    std::vector<std::int32_t> sig;
+    while (j < e.size() && std::get<0>(e[j]) == std::get<0>(e[i]) &&
+      std::get<1>(e[j]) == std::get<1>(e[i]))
+    {
+      sig.push_back(R.TriPatch[std::get<2>(e[j])]);
+      ++j;
+    }
+    const bool feature = !(j - i == 2 && sig[0] == sig[1]);
+    if (feature)
+    {
+      std::sort(sig.begin(), sig.end());
+      sig.erase(std::unique(sig.begin(), sig.end()), sig.end());
+      auto it = R.CurveOfSignature.find(sig);
+      if (it == R.CurveOfSignature.end())
+        it = R.CurveOfSignature
+               .emplace(sig, static_cast<std::int32_t>(R.CurveOfSignature.size()))
+               .first;
+      const std::int32_t a = std::get<0>(e[i]), b = std::get<1>(e[i]);
+      R.Segments.push_back(a);
+      R.Segments.push_back(b);
+      R.SegCurve.push_back(it->second);
+      for (const std::int32_t v : { a, b })
+      {
+        ++featureCount[v];
+        if (firstCurve[v] < 0)
+          firstCurve[v] = it->second;
+        else if (firstCurve[v] != it->second)
+          mixed[v] = 1;
+      }
+    }
+    i = j;
+  }
+  R.Class.assign(np, Fixed);
+  R.ClassId.assign(np, -1);
+  std::vector<std::int32_t> patchOf(np, -2);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int32_t v = in.Triangles[3 * t + k];
+      if (patchOf[v] == -2)
+        patchOf[v] = R.TriPatch[t];
+      else if (patchOf[v] != R.TriPatch[t])
+        patchOf[v] = -1;
+    }
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    if (in.LabelCount.size() == np && in.LabelCount[v] >= 4)
+      continue;
+    if (featureCount[v] == 0 && patchOf[v] >= 0)
+    {
+      R.Class[v] = Surface;
+      R.ClassId[v] = patchOf[v];
+    }
+    else if (featureCount[v] == 2 && !mixed[v])
+    {
+      R.Class[v] = Curve;
+      R.ClassId[v] = firstCurve[v];
+    }
+  }
+}
+
+struct MaterialShape
+{
+  bool Present = false, Closed = false, Manifold = false, Oriented = false;
+  std::int64_t Components = 0, Genus = 0;
+};
+
+std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
+{
+  MaterialTriangles mt;
+  GroupByMaterial(c, mt);
+  std::vector<MaterialShape> out(static_cast<std::size_t>(c.NumberOfLabels) + 1);
+  for (int l = -1; l < c.NumberOfLabels; ++l)
+  {
+    std::vector<std::int64_t> tris;
+    for (std::int64_t q = mt.Begin(l); q < mt.End(l); ++q)
+    {
+      const std::int64_t t = mt.Triangles[q] >> 1;
+      const bool flip = mt.Triangles[q] & 1;
+      const std::int32_t* v = &c.Triangles[3 * t];
+      tris.push_back(v[0]);
+      tris.push_back(flip ? v[2] : v[1]);
+      tris.push_back(flip ? v[1] : v[2]);
+    }
+    MaterialShape& s = out[l + 1];
+    if (tris.empty())
+      continue;
+    const MeshTopology topo = AnalyzeTopology(c.NumberOfPoints(), tris);
+    s.Present = true;
+    s.Closed = topo.Closed();
+    s.Manifold = topo.NonManifoldVertices == 0 && topo.NonManifoldEdges == 0;
+    s.Oriented = topo.MisorientedEdges == 0;
+    s.Components = topo.Components;
+    s.Genus = topo.Genus;
+  }
+  return out;
+}
+
+/// Minimum-norm normal offsets of the patch vertices that bring the kept volumes back.
+void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
+  const std::vector<std::uint8_t>& keep, const std::vector<double>& target)
+{
+  const std::size_t np = c.NumberOfPoints(), nt = c.NumberOfTriangles();
+  const int nl = c.NumberOfLabels + 1;
+  // Patch of each surface vertex (its first triangle's pair).
+  std::map<std::pair<std::int32_t, std::int32_t>, int> patchId;
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  std::vector<int> tp(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    const auto key = std::make_pair(c.Inner[t], c.Outer[t]);
+    auto it = patchId.find(key);
+    if (it == patchId.end())
+    {
+      it = patchId.emplace(key, static_cast<int>(pairs.size())).first;
+      pairs.push_back(key);
+    }
+    tp[t] = it->second;
+  }
+  std::vector<int> vp(np, -1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+      vp[c.Triangles[3 * t + k]] = tp[t];
+  for (int round = 0; round < 6; ++round)
+  {
+    const std::vector<double> V = MaterialVolumes(c);
+    std::vector<double> err(nl, 0.0);
+    double worst = 0;
+    for (int l = 0; l < nl; ++l)
+      if (keep[l] && target[l] != 0)
+      {
+        err[l] = target[l] - V[l];
+        worst = std::max(worst, std::fabs(err[l] / target[l]));
+      }
+    if (worst < 1e-7)
+      return;
+    // g_v: gradient of the Inner volume of the vertex's patch.
+    std::vector<P3> g(np, P3{ 0, 0, 0 });
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      const std::int32_t* q = &c.Triangles[3 * t];
+      auto X = [&](std::int32_t v)
+      { return P3{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] }; };
+      const P3 cr = Scale(Cross(Sub(X(q[1]), X(q[0])), Sub(X(q[2]), X(q[0]))), 1.0 / 6.0);
+      for (int k = 0; k < 3; ++k)
+        g[q[k]] = Add(g[q[k]], cr);
+    }
+    std::vector<double> W(pairs.size(), 0.0);
+    for (std::size_t v = 0; v < np; ++v)
+      if (cls[v] == Surface && vp[v] >= 0)
+        W[vp[v]] += Dot(g[v], g[v]);
+    // M lambda = err over kept labels, M = sum_p W_p a_p a_p^T (a_p: +1 inner, -1 outer).
+    std::vector<int> row(nl, -1);
+    int k = 0;
+    for (int l = 0; l < nl; ++l)
+      if (keep[l])
+        row[l] = k++;
+    std::vector<double> M(static_cast<std::size_t>(k) * k, 0.0), rhs(k, 0.0);
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+    {
+      const int i = row[pairs[p].first + 1], o = row[pairs[p].second + 1];
+      if (i >= 0)
+        M[i * k + i] += W[p];
+      if (o >= 0)
+        M[o * k + o] += W[p];
+      if (i >= 0 && o >= 0)
+      {
+        M[i * k + o] -= W[p];
+        M[o * k + i] -= W[p];
+      }
+    }
+    for (int l = 0; l < nl; ++l)
+      if (row[l] >= 0)
+        rhs[row[l]] = err[l];
+    double diag = 0;
+    for (int i = 0; i < k; ++i)
+      diag = std::max(diag, M[i * k + i]);
+    for (int i = 0; i < k; ++i)
+      M[i * k + i] += 1e-12 * diag + 1e-300;
+    // Gaussian elimination with partial pivoting.
+    std::vector<double> lam = rhs;
+    for (int col = 0; col < k; ++col)
+    {
+      int piv = col;
+      for (int r = col + 1; r < k; ++r)
+        if (std::fabs(M[r * k + col]) > std::fabs(M[piv * k + col]))
+          piv = r;
+      if (piv != col)
+      {
+        for (int j = 0; j < k; ++j)
+          std::swap(M[col * k + j], M[piv * k + j]);
+        std::swap(lam[col], lam[piv]);
+      }
+      const double d = M[col * k + col];
+      if (d == 0)
+        continue;
+      for (int r = col + 1; r < k; ++r)
+      {
+        const double f = M[r * k + col] / d;
+        if (f == 0)
+          continue;
+        for (int j = col; j < k; ++j)
+          M[r * k + j] -= f * M[col * k + j];
+        lam[r] -= f * lam[col];
+      }
+    }
+    for (int col = k - 1; col >= 0; --col)
+    {
+      double s = lam[col];
+      for (int j = col + 1; j < k; ++j)
+        s -= M[col * k + j] * lam[j];
+      lam[col] = M[col * k + col] != 0 ? s / M[col * k + col] : 0;
+    }
+    std::vector<double> sp(pairs.size(), 0.0);
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+    {
+      const int i = row[pairs[p].first + 1], o = row[pairs[p].second + 1];
+      sp[p] = (i >= 0 ? lam[i] : 0) - (o >= 0 ? lam[o] : 0);
+    }
+    for (std::size_t v = 0; v < np; ++v)
+      if (cls[v] == Surface && vp[v] >= 0)
+        for (int q = 0; q < 3; ++q)
+          c.Points[3 * v + q] += sp[vp[v]] * g[v][q];
+  }
+}
+
+} // namespace
+
+RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
+  const ProgressFunction& progress)
+{
+  RemeshResult res;
+  res.InputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
+  res.InputVertices = static_cast<std::int64_t>(c.NumberOfPoints());
+  if (c.NumberOfTriangles() == 0)
+  {
+    res.Valid = true;
+    return res;
+  }
+  const InterfaceComplex input = c; // the reference every vertex is projected onto
+  Reference R;
+  Classify(input, R);
+  double h = p.VoxelSize;
+  if (!(h > 0))
+  {
+    double sum = 0;
+    for (std::size_t t = 0; t < input.NumberOfTriangles(); ++t)
+      for (int k = 0; k < 3; ++k)
+        sum += std::sqrt(Dist2(R.X(input.Triangles[3 * t + k]),
+          R.X(input.Triangles[3 * t + (k + 1) % 3])));
+    h = sum / (3.0 * input.NumberOfTriangles());
+  }
+  const double L = p.TargetEdgeLength * h;
+  {
+    std::vector<double> boxes;
+    const std::size_t nt = input.NumberOfTriangles();
+    boxes.reserve(6 * nt);
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      P3 lo = R.X(input.Triangles[3 * t]), hi = lo;
+      for (int k = 1; k < 3; ++k)
+      {
+        const P3 x = R.X(input.Triangles[3 * t + k]);
+        for (int q = 0; q < 3; ++q)
+        {
+          lo[q] = std::min(lo[q], x[q]);
+          hi[q] = std::max(hi[q], x[q]);
+        }
+      }
+      boxes.insert(boxes.end(), lo.begin(), lo.end());
+      boxes.insert(boxes.end(), hi.begin(), hi.end());
+    }
+    R.TriGrid.Build(boxes, std::max(h, 0.5 * L));
+    boxes.clear();
+    for (std::size_t s = 0; s < R.SegCurve.size(); ++s)
+    {
+      const P3 a = R.X(R.Segments[2 * s]), b = R.X(R.Segments[2 * s + 1]);
+      for (int q = 0; q < 3; ++q)
+        boxes.push_back(std::min(a[q], b[q]));
+      for (int q = 0; q < 3; ++q)
+        boxes.push_back(std::max(a[q], b[q]));
+    }
+    R.SegGrid.Build(boxes, std::max(h, 0.5 * L));
+  }
+  for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
+  {
+    res.FixedVertices += R.Class[v] == Fixed;
+    res.CurveVertices += R.Class[v] == Curve;
+  }
+  const std::vector<double> V0 = MaterialVolumes(input);
+  const int nl = input.NumberOfLabels + 1;
+  std::vector<std::uint8_t> keep(nl, 1);
+  keep[0] = 0;
+  for (const std::int32_t l : p.FreeVolumeLabels)
+    if (l >= 0 && l + 1 < nl)
+      keep[l + 1] = 0;
+  const std::vector<MaterialShape> shape0 = Shapes(input);
+
+  std::vector<std::uint8_t> frozen(input.NumberOfPoints(), 0);
+  const int runs = 1 + std::max(0, p.IntersectionRetries);
+  for (int run = 0; run < runs; ++run)
+  {
+    res.Runs = run + 1;
+    res.Splits = res.Collapses = res.Flips = res.Relaxations = res.RejectedOperations = 0;
+    Remesher m(R, p, res);
+    m.H = h;
+    m.L = L;
+    m.Lo = 0.8 * L;
+    m.Hi = 4.0 / 3.0 * L;
+    m.Guard = p.MinimumAngle;
+    m.Init(frozen);
+    const double span = 0.9 / runs;
+    if (!m.Run(progress, run * span, (run + 0.8) * span))
+    {
+      res.Aborted = true;
+      return res;
+    }
+    std::vector<std::int32_t> origin;
+    std::vector<std::uint8_t> cls;
+    m.Extract(c, origin, cls);
+    if (p.PreserveVolume)
+      CorrectVolumes(c, cls, keep, V0);
+    // Final checks.
+    res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
+    res.OutputVertices = static_cast<std::int64_t>(c.NumberOfPoints());
+    const auto pairs = FindIntersectingTriangles(c.Points, c.Triangles, L);
+    res.Intersections = static_cast<std::int64_t>(pairs.size());
+    if (!pairs.empty() && run + 1 < runs)
+    {
+      // Freeze the input around the intersecting triangles and run again.
+      std::vector<double> bad;
+      for (const auto& st : pairs)
+        for (const std::int32_t t : { st.first, st.second })
+          for (int k = 0; k < 3; ++k)
+          {
+            const double* x = &c.Points[3 * static_cast<std::size_t>(c.Triangles[3 * t + k])];
+            bad.insert(bad.end(), x, x + 3);
+            bad.insert(bad.end(), x, x + 3);
+          }
+      UniformGrid g;
+      const double radius = (2.0 + run) * L;
+      g.Build(bad, radius);
+      for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
+      {
+        if (frozen[v])
+          continue;
+        const P3 x = R.X(static_cast<std::int32_t>(v));
+        for (int r = 0; r <= 1 && !frozen[v]; ++r)
+          g.Ring(x, r,
+            [&](std::int32_t i)
+            {
+              const P3 y{ bad[6 * i], bad[6 * i + 1], bad[6 * i + 2] };
+              if (Dist2(x, y) <= radius * radius)
+                frozen[v] = 1;
+            });
+      }
+      continue;
+    }
+    res.FrozenVertices = std::count(frozen.begin(), frozen.end(), 1);
+    const QualitySummary q = SummarizeQuality(c.Points, c.Triangles);
+    res.MinimumAngle = q.MinimumAngle;
+    {
+      std::int64_t below = 0;
+      for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+      {
+        const std::int32_t* v = &c.Triangles[3 * t];
+        below += MinimumAngle(&c.Points[3 * static_cast<std::size_t>(v[0])],
+                   &c.Points[3 * static_cast<std::size_t>(v[1])],
+                   &c.Points[3 * static_cast<std::size_t>(v[2])]) < 30.0;
+      }
+      res.ShareBelow30Degrees = static_cast<double>(below) / std::max<std::size_t>(1, c.NumberOfTriangles());
+    }
+    const std::vector<double> V = MaterialVolumes(c);
+    res.MaximumRelativeVolumeError = 0;
+    for (int l = 0; l < nl; ++l)
+      if (keep[l] && V0[l] != 0)
+        res.MaximumRelativeVolumeError =
+          std::max(res.MaximumRelativeVolumeError, std::fabs(V[l] - V0[l]) / std::fabs(V0[l]));
+    res.MaximumDistance = 0;
+    for (std::size_t v = 0; v < c.NumberOfPoints(); ++v)
+    {
+      const P3 x{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
+      P3 y;
+      double d2;
+      if (R.NearestOnPatch(x, -1, 4 * h, y, d2))
+        res.MaximumDistance = std::max(res.MaximumDistance, std::sqrt(d2) / h);
+      else
+        res.MaximumDistance = std::max(res.MaximumDistance, 4.0);
+    }
+    const std::vector<MaterialShape> shape = Shapes(c);
+    res.TopologyErrors = 0;
+    for (int l = 0; l < nl; ++l)
+    {
+      const MaterialShape &a = shape0[l], &b = shape[l];
+      if (a.Present != b.Present || (b.Present && (a.Closed && !b.Closed)) ||
+        (b.Present && a.Manifold && !b.Manifold) || (b.Present && a.Oriented && !b.Oriented) ||
+        a.Components != b.Components || a.Genus != b.Genus)
+        ++res.TopologyErrors;
+    }
+    {
+      std::vector<std::uint8_t> seen(input.NumberOfPoints(), 0);
+      for (std::size_t v = 0; v < origin.size(); ++v)
+        if (origin[v] >= 0 && R.Class[origin[v]] == Fixed)
+        {
+          seen[origin[v]] = 1;
+          const P3 a = R.X(origin[v]);
+          const P3 b{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
+          res.MovedJunctionPoints += a != b;
+        }
+      for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
+        res.MovedJunctionPoints += R.Class[v] == Fixed && !seen[v];
+    }
+    break;
+  }
+  std::ostringstream why;
+  if (res.Intersections > 0)
+    why << res.Intersections << " intersecting triangle pairs; ";
+  if (res.TopologyErrors > 0)
+    why << res.TopologyErrors << " materials changed topology; ";
+  if (res.MovedJunctionPoints > 0)
+    why << res.MovedJunctionPoints << " junction points moved or lost; ";
+  if (p.PreserveVolume && res.MaximumRelativeVolumeError > p.VolumeTolerance)
+    why << "a volume is off by " << 100 * res.MaximumRelativeVolumeError << " %; ";
+  if (res.MaximumDistance > p.MaximumDistance)
+    why << "a vertex is " << res.MaximumDistance << " voxels from the input; ";
+  res.Failure = why.str();
+  res.Valid = res.Failure.empty();
+  ReportProgress(progress, 1.0);
+  return res;
+}
+
+} // namespace mm
