@@ -153,6 +153,42 @@
       </IdTypeVectorProperty>
       <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
     </SourceProxy>
+    <SourceProxy name="MultiMaterialRemesh" class="vtkMultiMaterialRemesh" label="Multi-Material Remesh">
+      <Documentation short_help="Conforming isotropic remeshing of shared per-material meshes: fewer, well-shaped triangles, interfaces still shared.">Conforming isotropic remeshing of the shared interface complex as one object (split, collapse, flip, tangential relaxation, projection back onto the input): patches are remeshed within themselves, junction curves as curves, junction points never move. Checked at the end: closed, 2-manifold, oriented, same components and genus, no intersecting triangles, volumes within 0.5 %, every vertex within the maximum distance of the input. A failed check is an error and the input is passed through.</Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources" /><Group name="filters" /></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkMultiBlockDataSet" /></DataTypeDomain>
+        <Documentation>Per-material closed triangle meshes sharing their interfaces, e.g. the Constrained Geometric Flow's output.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="TargetEdgeLength" label="Target Edge Length" command="SetTargetEdgeLength" number_of_elements="1" default_values="2.0">
+        <DoubleRangeDomain name="range" min="0.5" max="100.0" />
+        <Documentation>Target edge length in voxels (edges above 4/3 of it are split, below 4/5 collapsed). Default 2.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="5" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="100" />
+        <Documentation>Rounds of split, collapse, flip and relaxation. Default 5.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MinimumAngle" label="Minimum Angle" command="SetMinimumAngle" number_of_elements="1" default_values="20" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="40" />
+        <Documentation>Quality guard in degrees: no operation takes a triangle's smallest angle below this unless the triangles it replaces were already worse. Default 20.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumDistance" label="Maximum Distance" command="SetMaximumDistance" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.01" max="2.0" />
+        <Documentation>Largest distance of a vertex to the input surface, in voxels, checked at the end. Default 0.5.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="PreserveVolume" label="Preserve Volume" command="SetPreserveVolume" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Correct every material's volume back to the input's (not the background's). Default on.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="FallBackToInput" label="Fall Back To Input" command="SetFallBackToInput" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>When a final check fails, pass the input through (with an error) instead of an empty output. Default on.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BackgroundLabel" label="Background Label" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>The background label: its block has no volume constraint. Default 0.</Documentation>
+      </IdTypeVectorProperty>
+      <Hints><ShowInMenu category="Multi-Material Meshing" /></Hints>
+    </SourceProxy>
     <SourceProxy name="MultiMaterialMesh" class="vtkMultiMaterialMesh" label="Multi-Material Mesh">
       <Documentation short_help="One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.">One click from a label image to smoothed, shared, closed per-material meshes: cures, partition and flow.</Documentation>
       <OutputPort name="Meshes" index="0" />

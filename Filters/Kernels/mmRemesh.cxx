@@ -3,6 +3,7 @@
 #include "mmRemesh.h"
 
 #include "mmMeshChecks.h"
+#include "mmTiming.h"
 
 #include <algorithm>
 #include <array>
@@ -150,6 +151,23 @@ struct UniformGrid
     for (std::size_t i = 0; i < n; ++i)
       visit(i, [&](std::size_t c) { Items[fill[c]++] = static_cast<std::int32_t>(i); });
   }
+  /// Visit the items of the cells that overlap the box of half-width r around p (an item may
+  /// be visited more than once).
+  template <typename F>
+  void Box(const P3& p, double r, F&& f) const
+  {
+    int a[3], b[3];
+    CellOf({ p[0] - r, p[1] - r, p[2] - r }, a);
+    CellOf({ p[0] + r, p[1] + r, p[2] + r }, b);
+    for (int z = a[2]; z <= b[2]; ++z)
+      for (int y = a[1]; y <= b[1]; ++y)
+        for (int x = a[0]; x <= b[0]; ++x)
+        {
+          const std::size_t cell = (static_cast<std::size_t>(z) * N[1] + y) * N[0] + x;
+          for (std::int64_t q = Offsets[cell]; q < Offsets[cell + 1]; ++q)
+            f(Items[q]);
+        }
+  }
   /// Visit the items of the cells within Chebyshev ring r of p's cell.
   template <typename F>
   void Ring(const P3& p, int r, F&& f) const
@@ -192,6 +210,7 @@ struct Reference
   std::vector<std::uint8_t> Class;
   std::vector<std::int32_t> ClassId; // patch (Surface) or curve (Curve) id; -1 for Fixed
   UniformGrid TriGrid, SegGrid;
+  std::vector<double> TriBoxes, SegBoxes; // 6 per item: min, max
 
   P3 X(std::int32_t v) const
   {
@@ -199,18 +218,34 @@ struct Reference
     return { p[0], p[1], p[2] };
   }
 
-  /// Nearest point of the input triangles of `patch` (-1: any) to p, searching up to `radius`.
+  /// Distance squared from p to box i of `boxes` (6 per item).
+  static double BoxDist2(const std::vector<double>& boxes, std::int32_t i, const P3& p)
+  {
+    double d = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double lo = boxes[6 * static_cast<std::size_t>(i) + k],
+                   hi = boxes[6 * static_cast<std::size_t>(i) + 3 + k];
+      const double e = p[k] < lo ? lo - p[k] : p[k] > hi ? p[k] - hi : 0.0;
+      d += e * e;
+    }
+    return d;
+  }
+
+  /// Nearest point of the input triangles of `patch` (-1: any) to p, searching up to `radius`:
+  /// boxes of growing half-width r; a point found within r is the nearest (every triangle
+  /// within r of p overlaps a cell of the box).
   bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
   {
     d2 = std::numeric_limits<double>::max();
-    const int rmax = static_cast<int>(std::ceil(radius / TriGrid.Cell)) + 1;
     bool found = false;
-    for (int r = 0; r <= rmax; ++r)
+    for (double r = 0.25 * TriGrid.Cell;; r *= 2)
     {
-      TriGrid.Ring(p, r,
+      const double rr = std::min(r, radius);
+      TriGrid.Box(p, rr,
         [&](std::int32_t t)
         {
-          if (patch >= 0 && TriPatch[t] != patch)
+          if ((patch >= 0 && TriPatch[t] != patch) || BoxDist2(TriBoxes, t, p) >= d2)
             return;
           const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
           const P3 q = ClosestOnTriangle(p, X(tri[0]), X(tri[1]), X(tri[2]));
@@ -222,8 +257,7 @@ struct Reference
             found = true;
           }
         });
-      // Everything within r cells of p's cell has been seen.
-      if (found && std::sqrt(d2) <= r * TriGrid.Cell)
+      if ((found && d2 <= rr * rr) || rr >= radius)
         break;
     }
     return found && d2 <= radius * radius;
@@ -232,14 +266,14 @@ struct Reference
   bool NearestOnCurve(const P3& p, std::int32_t curve, double radius, P3& out) const
   {
     double d2 = std::numeric_limits<double>::max();
-    const int rmax = static_cast<int>(std::ceil(radius / SegGrid.Cell)) + 1;
     bool found = false;
-    for (int r = 0; r <= rmax; ++r)
+    for (double r = 0.25 * SegGrid.Cell;; r *= 2)
     {
-      SegGrid.Ring(p, r,
+      const double rr = std::min(r, radius);
+      SegGrid.Box(p, rr,
         [&](std::int32_t s)
         {
-          if (SegCurve[s] != curve)
+          if (SegCurve[s] != curve || BoxDist2(SegBoxes, s, p) >= d2)
             return;
           const P3 q = ClosestOnSegment(p, X(Segments[2 * s]), X(Segments[2 * s + 1]));
           const double e = Dist2(p, q);
@@ -250,7 +284,7 @@ struct Reference
             found = true;
           }
         });
-      if (found && std::sqrt(d2) <= r * SegGrid.Cell)
+      if ((found && d2 <= rr * rr) || rr >= radius)
         break;
     }
     return found && d2 <= radius * radius;
@@ -800,6 +834,8 @@ struct Remesher
   {
     std::vector<std::pair<std::int32_t, std::int32_t>> edges;
     const int n = Par.Iterations;
+    // MM_REMESH_TIMING=1 prints the phases to stderr.
+    PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     for (int it = 0; it < n; ++it)
     {
       auto report = [&](int phase)
@@ -828,6 +864,7 @@ struct Remesher
             ++Res.RejectedOperations;
         }
       }
+      timer.Lap("split");
       if (!report(1))
         return false;
       // Collapse short edges, shortest first.
@@ -852,6 +889,7 @@ struct Remesher
             ++Res.RejectedOperations;
         }
       }
+      timer.Lap("collapse");
       if (!report(2))
         return false;
       // Flips that raise the smallest angle.
@@ -862,6 +900,7 @@ struct Remesher
           if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
             ++Res.Flips;
       }
+      timer.Lap("flip");
       if (!report(3))
         return false;
       // Tangential relaxation with projection.
@@ -869,6 +908,7 @@ struct Remesher
         for (std::size_t v = 0; v < VAlive.size(); ++v)
           if (VAlive[v] && Relax(static_cast<std::int32_t>(v)))
             ++Res.Relaxations;
+      timer.Lap("relax");
     }
     // Clean-up: triangles still below the guard get flips and relaxations around them.
     for (int pass = 0; pass < 3; ++pass)
@@ -899,6 +939,7 @@ struct Remesher
       if (!any)
         break;
     }
+    timer.Lap("clean-up");
     return ReportProgress(progress, hi);
   }
 
@@ -1070,8 +1111,25 @@ std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
 
 /// Minimum-norm normal offsets of the patch vertices that bring the kept volumes back.
 void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
-  const std::vector<std::uint8_t>& keep, const std::vector<double>& target)
+  const std::vector<std::uint8_t>& keep, const std::vector<double>& target, double guard)
 {
+  VertexTriangles vt;
+  BuildVertexTriangles(c, vt);
+  std::vector<std::uint8_t> movable(c.NumberOfPoints());
+  for (std::size_t v = 0; v < movable.size(); ++v)
+    movable[v] = cls[v] == Surface;
+  auto X = [&](std::int32_t v)
+  { return P3{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] }; };
+  auto ringMin = [&](std::size_t v)
+  {
+    double m = 180;
+    for (std::int64_t q = vt.Offsets[v]; q < vt.Offsets[v + 1]; ++q)
+    {
+      const std::int32_t* t = &c.Triangles[3 * static_cast<std::size_t>(vt.Triangles[q])];
+      m = std::min(m, MinAngle(X(t[0]), X(t[1]), X(t[2])));
+    }
+    return m;
+  };
   const std::size_t np = c.NumberOfPoints(), nt = c.NumberOfTriangles();
   const int nl = c.NumberOfLabels + 1;
   // Patch of each surface vertex (its first triangle's pair).
@@ -1111,16 +1169,14 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
     for (std::size_t t = 0; t < nt; ++t)
     {
       const std::int32_t* q = &c.Triangles[3 * t];
-      auto X = [&](std::int32_t v)
-      { return P3{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] }; };
       const P3 cr = Scale(Cross(Sub(X(q[1]), X(q[0])), Sub(X(q[2]), X(q[0]))), 1.0 / 6.0);
       for (int k = 0; k < 3; ++k)
         g[q[k]] = Add(g[q[k]], cr);
     }
     std::vector<double> W(pairs.size(), 0.0);
     for (std::size_t v = 0; v < np; ++v)
-      if (cls[v] == Surface && vp[v] >= 0)
-        W[vp[v]] += Dot(g[v], g[v]);
+      if (movable[v] && vp[v] >= 0)
+        W[vp[v]] += Norm(g[v]);
     // M lambda = err over kept labels, M = sum_p W_p a_p a_p^T (a_p: +1 inner, -1 outer).
     std::vector<int> row(nl, -1);
     int k = 0;
@@ -1189,10 +1245,23 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
       const int i = row[pairs[p].first + 1], o = row[pairs[p].second + 1];
       sp[p] = (i >= 0 ? lam[i] : 0) - (o >= 0 ? lam[o] : 0);
     }
+    // Unit normal offsets, one vertex at a time; a vertex whose move would take a triangle's
+    // smallest angle below the guard stays (and no longer moves).
     for (std::size_t v = 0; v < np; ++v)
-      if (cls[v] == Surface && vp[v] >= 0)
-        for (int q = 0; q < 3; ++q)
-          c.Points[3 * v + q] += sp[vp[v]] * g[v][q];
+    {
+      if (!movable[v] || vp[v] < 0)
+        continue;
+      const double before = ringMin(v);
+      const P3 old = X(static_cast<std::int32_t>(v));
+      const P3 n = Unit(g[v]);
+      for (int q = 0; q < 3; ++q)
+        c.Points[3 * v + q] += sp[vp[v]] * n[q];
+      if (ringMin(v) < std::min(guard, before))
+      {
+        std::copy(old.begin(), old.end(), &c.Points[3 * v]);
+        movable[v] = 0;
+      }
+    }
   }
 }
 
@@ -1242,7 +1311,8 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
       boxes.insert(boxes.end(), lo.begin(), lo.end());
       boxes.insert(boxes.end(), hi.begin(), hi.end());
     }
-    R.TriGrid.Build(boxes, std::max(h, 0.5 * L));
+    R.TriGrid.Build(boxes, h);
+    R.TriBoxes = boxes;
     boxes.clear();
     for (std::size_t s = 0; s < R.SegCurve.size(); ++s)
     {
@@ -1252,7 +1322,8 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
       for (int q = 0; q < 3; ++q)
         boxes.push_back(std::max(a[q], b[q]));
     }
-    R.SegGrid.Build(boxes, std::max(h, 0.5 * L));
+    R.SegGrid.Build(boxes, h);
+    R.SegBoxes = boxes;
   }
   for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
   {
@@ -1289,14 +1360,17 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
     }
     std::vector<std::int32_t> origin;
     std::vector<std::uint8_t> cls;
+    PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     m.Extract(c, origin, cls);
     if (p.PreserveVolume)
-      CorrectVolumes(c, cls, keep, V0);
+      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle);
+    timer.Lap("extract and volume correction");
     // Final checks.
     res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
     res.OutputVertices = static_cast<std::int64_t>(c.NumberOfPoints());
     const auto pairs = FindIntersectingTriangles(c.Points, c.Triangles, L);
     res.Intersections = static_cast<std::int64_t>(pairs.size());
+    timer.Lap(("intersections (" + std::to_string(pairs.size()) + " pairs)").c_str());
     if (!pairs.empty() && run + 1 < runs)
     {
       // Freeze the input around the intersecting triangles and run again.
@@ -1310,7 +1384,7 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
             bad.insert(bad.end(), x, x + 3);
           }
       UniformGrid g;
-      const double radius = (2.0 + run) * L;
+      const double radius = (3.0 + run) * L;
       g.Build(bad, radius);
       for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
       {
@@ -1359,6 +1433,7 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
       else
         res.MaximumDistance = std::max(res.MaximumDistance, 4.0);
     }
+    timer.Lap("quality and distance");
     const std::vector<MaterialShape> shape = Shapes(c);
     res.TopologyErrors = 0;
     for (int l = 0; l < nl; ++l)
@@ -1382,6 +1457,7 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
       for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
         res.MovedJunctionPoints += R.Class[v] == Fixed && !seen[v];
     }
+    timer.Lap("topology");
     break;
   }
   std::ostringstream why;

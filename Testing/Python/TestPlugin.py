@@ -7,7 +7,7 @@ from paraview.simple import (LoadPlugin, TrivialProducer, servermanager, OpenDat
 plugin = sys.argv[1]
 LoadPlugin(plugin, remote=False, ns=globals())
 names = ['TinyRegionCure', 'NonManifoldCure', 'MultiMaterialPartition', 'ConstrainedGeometricFlow',
-         'MultiMaterialMesh', 'MultiMaterialMeshQuality']
+         'MultiMaterialMesh', 'MultiMaterialMeshQuality', 'MultiMaterialRemesh']
 for n in names:
     assert n in globals(), 'missing proxy ' + n
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -38,6 +38,12 @@ flow.NumberOfIterations = 10
 q = MultiMaterialMeshQuality(Input=flow)
 q.UpdatePipeline()
 check(servermanager.Fetch(q), 4)
+# The remesh on the flow's output keeps the four closed materials.
+remesh = MultiMaterialRemesh(Input=flow)
+remesh.TargetEdgeLength = 2.0
+qr = MultiMaterialMeshQuality(Input=remesh)
+qr.UpdatePipeline()
+check(servermanager.Fetch(qr), 4)
 
 # Issue 16 item 6: after the one-click filter has run once, the four-step chain built in one
 # expression gets a stale default array ('GlobalIds', not in its input) from ParaView; the

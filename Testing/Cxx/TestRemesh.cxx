@@ -1,0 +1,455 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkMultiMaterialRemesh on small label volumes whose result can be reasoned about (a cube split
+// in two, three slabs, a junction of 4 materials, a one-voxel sheet) and on Brodmann: after
+// cure, partition, flow and remesh, every material closed, 2-manifold and oriented with the
+// topology of its input, every interface triangle in both materials with opposite orientation,
+// no intersecting pair (test-side search), volumes within 0.5 %, junction points in place,
+// smallest angle >= 20 degrees, every vertex within 0.5 voxel of the input surface, fewer
+// triangles, the same bytes on a second run and with 1 or 2 kernel threads. Error paths too.
+#include "mmIntersections.h"
+#include "mmMeshChecker.h"
+#include "mmPhantoms.h"
+#include "mmTestHelpers.h"
+
+#include "Kernels/mmMeshChecks.h"
+#include "Kernels/mmParallel.h"
+
+#include "vtkCellArray.h"
+#include "vtkConstrainedGeometricFlow.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialPartition.h"
+#include "vtkMultiMaterialRemesh.h"
+#include "vtkNIFTIImageReader.h"
+#include "vtkNew.h"
+#include "vtkNonManifoldCure.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace
+{
+using mmtest::Mesh;
+using P3 = std::array<double, 3>;
+
+vtkSmartPointer<vtkImageData> ToImage(const mmdata::LabelVolume& v)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(v.Dims[0], v.Dims[1], v.Dims[2]);
+  img->GetPointData()->SetScalars(mmtest::MakeIntLabels(v));
+  return img;
+}
+
+/// cure -> partition -> flow -> remesh.
+struct Chain
+{
+  vtkNew<vtkNonManifoldCure> Cure;
+  vtkNew<vtkMultiMaterialPartition> Partition;
+  vtkNew<vtkConstrainedGeometricFlow> Flow;
+  vtkNew<vtkMultiMaterialRemesh> Remesh;
+  Chain(vtkImageData* img, double edgeLength, long long minRegion = 1)
+  {
+    this->Cure->SetInputData(img);
+    this->Cure->SetMinimumRegionSize(minRegion);
+    this->Partition->SetInputConnection(this->Cure->GetOutputPort());
+    this->Flow->SetInputConnection(this->Partition->GetOutputPort(0));
+    this->Remesh->SetInputConnection(this->Flow->GetOutputPort());
+    this->Remesh->SetTargetEdgeLength(edgeLength);
+  }
+};
+
+std::vector<Mesh> Meshes(vtkMultiBlockDataSet* mb)
+{
+  std::vector<Mesh> out(mb->GetNumberOfBlocks());
+  for (unsigned b = 0; b < mb->GetNumberOfBlocks(); ++b)
+    EXPECT_TRUE(mmtest::ExtractTriangles(vtkPolyData::SafeDownCast(mb->GetBlock(b)), out[b]));
+  return out;
+}
+
+double BlockLabel(vtkMultiBlockDataSet* mb, unsigned b)
+{
+  vtkDataArray* a = vtkPolyData::SafeDownCast(mb->GetBlock(b))->GetFieldData()->GetArray("Label");
+  return a ? a->GetComponent(0, 0) : -1;
+}
+
+P3 At(const Mesh& m, std::int64_t v)
+{
+  return { m.Points[3 * v], m.Points[3 * v + 1], m.Points[3 * v + 2] };
+}
+
+/// A triangle as its three corners, rotated so the smallest comes first (orientation kept).
+std::array<P3, 3> Key(const P3& a, const P3& b, const P3& c)
+{
+  std::array<P3, 3> k{ a, b, c };
+  const int m = (k[1] < k[0] && k[1] < k[2]) ? 1 : (k[2] < k[0] && k[2] < k[1]) ? 2 : 0;
+  std::rotate(k.begin(), k.begin() + m, k.end());
+  return k;
+}
+
+double SmallestAngle(const P3& a, const P3& b, const P3& c)
+{
+  auto angle = [](const P3& o, const P3& p, const P3& q)
+  {
+    const P3 u{ p[0] - o[0], p[1] - o[1], p[2] - o[2] }, v{ q[0] - o[0], q[1] - o[1], q[2] - o[2] };
+    const double d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    const double nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    const double nv = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    return std::acos(std::max(-1.0, std::min(1.0, d / (nu * nv)))) * 180.0 / M_PI;
+  };
+  return std::min({ angle(a, b, c), angle(b, c, a), angle(c, a, b) });
+}
+
+/// Distance from p to triangle (a, b, c), test-side: the plane when the foot is inside,
+/// else the nearest edge.
+double PointTriangleDistance(const P3& p, const P3& a, const P3& b, const P3& c)
+{
+  auto sub = [](const P3& x, const P3& y) { return P3{ x[0] - y[0], x[1] - y[1], x[2] - y[2] }; };
+  auto dot = [](const P3& x, const P3& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  auto cross = [](const P3& x, const P3& y)
+  { return P3{ x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0] }; };
+  auto segment = [&](const P3& u, const P3& w)
+  {
+    const P3 d = sub(w, u);
+    const double l2 = dot(d, d);
+    const double t = l2 > 0 ? std::max(0.0, std::min(1.0, dot(sub(p, u), d) / l2)) : 0.0;
+    const P3 q{ u[0] + t * d[0], u[1] + t * d[1], u[2] + t * d[2] };
+    return std::sqrt(dot(sub(p, q), sub(p, q)));
+  };
+  const P3 n = cross(sub(b, a), sub(c, a));
+  const double nn = dot(n, n);
+  if (nn > 0)
+  {
+    const double s = dot(sub(p, a), n) / nn;
+    const P3 f{ p[0] - s * n[0], p[1] - s * n[1], p[2] - s * n[2] };
+    const bool inside = dot(cross(sub(b, a), sub(f, a)), n) >= 0 &&
+      dot(cross(sub(c, b), sub(f, b)), n) >= 0 && dot(cross(sub(a, c), sub(f, c)), n) >= 0;
+    if (inside)
+      return std::fabs(s) * std::sqrt(nn);
+  }
+  return std::min({ segment(a, b), segment(b, c), segment(c, a) });
+}
+
+/// Sorted Euler characteristics of a mesh's components (its topology, component by component).
+std::vector<std::int64_t> Topology(const Mesh& m)
+{
+  const auto r = mmcheck::CheckTriangleMesh(
+    m.Points.data(), m.NumberOfPoints(), m.Triangles.data(), m.NumberOfTriangles());
+  std::vector<std::int64_t> e;
+  for (const auto& c : r.Surface.Components)
+    e.push_back(c.Euler());
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
+struct Figures
+{
+  std::int64_t TrianglesBefore = 0, TrianglesAfter = 0;
+  double MinimumAngle = 180, WorstVolumeError = 0, MaximumDistance = 0;
+};
+
+/// Every guarantee of the remesh, checked test-side. `before`: the flow's output.
+Figures CheckRemesh(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, double voxel,
+  bool bruteForceDistance = true)
+{
+  Figures f;
+  EXPECT_EQ(before->GetNumberOfBlocks(), after->GetNumberOfBlocks());
+  if (before->GetNumberOfBlocks() != after->GetNumberOfBlocks())
+    return f;
+  const std::vector<Mesh> m0 = Meshes(before), m1 = Meshes(after);
+  std::map<double, unsigned> blockOf;
+  for (unsigned b = 0; b < m1.size(); ++b)
+    blockOf[BlockLabel(after, b)] = b;
+  std::map<unsigned, std::set<std::array<P3, 3>>> reversed; // block -> triangles it must hold
+  for (unsigned b = 0; b < m1.size(); ++b)
+  {
+    SCOPED_TRACE("block " + std::to_string(b));
+    const Mesh& m = m1[b];
+    f.TrianglesBefore += static_cast<std::int64_t>(m0[b].NumberOfTriangles());
+    f.TrianglesAfter += static_cast<std::int64_t>(m.NumberOfTriangles());
+    const auto r = mmcheck::CheckTriangleMesh(
+      m.Points.data(), m.NumberOfPoints(), m.Triangles.data(), m.NumberOfTriangles());
+    EXPECT_TRUE(r.Ok()) << r.Surface;
+    EXPECT_EQ(Topology(m0[b]), Topology(m)) << "components / genus changed";
+    const auto r0 = mmcheck::CheckTriangleMesh(m0[b].Points.data(), m0[b].NumberOfPoints(),
+      m0[b].Triangles.data(), m0[b].NumberOfTriangles());
+    if (BlockLabel(after, b) != 0) // the background's volume is free
+    {
+      const double e = std::fabs(r.SignedVolume - r0.SignedVolume) / std::fabs(r0.SignedVolume);
+      EXPECT_LE(e, 0.005);
+      f.WorstVolumeError = std::max(f.WorstVolumeError, e);
+    }
+    // Shared interfaces: a triangle of this block with (this, other) in BoundaryLabels is in
+    // the other block, reversed.
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(after->GetBlock(b));
+    vtkDataArray* bl = pd->GetCellData()->GetArray("BoundaryLabels");
+    EXPECT_NE(bl, nullptr);
+    if (!bl)
+      return f;
+    for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+    {
+      const P3 a = At(m, m.Triangles[3 * t]), c1 = At(m, m.Triangles[3 * t + 1]),
+               c2 = At(m, m.Triangles[3 * t + 2]);
+      f.MinimumAngle = std::min(f.MinimumAngle, SmallestAngle(a, c1, c2));
+    }
+    for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+    {
+      const double other = bl->GetComponent(static_cast<vtkIdType>(t), 1);
+      EXPECT_EQ(bl->GetComponent(static_cast<vtkIdType>(t), 0), BlockLabel(after, b));
+      const auto it = blockOf.find(other);
+      if (it == blockOf.end())
+        continue; // the outside of a generic multiblock
+      const P3 a = At(m, m.Triangles[3 * t]), c1 = At(m, m.Triangles[3 * t + 1]),
+               c2 = At(m, m.Triangles[3 * t + 2]);
+      reversed[it->second].insert(Key(a, c2, c1)); // must be in the other block
+    }
+  }
+  // Every interface triangle is in the other block, reversed.
+  {
+    std::int64_t missing = 0;
+    for (const auto& kv : reversed)
+    {
+      std::set<std::array<P3, 3>> owned;
+      const Mesh& m = m1[kv.first];
+      for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+        owned.insert(Key(At(m, m.Triangles[3 * t]), At(m, m.Triangles[3 * t + 1]),
+          At(m, m.Triangles[3 * t + 2])));
+      for (const auto& k : kv.second)
+        missing += owned.count(k) == 0;
+    }
+    EXPECT_EQ(missing, 0) << "interface triangles not shared with opposite orientation";
+  }
+  EXPECT_EQ(mmcheck::CountIntersections(m1, 2.0 * voxel), 0);
+  EXPECT_GE(f.MinimumAngle, 20.0 - 1e-6);
+  EXPECT_LT(f.TrianglesAfter, f.TrianglesBefore);
+  // Junction points (LabelCount >= 4 in the flow's output) are all there, unmoved.
+  {
+    std::set<P3> outPoints;
+    for (const Mesh& m : m1)
+      for (std::size_t v = 0; v < m.NumberOfPoints(); ++v)
+        outPoints.insert(At(m, static_cast<std::int64_t>(v)));
+    std::int64_t lost = 0, junctions = 0;
+    for (unsigned b = 0; b < m0.size(); ++b)
+    {
+      vtkPolyData* pd = vtkPolyData::SafeDownCast(before->GetBlock(b));
+      vtkDataArray* lc = pd->GetPointData()->GetArray("LabelCount");
+      EXPECT_NE(lc, nullptr);
+      if (!lc)
+        continue;
+      for (vtkIdType v = 0; v < pd->GetNumberOfPoints(); ++v)
+        if (lc->GetComponent(v, 0) >= 4)
+        {
+          ++junctions;
+          lost += outPoints.count(At(m0[b], v)) == 0;
+        }
+    }
+    EXPECT_EQ(lost, 0) << "of " << junctions << " junction point entries";
+  }
+  // Every vertex within 0.5 voxel of the input surface (brute force over the input).
+  if (bruteForceDistance)
+    for (unsigned b = 0; b < m1.size(); ++b)
+    {
+      const Mesh &in = m0[b], &out = m1[b];
+      for (std::size_t v = 0; v < out.NumberOfPoints(); ++v)
+      {
+        const P3 p = At(out, static_cast<std::int64_t>(v));
+        double d = 1e300;
+        for (std::size_t t = 0; t < in.NumberOfTriangles() && d > 1e-12; ++t)
+          d = std::min(d, PointTriangleDistance(p, At(in, in.Triangles[3 * t]),
+                            At(in, in.Triangles[3 * t + 1]), At(in, in.Triangles[3 * t + 2])));
+        f.MaximumDistance = std::max(f.MaximumDistance, d / voxel);
+      }
+    }
+  EXPECT_LE(f.MaximumDistance, 0.5);
+  return f;
+}
+
+/// All points and connectivity of every block, as bytes.
+std::string Bytes(vtkMultiBlockDataSet* mb)
+{
+  std::string s;
+  for (unsigned b = 0; b < mb->GetNumberOfBlocks(); ++b)
+  {
+    Mesh m;
+    EXPECT_TRUE(mmtest::ExtractTriangles(vtkPolyData::SafeDownCast(mb->GetBlock(b)), m));
+    s.append(reinterpret_cast<const char*>(m.Points.data()), m.Points.size() * sizeof(double));
+    s.append(reinterpret_cast<const char*>(m.Triangles.data()),
+      m.Triangles.size() * sizeof(std::int64_t));
+  }
+  return s;
+}
+
+/// Run the chain on `v`, check everything, print the figures; the flow's output and the
+/// remeshed bytes for determinism checks.
+Figures RunAndCheck(const mmdata::LabelVolume& v, double edgeLength, std::string* bytes = nullptr)
+{
+  auto img = ToImage(v);
+  Chain c(img, edgeLength);
+  vtkNew<mmtest::ErrorObserver> errors;
+  mmtest::Watch(c.Remesh, errors);
+  c.Remesh->Update();
+  EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+  EXPECT_TRUE(c.Remesh->GetValid());
+  const Figures f = CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0);
+  std::cout << "  triangles " << f.TrianglesBefore << " -> " << f.TrianglesAfter
+            << ", smallest angle " << f.MinimumAngle << ", worst volume error "
+            << 100 * f.WorstVolumeError << " %, max distance " << f.MaximumDistance
+            << " voxel\n";
+  if (bytes)
+    *bytes = Bytes(c.Remesh->GetOutput());
+  return f;
+}
+
+mmdata::LabelVolume Box(int n)
+{
+  return mmdata::LabelVolume(n, n, n, 0);
+}
+
+void Fill(mmdata::LabelVolume& v, int x0, int x1, int y0, int y1, int z0, int z1, int label)
+{
+  for (int k = z0; k < z1; ++k)
+    for (int j = y0; j < y1; ++j)
+      for (int i = x0; i < x1; ++i)
+        v.Labels[v.Index(i, j, k)] = label;
+}
+
+TEST(Remesh, CubeSplitInTwo)
+{
+  mmdata::LabelVolume v = Box(16);
+  Fill(v, 2, 8, 2, 14, 2, 14, 1);
+  Fill(v, 8, 14, 2, 14, 2, 14, 2);
+  RunAndCheck(v, 2.0);
+}
+
+TEST(Remesh, ThreeSlabs)
+{
+  mmdata::LabelVolume v = Box(16);
+  Fill(v, 2, 14, 2, 14, 2, 6, 1);
+  Fill(v, 2, 14, 2, 14, 6, 10, 2);
+  Fill(v, 2, 14, 2, 14, 10, 14, 3);
+  RunAndCheck(v, 2.0);
+}
+
+TEST(Remesh, JunctionOfFourMaterials)
+{
+  mmdata::LabelVolume v = Box(16);
+  Fill(v, 2, 8, 2, 8, 2, 14, 1);
+  Fill(v, 8, 14, 2, 8, 2, 14, 2);
+  Fill(v, 2, 8, 8, 14, 2, 14, 3);
+  Fill(v, 8, 14, 8, 14, 2, 14, 4);
+  RunAndCheck(v, 2.0);
+}
+
+TEST(Remesh, OneVoxelSheet)
+{
+  // A one-voxel sheet of material 2 between two blocks of 1 and 3, and a free one-voxel plate.
+  mmdata::LabelVolume v = Box(18);
+  Fill(v, 2, 16, 2, 16, 2, 6, 1);
+  Fill(v, 2, 16, 2, 16, 6, 7, 2);
+  Fill(v, 2, 16, 2, 16, 7, 11, 3);
+  Fill(v, 3, 15, 3, 15, 14, 15, 4);
+  RunAndCheck(v, 2.0);
+}
+
+TEST(Remesh, EdgeLengthsAndDeterminism)
+{
+  mmdata::LabelVolume v = Box(20);
+  Fill(v, 2, 18, 2, 18, 2, 18, 1);
+  Fill(v, 6, 14, 6, 14, 6, 14, 2); // a cube inside a cube
+  Fill(v, 9, 18, 9, 18, 9, 18, 3); // and a third material cutting into both
+  const int saved = mm::GetNumberOfThreads();
+  std::string one, again, two;
+  mm::SetNumberOfThreads(1);
+  const Figures f15 = RunAndCheck(v, 1.5, &one);
+  RunAndCheck(v, 1.5, &again);
+  mm::SetNumberOfThreads(2);
+  RunAndCheck(v, 1.5, &two);
+  mm::SetNumberOfThreads(saved);
+  EXPECT_TRUE(one == again) << "two runs differ";
+  EXPECT_TRUE(one == two) << "1 and 2 threads differ";
+  const Figures f3 = RunAndCheck(v, 3.0);
+  EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
+}
+
+TEST(Remesh, EmptyAndBadInput)
+{
+  {
+    vtkNew<vtkMultiBlockDataSet> empty;
+    vtkNew<vtkMultiMaterialRemesh> r;
+    vtkNew<mmtest::ErrorObserver> errors;
+    mmtest::Watch(r, errors);
+    r->SetInputData(empty);
+    r->Update();
+    EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+    EXPECT_EQ(r->GetOutput()->GetNumberOfBlocks(), 0u);
+  }
+  {
+    // Adaptive is not implemented: an error, not a silent isotropic result.
+    vtkNew<vtkMultiBlockDataSet> empty;
+    vtkNew<vtkMultiMaterialRemesh> r;
+    vtkNew<mmtest::ErrorObserver> errors;
+    mmtest::Watch(r, errors);
+    r->SetInputData(empty);
+    r->AdaptiveOn();
+    r->Update();
+    EXPECT_GT(errors->Errors, 0);
+  }
+  {
+    // A block with a quad: refused.
+    vtkNew<vtkPoints> pts;
+    for (int i = 0; i < 4; ++i)
+      pts->InsertNextPoint(i & 1, i >> 1, 0);
+    vtkNew<vtkCellArray> cells;
+    const vtkIdType quad[4] = { 0, 1, 3, 2 };
+    cells->InsertNextCell(4, quad);
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(pts);
+    pd->SetPolys(cells);
+    vtkNew<vtkMultiBlockDataSet> mb;
+    mb->SetBlock(0, pd);
+    vtkNew<vtkMultiMaterialRemesh> r;
+    vtkNew<mmtest::ErrorObserver> errors;
+    mmtest::Watch(r, errors);
+    r->SetInputData(mb);
+    r->Update();
+    EXPECT_GT(errors->Errors, 0);
+  }
+}
+
+TEST(Remesh, Brodmann)
+{
+  const std::string path = std::string(MM_ATLAS_DIR) + "/brodmann.nii.gz";
+  if (!std::ifstream(path).good())
+    GTEST_SKIP() << path << " missing (apt-get install mricron-data)";
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  Chain c(reader->GetOutput(), 2.0, 64);
+  vtkNew<mmtest::ErrorObserver> errors;
+  mmtest::Watch(c.Remesh, errors);
+  c.Remesh->Update();
+  EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+  ASSERT_TRUE(c.Remesh->GetValid());
+  EXPECT_EQ(c.Remesh->GetNumberOfIntersections(), 0);
+  // The brute-force distance is quadratic: the filter's own grid figure is checked instead.
+  EXPECT_LE(c.Remesh->GetMaximumDistanceDone(), 0.5);
+  const Figures f = CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0, false);
+  std::cout << "  Brodmann at 2 voxels: triangles (per-material sum) " << f.TrianglesBefore
+            << " -> " << f.TrianglesAfter << ", smallest angle " << f.MinimumAngle << ", below 30: "
+            << 100 * c.Remesh->GetShareBelow30Degrees() << " %, worst volume error "
+            << 100 * f.WorstVolumeError << " %, max distance "
+            << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
+  // The target: at most a quarter of the voxel-face mesh's 1,230,068 triangles.
+  EXPECT_LE(f.TrianglesAfter, 307517);
+}
+} // namespace
