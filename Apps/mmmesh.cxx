@@ -16,6 +16,7 @@
 
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
+#include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialRemesh.h"
 #include "vtkImageData.h"
 #include "vtkLogger.h"
@@ -398,8 +399,16 @@ int Run(int argc, char* argv[])
   }
   report.Cure = o.Cure ? mesh->GetCureFilter() : nullptr;
   report.Flow = o.Smooth ? mesh->GetFlowFilter() : nullptr;
-  report.Meshes = meshes;
+  report.Meshes = mesh->GetOutput(); // the flow's figures (field data)
   report.Quality = mesh->GetQuality();
+  vtkNew<vtkMultiMaterialMeshQuality> remeshQuality;
+  if (o.EdgeLength > 0)
+  {
+    // "materials" and the summary describe what is written: the remeshed meshes.
+    remeshQuality->SetInputData(meshes);
+    remeshQuality->Update();
+    report.Quality = remeshQuality->GetOutput();
+  }
   report.LabelTables = tables;
   report.NamedMaterials = mesh->GetPartitionFilter()->GetNumberOfNamedMaterials();
   report.LabelTableWarnings = tableWarnings->Lines;

@@ -6,6 +6,8 @@
 #include "mmTiming.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -1384,7 +1386,7 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
             bad.insert(bad.end(), x, x + 3);
           }
       UniformGrid g;
-      const double radius = (3.0 + run) * L;
+      const double radius = (2.0 + run) * L;
       g.Build(bad, radius);
       for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
       {
@@ -1415,6 +1417,27 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
                    &c.Points[3 * static_cast<std::size_t>(v[2])]) < 30.0;
       }
       res.ShareBelow30Degrees = static_cast<double>(below) / std::max<std::size_t>(1, c.NumberOfTriangles());
+      if (std::getenv("MM_REMESH_TIMING"))
+      {
+        std::int64_t nearJunction = 0, hist[7] = { 0, 0, 0, 0, 0, 0, 0 };
+        for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+        {
+          const std::int32_t* v = &c.Triangles[3 * t];
+          const double a = MinimumAngle(&c.Points[3 * static_cast<std::size_t>(v[0])],
+            &c.Points[3 * static_cast<std::size_t>(v[1])],
+            &c.Points[3 * static_cast<std::size_t>(v[2])]);
+          if (a < 30.0)
+          {
+            nearJunction += cls[v[0]] != Surface || cls[v[1]] != Surface || cls[v[2]] != Surface;
+            ++hist[std::min(6, static_cast<int>(a / 5))];
+          }
+        }
+        std::fprintf(stderr, "remesh: %lld below 30 deg, %lld of them touch a curve or a junction point; by 5 deg: %lld %lld %lld %lld %lld %lld\n",
+          static_cast<long long>(below), static_cast<long long>(nearJunction),
+          static_cast<long long>(hist[0]), static_cast<long long>(hist[1]),
+          static_cast<long long>(hist[2]), static_cast<long long>(hist[3]),
+          static_cast<long long>(hist[4]), static_cast<long long>(hist[5]));
+      }
     }
     const std::vector<double> V = MaterialVolumes(c);
     res.MaximumRelativeVolumeError = 0;
