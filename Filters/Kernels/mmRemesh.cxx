@@ -306,6 +306,8 @@ struct Remesher
   double H = 1;             // voxel size
   double L = 2, Lo = 1.6, Hi = 2.67; // world units
   double Guard = 20;
+  double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
+  double OpGuard = 20;    // the guard in force
   RemeshResult& Res;
 
   std::vector<double> P;
@@ -428,6 +430,12 @@ struct Remesher
     P3 A, B, C;
     P3 Before, Ref;
   };
+  mutable std::int64_t GuardWhy[4] = { 0, 0, 0, 0 };
+  bool Count(int k) const
+  {
+    ++GuardWhy[k];
+    return false;
+  }
   /// The guards of every operation.
   bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
   {
@@ -438,12 +446,14 @@ struct Remesher
       const P3 n = Cross(Sub(c.B, c.A), Sub(c.C, c.A));
       const double len = Norm(n);
       if (len <= tiny)
-        return false;
+        return Count(0);
       const P3 u = Scale(n, 1.0 / len);
-      if (Dot(u, c.Before) < 0.5 || Dot(u, c.Ref) < 0.2)
-        return false;
+      if (Dot(u, c.Before) < 0.5)
+        return Count(1);
+      if (Dot(u, c.Ref) < 0.2)
+        return Count(2);
       if (MinAngle(c.A, c.B, c.C) < need)
-        return false;
+        return Count(3);
     }
     return true;
   }
@@ -521,7 +531,7 @@ struct Remesher
       cands.push_back({ u, m, o, before, TRef[t] });
       cands.push_back({ m, w, o, before, TRef[t] });
     }
-    if (!Acceptable(cands, MinAngleOf(e), Guard))
+    if (!Acceptable(cands, MinAngleOf(e), OpGuard))
       return false;
     const std::int32_t mv = static_cast<std::int32_t>(VAlive.size());
     P.insert(P.end(), m.begin(), m.end());
@@ -557,32 +567,38 @@ struct Remesher
   }
 
   //------------------------------------------------------------------ collapse
+  std::int64_t Why[8] = { 0, 0, 0, 0, 0, 0, 0, 0 }; // collapse refusals by reason
+  bool Reject(int why)
+  {
+    ++Why[why];
+    return false;
+  }
   /// Collapse a into b, the kept vertex b ending at x.
   bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
   {
     if (Cls[a] == Fixed || Frozen[a] || Frozen[b])
-      return false;
+      return Reject(0);
     std::vector<std::int32_t> e;
     EdgeTris(a, b, e);
     if (e.empty())
-      return false;
+      return Reject(0);
     const bool feature = IsFeature(e);
     if (Cls[a] == Curve)
     {
       if (!feature || Cls[b] == Surface)
-        return false;
+        return Reject(0);
       if (Cls[b] == Curve && Id[b] != Id[a])
-        return false;
+        return Reject(0);
       if (CurveOf(e) != Id[a])
-        return false;
+        return Reject(0);
     }
     else if (feature)
-      return false;
+      return Reject(0);
     const bool moveB = x != X(b);
     if (moveB && Cls[b] == Fixed)
-      return false;
+      return Reject(0);
     if (AnyFrozen(VT[a]) || (moveB && AnyFrozen(VT[b])))
-      return false;
+      return Reject(0);
     // Link condition: the common neighbours of a and b are the opposite vertices of the edge.
     std::vector<std::int32_t> na, nb, common, opposite;
     Neighbours(a, na);
@@ -595,18 +611,19 @@ struct Remesher
           opposite.push_back(Tri(t)[k]);
     std::sort(opposite.begin(), opposite.end());
     if (std::adjacent_find(opposite.begin(), opposite.end()) != opposite.end())
-      return false;
+      return Reject(1);
     if (common != opposite)
-      return false;
-    // A curve shorter than 4 edges would degenerate.
+      return Reject(1);
+    // A curve loop of 3 edges (a-b, a-o, b-o all on curves) would degenerate.
     if (Cls[a] == Curve)
       for (const std::int32_t o : opposite)
         if (Cls[o] != Surface)
         {
-          std::vector<std::int32_t> oa;
+          std::vector<std::int32_t> oa, ob;
           EdgeTris(a, o, oa);
-          if (IsFeature(oa))
-            return false;
+          EdgeTris(b, o, ob);
+          if (IsFeature(oa) && IsFeature(ob))
+            return Reject(2);
         }
     // No patch may vanish.
     {
@@ -615,17 +632,17 @@ struct Remesher
         ++lost[TPatch[t]];
       for (const auto& kv : lost)
         if (PatchTriangles[kv.first] - kv.second < 2)
-          return false;
+          return Reject(3);
     }
     // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
     // link condition; no edge may grow longer than Hi.
     for (const std::int32_t v : na)
       if (v != b && Dist2(X(v), x) > Hi * Hi)
-        return false;
+        return Reject(4);
     if (moveB)
       for (const std::int32_t v : nb)
         if (v != a && Dist2(X(v), x) > Hi * Hi)
-          return false;
+          return Reject(4);
     std::vector<Candidate> cands;
     std::vector<std::int32_t> changed;
     auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
@@ -643,8 +660,8 @@ struct Remesher
     }
     std::vector<std::int32_t> old = changed;
     old.insert(old.end(), e.begin(), e.end());
-    if (!Acceptable(cands, MinAngleOf(old), Guard))
-      return false;
+    if (!Acceptable(cands, MinAngleOf(old), OpGuard))
+      return Reject(5);
     // No triangle may become a copy of another.
     for (const std::int32_t t : VT[a])
     {
@@ -660,7 +677,7 @@ struct Remesher
         std::array<std::int32_t, 3> r{ Tri(u)[0], Tri(u)[1], Tri(u)[2] };
         std::sort(r.begin(), r.end());
         if (r == s)
-          return false;
+          return Reject(6);
       }
     }
     // Apply.
@@ -747,7 +764,7 @@ struct Remesher
     const P3 m1 = Unit(Cross(Sub(xa, xc), Sub(xd, xc))), m2 = Unit(Cross(Sub(xb, xd), Sub(xc, xd)));
     if (Dot(m1, m2) < 0.5 || Dot(m1, before) < 0.7 || Dot(m2, before) < 0.7)
       return false;
-    if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, Guard))
+    if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, OpGuard))
       return false;
     // (a, b, c), (b, a, d) -> (c, a, d), (d, b, c)
     const std::int32_t q1[3] = { c, a, d }, q2[3] = { d, b, c };
@@ -822,7 +839,7 @@ struct Remesher
         auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
         cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
       }
-      if (Acceptable(cands, oldMin, Guard))
+      if (Acceptable(cands, oldMin, OpGuard))
       {
         SetX(v, y);
         return true;
@@ -840,6 +857,7 @@ struct Remesher
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     for (int it = 0; it < n; ++it)
     {
+      OpGuard = it < n - 2 ? std::min(Guard, EarlyGuard) : Guard;
       auto report = [&](int phase)
       { return ReportProgress(progress, lo + (hi - lo) * (it * 4 + phase) / (4.0 * n)); };
       if (!report(0))
@@ -891,6 +909,14 @@ struct Remesher
             ++Res.RejectedOperations;
         }
       }
+      if (std::getenv("MM_REMESH_TIMING"))
+        std::fprintf(stderr,
+          "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard %lld copy %lld\n",
+          (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3], (long long)Why[4],
+          (long long)Why[5], (long long)Why[6]);
+      if (std::getenv("MM_REMESH_TIMING"))
+        std::fprintf(stderr, "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle %lld\n",
+          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2], (long long)GuardWhy[3]);
       timer.Lap("collapse");
       if (!report(2))
         return false;
@@ -912,8 +938,10 @@ struct Remesher
             ++Res.Relaxations;
       timer.Lap("relax");
     }
-    // Clean-up: triangles still below the guard get flips and relaxations around them.
-    for (int pass = 0; pass < 3; ++pass)
+    // Clean-up: triangles still below the guard get flips, the collapse of their shortest
+    // edge and relaxations around them (each only if no triangle gets worse).
+    OpGuard = Guard;
+    for (int pass = 0; pass < 5; ++pass)
     {
       Edges(edges);
       bool any = false;
@@ -931,6 +959,16 @@ struct Remesher
         if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= Guard)
           continue;
         const std::int32_t vs[3] = { q[0], q[1], q[2] };
+        int shortest = 0;
+        for (int k = 1; k < 3; ++k)
+          if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) < Dist2(X(vs[shortest]), X(vs[(shortest + 1) % 3])))
+            shortest = k;
+        if (TryCollapse(vs[shortest], vs[(shortest + 1) % 3]))
+        {
+          ++Res.Collapses;
+          any = true;
+          continue;
+        }
         for (const std::int32_t v : vs)
           if (Relax(v))
           {
@@ -960,7 +998,7 @@ struct Remesher
       {
         map[v] = static_cast<std::int32_t>(origin.size());
         origin.push_back(Origin[v]);
-        cls.push_back(Cls[v]);
+        cls.push_back(Frozen[v] ? static_cast<std::uint8_t>(Fixed) : Cls[v]); // frozen: kept
         out.Points.insert(out.Points.end(), &P[3 * v], &P[3 * v] + 3);
       }
     for (std::size_t t = 0; t < TAlive.size(); ++t)
@@ -1353,6 +1391,7 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
     m.Lo = 0.8 * L;
     m.Hi = 4.0 / 3.0 * L;
     m.Guard = p.MinimumAngle;
+    m.EarlyGuard = p.MinimumAngle;
     m.Init(frozen);
     const double span = 0.9 / runs;
     if (!m.Run(progress, run * span, (run + 0.8) * span))

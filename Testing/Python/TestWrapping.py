@@ -31,6 +31,23 @@ for r in range(t.GetNumberOfRows()):
     assert abs(float(row['RelativeVolumeError'])) < 0.005, row
     assert float(row['MinimumAngle']) >= 15.0, row
 assert flow.GetNumberOfRemainingIntersections() == 0
+# The remesh, wrapped like the others: fewer triangles, the same four closed materials.
+from multimaterial import vtkMultiMaterialRemesh  # noqa: E402
+remesh = vtkMultiMaterialRemesh()
+remesh.SetInputConnection(flow.GetOutputPort())
+remesh.SetTargetEdgeLength(2.0)
+remesh.Update()
+assert remesh.GetValid()
+assert remesh.GetNumberOfOutputTriangles() < remesh.GetNumberOfInputTriangles()
+qr = vtkMultiMaterialMeshQuality()
+qr.SetInputConnection(remesh.GetOutputPort())
+qr.Update()
+assert qr.GetOutput().GetNumberOfRows() == 4
+for r in range(qr.GetOutput().GetNumberOfRows()):
+    t2 = qr.GetOutput()
+    row = {t2.GetColumnName(c): t2.GetValue(r, c).ToString() for c in range(t2.GetNumberOfColumns())}
+    assert int(row['Closed']) == 1 and int(row['MisorientedEdges']) == 0, row
+    assert abs(float(row['RelativeVolumeError'])) < 0.005, row
 # The one-click filter is the stage chain: the same blocks (names, labels, points and
 # triangles, bit for bit) as vtkNonManifoldCure -> vtkMultiMaterialPartition ->
 # vtkConstrainedGeometricFlow with the same parameters; its stage parameters are the stages'.
