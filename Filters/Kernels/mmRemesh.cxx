@@ -762,7 +762,7 @@ struct Remesher
     const P3 before = Unit(Add(n1, n2));
     const P3 ref = Unit(Add(TRef[t1], TRef[t2]));
     const P3 m1 = Unit(Cross(Sub(xa, xc), Sub(xd, xc))), m2 = Unit(Cross(Sub(xb, xd), Sub(xc, xd)));
-    if (Dot(m1, m2) < 0.5 || Dot(m1, before) < 0.7 || Dot(m2, before) < 0.7)
+    if (Dot(m1, m2) < 0.5 || Dot(m1, before) < 0.5 || Dot(m2, before) < 0.5)
       return false;
     if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, OpGuard))
       return false;
@@ -1458,7 +1458,7 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
       res.ShareBelow30Degrees = static_cast<double>(below) / std::max<std::size_t>(1, c.NumberOfTriangles());
       if (std::getenv("MM_REMESH_TIMING"))
       {
-        std::int64_t nearJunction = 0, hist[7] = { 0, 0, 0, 0, 0, 0, 0 };
+        std::int64_t nearJunction = 0, allJunction = 0, hist[7] = { 0, 0, 0, 0, 0, 0, 0 };
         for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
         {
           const std::int32_t* v = &c.Triangles[3 * t];
@@ -1468,9 +1468,11 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
           if (a < 30.0)
           {
             nearJunction += cls[v[0]] != Surface || cls[v[1]] != Surface || cls[v[2]] != Surface;
+            allJunction += cls[v[0]] != Surface && cls[v[1]] != Surface && cls[v[2]] != Surface;
             ++hist[std::min(6, static_cast<int>(a / 5))];
           }
         }
+        std::fprintf(stderr, "remesh: %lld with all 3 corners on curves or junction points\n", static_cast<long long>(allJunction));
         std::fprintf(stderr, "remesh: %lld below 30 deg, %lld of them touch a curve or a junction point; by 5 deg: %lld %lld %lld %lld %lld %lld\n",
           static_cast<long long>(below), static_cast<long long>(nearJunction),
           static_cast<long long>(hist[0]), static_cast<long long>(hist[1]),
