@@ -25,7 +25,9 @@
  * vertices projected onto the nearest input triangle of their patch, curve vertices onto the
  * nearest input segment of their curve; uniform grids).
  *
- * After the loop: per-material volume correction (normal offsets of patch vertices, the minimum
+ * After the rounds, a clean-up: every triangle still below the guard gets flips, the collapse of
+ * its shortest edge and relaxations of its corners (each only when no triangle gets worse).
+ * Then: per-material volume correction (normal offsets of patch vertices, the minimum
  * norm solution of the linear volume constraints over the patches, a few rounds), then the final
  * checks. If some triangles intersect, the remesh is run again from the input with every
  * operation forbidden near them (the input there is kept), up to a few times. The result says
