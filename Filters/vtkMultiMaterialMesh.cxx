@@ -15,6 +15,7 @@
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
+#include "vtkMultiMaterialRemesh.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkObjectFactory.h"
 #include "vtkTable.h"
@@ -61,6 +62,10 @@ vtkNonManifoldCure* vtkMultiMaterialMesh::GetCureFilter()
 vtkMultiMaterialPartition* vtkMultiMaterialMesh::GetPartitionFilter()
 {
   return this->PartitionFilter;
+}
+vtkMultiMaterialRemesh* vtkMultiMaterialMesh::GetRemeshFilter()
+{
+  return this->RemeshFilter;
 }
 vtkConstrainedGeometricFlow* vtkMultiMaterialMesh::GetFlowFilter()
 {
@@ -119,7 +124,8 @@ vtkMTimeType vtkMultiMaterialMesh::StagesMTime()
   vtkMTimeType t = 0;
   for (vtkObject* stage :
     { static_cast<vtkObject*>(this->CureFilter), static_cast<vtkObject*>(this->PartitionFilter),
-      static_cast<vtkObject*>(this->FlowFilter), static_cast<vtkObject*>(this->QualityFilter) })
+      static_cast<vtkObject*>(this->FlowFilter), static_cast<vtkObject*>(this->QualityFilter),
+      static_cast<vtkObject*>(this->RemeshFilter) })
     t = std::max(t, stage->GetMTime());
   return t;
 }
@@ -188,6 +194,7 @@ int vtkMultiMaterialMesh::RequestData(
   vtkImageData* labels = vtkImageData::GetData(outputVector, 1);
   vtkTable* quality = vtkTable::GetData(outputVector, 2);
   this->CureTime = this->PartitionTime = this->FlowTime = this->QualityTime = 0;
+  this->RemeshTime = 0;
   if (!input || !output || !labels || !quality)
   {
     vtkErrorMacro("Input must be vtkImageData; outputs are vtkMultiBlockDataSet, vtkImageData "
@@ -226,9 +233,20 @@ int vtkMultiMaterialMesh::RequestData(
   {
     this->FlowFilter->SetInputData(meshes);
     this->FlowFilter->SetBackgroundLabel(this->BackgroundLabel);
-    if (!this->RunStage(this->FlowFilter, 0.45, 0.95, this->FlowTime, piece, pieces))
+    const bool remesh = this->RemeshEdgeLength > 0;
+    if (!this->RunStage(
+          this->FlowFilter, 0.45, remesh ? 0.7 : 0.95, this->FlowTime, piece, pieces))
       return this->GetAbortExecute() ? 1 : 0;
     meshes = this->FlowFilter->GetOutput();
+    if (remesh)
+    {
+      this->RemeshFilter->SetInputData(meshes);
+      this->RemeshFilter->SetTargetEdgeLength(std::max(0.5, this->RemeshEdgeLength));
+      this->RemeshFilter->SetBackgroundLabel(this->BackgroundLabel);
+      if (!this->RunStage(this->RemeshFilter, 0.7, 0.95, this->RemeshTime, piece, pieces))
+        return this->GetAbortExecute() ? 1 : 0;
+      meshes = this->RemeshFilter->GetOutput();
+    }
   }
   output->ShallowCopy(meshes);
   if (this->ComputeQuality)
@@ -249,6 +267,8 @@ void vtkMultiMaterialMesh::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Cure: " << this->Cure << "\n";
   os << indent << "Smooth: " << this->Smooth << "\n";
   os << indent << "ComputeQuality: " << this->ComputeQuality << "\n";
+  os << indent << "RemeshEdgeLength: " << this->RemeshEdgeLength << "\n";
+  os << indent << "RemeshTime: " << this->RemeshTime << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "CureTime: " << this->CureTime << "\n";
   os << indent << "PartitionTime: " << this->PartitionTime << "\n";
@@ -262,4 +282,6 @@ void vtkMultiMaterialMesh::PrintSelf(ostream& os, vtkIndent indent)
   this->FlowFilter->PrintSelf(os, indent.GetNextIndent());
   os << indent << "QualityFilter:\n";
   this->QualityFilter->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "RemeshFilter:\n";
+  this->RemeshFilter->PrintSelf(os, indent.GetNextIndent());
 }

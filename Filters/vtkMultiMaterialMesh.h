@@ -23,8 +23,13 @@
  *   loops); the input's labels when Cure is off;
  * - 2: the quality table of vtkMultiMaterialMeshQuality (empty when ComputeQuality is off).
  *
+ * With RemeshEdgeLength > 0 (and Smooth on) the flow's output is then remeshed by
+ * vtkMultiMaterialRemesh (GetRemeshFilter()) and port 0 holds its output (rebuilt blocks, same
+ * structure), port 2 its quality.
+ *
  * A stage's error is reported as this filter's error with the stage's message; abort and
- * progress are passed through (the cures 0-30 %, partition 30-45 %, flow 45-95 %).
+ * progress are passed through (the cures 0-30 %, partition 30-45 %, flow 45-95 %; with the
+ * remesh: flow 45-70 %, remesh 70-95 %).
  *
  * Pieces (MPI, streaming): the filter is global. It asks its input for the whole extent, piece
  * 0 of 1, no ghost levels, whatever it is asked for. Piece 0 (and a request for 1 piece) runs
@@ -52,6 +57,7 @@ class vtkConstrainedGeometricFlow;
 class vtkImageData;
 class vtkMultiMaterialMeshQuality;
 class vtkMultiMaterialPartition;
+class vtkMultiMaterialRemesh;
 class vtkNonManifoldCure;
 class vtkTable;
 
@@ -68,6 +74,7 @@ public:
   vtkMultiMaterialPartition* GetPartitionFilter();
   vtkConstrainedGeometricFlow* GetFlowFilter();
   vtkMultiMaterialMeshQuality* GetQualityFilter();
+  vtkMultiMaterialRemesh* GetRemeshFilter();
   ///@}
 
   ///@{
@@ -82,6 +89,14 @@ public:
   vtkSetMacro(Smooth, bool);
   vtkGetMacro(Smooth, bool);
   vtkBooleanMacro(Smooth, bool);
+  ///@}
+
+  ///@{
+  /// Remesh the flow's output with vtkMultiMaterialRemesh at this target edge length, in voxels
+  /// (0: no remeshing; values in (0, 0.5) count as 0.5). Needs Smooth on. Default 0 (off);
+  /// range [0, 100].
+  vtkSetClampMacro(RemeshEdgeLength, double, 0.0, 100.0);
+  vtkGetMacro(RemeshEdgeLength, double);
   ///@}
 
   ///@{
@@ -134,6 +149,7 @@ public:
   vtkGetMacro(CureTime, double);
   vtkGetMacro(PartitionTime, double);
   vtkGetMacro(FlowTime, double);
+  vtkGetMacro(RemeshTime, double);
   vtkGetMacro(QualityTime, double);
   ///@}
 
@@ -152,10 +168,12 @@ protected:
   bool Cure = true;
   bool Smooth = true;
   bool ComputeQuality = true;
+  double RemeshEdgeLength = 0;
   vtkTypeInt64 BackgroundLabel = 0;
   double CureTime = 0;
   double PartitionTime = 0;
   double FlowTime = 0;
+  double RemeshTime = 0;
   double QualityTime = 0;
 
 private:
@@ -171,6 +189,7 @@ private:
   vtkNew<vtkMultiMaterialPartition> PartitionFilter;
   vtkNew<vtkConstrainedGeometricFlow> FlowFilter;
   vtkNew<vtkMultiMaterialMeshQuality> QualityFilter;
+  vtkNew<vtkMultiMaterialRemesh> RemeshFilter;
   /// The stages' latest modification time once RequestData had set them up: later changes are
   /// the user's.
   vtkMTimeType StageSetUpTime = 0;

@@ -222,6 +222,10 @@
         <BooleanDomain name="bool" />
         <Documentation>Run the constrained geometric flow. Default on; off outputs the voxel-face meshes.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="RemeshEdgeLength" label="Remesh Edge Length" command="SetRemeshEdgeLength" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0.0" max="100.0" />
+        <Documentation>Remesh the smoothed meshes (Multi-Material Remesh) toward this edge length in voxels: fewer, well-shaped triangles, interfaces still shared. 0 (default): no remeshing. Needs Smooth.</Documentation>
+      </DoubleVectorProperty>
       <StringVectorProperty name="LabelTableFileName" label="Label Table File Name" command="SetLabelTableFileName" number_of_elements="1" default_values="">
         <FileListDomain name="files" />
         <Documentation>Optional label table naming and colouring the materials: MRIcron names (ID NAME ...), MRIcron .lut (768 bytes), ITK-SNAP label descriptions, FreeSurfer or 3D Slicer colour tables (ID NAME R G B A); several files separated by ';' (e.g. aal.nii.txt;aal.nii.lut). Blocks are named after the labels and get field data LabelName and Color (RGB 0-255). A bad table warns and never stops the meshing. Empty: none.</Documentation>

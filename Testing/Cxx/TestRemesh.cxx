@@ -19,6 +19,7 @@
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMultiBlockDataSet.h"
+#include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialPartition.h"
 #include "vtkMultiMaterialRemesh.h"
 #include "vtkNIFTIImageReader.h"
@@ -379,6 +380,36 @@ TEST(Remesh, EdgeLengthsAndDeterminism)
   EXPECT_TRUE(one == two) << "1 and 2 threads differ";
   const Figures f3 = RunAndCheck(v, 3.0);
   EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
+}
+
+TEST(Remesh, OneClickFilter)
+{
+  // RemeshEdgeLength on the one-click filter: port 0 is the remesh of its own flow's output,
+  // byte for byte as the remesh filter run by hand on it; off (0) leaves the flow's output.
+  mmdata::LabelVolume v = Box(16);
+  Fill(v, 2, 8, 2, 14, 2, 14, 1);
+  Fill(v, 8, 14, 2, 14, 2, 14, 2);
+  auto img = ToImage(v);
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(img);
+  mesh->Update();
+  const std::string flowOnly = Bytes(mesh->GetOutput());
+  mesh->SetRemeshEdgeLength(2.0);
+  vtkNew<mmtest::ErrorObserver> errors;
+  mmtest::Watch(mesh, errors);
+  mesh->Update();
+  EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+  EXPECT_GT(mesh->GetRemeshTime(), 0.0);
+  vtkNew<vtkMultiMaterialRemesh> byHand;
+  byHand->SetInputData(mesh->GetFlowFilter()->GetOutput());
+  byHand->SetTargetEdgeLength(2.0);
+  byHand->Update();
+  EXPECT_TRUE(Bytes(mesh->GetOutput()) == Bytes(byHand->GetOutput()));
+  EXPECT_FALSE(Bytes(mesh->GetOutput()) == flowOnly);
+  CheckRemesh(mesh->GetFlowFilter()->GetOutput(), mesh->GetOutput(), 1.0);
+  mesh->SetRemeshEdgeLength(0);
+  mesh->Update();
+  EXPECT_TRUE(Bytes(mesh->GetOutput()) == flowOnly);
 }
 
 TEST(Remesh, EmptyAndBadInput)
