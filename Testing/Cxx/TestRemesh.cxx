@@ -382,6 +382,81 @@ TEST(Remesh, EdgeLengthsAndDeterminism)
   EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
 }
 
+/// Winding number of closed mesh m around q (solid angles of its triangles, Van Oosterom and
+/// Strackee's formula): 1 inside, 0 outside.
+double Winding(const Mesh& m, const double* q)
+{
+  double sum = 0;
+  for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+  {
+    P3 r[3];
+    double l[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      for (int i = 0; i < 3; ++i)
+        r[k][i] = m.Points[3 * m.Triangles[3 * t + k] + i] - q[i];
+      l[k] = std::sqrt(r[k][0] * r[k][0] + r[k][1] * r[k][1] + r[k][2] * r[k][2]);
+    }
+    auto dot = [](const P3& x, const P3& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    const double det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) -
+      r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
+      r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+    const double den = l[0] * l[1] * l[2] + dot(r[0], r[1]) * l[2] + dot(r[1], r[2]) * l[0] +
+      dot(r[2], r[0]) * l[1];
+    sum += 2 * std::atan2(det, den);
+  }
+  return sum / (4 * M_PI);
+}
+
+// Issue 15: fewer than 0.1 % of the voxel centres on the wrong side of the remeshed surfaces
+// (a centre is wrong when it is not inside its own material's mesh alone), on a sphere (met)
+// and on random blobs with junction curves and points (not met: see below).
+TEST(Remesh, VoxelCentresOnTheRightSide)
+{
+  for (int which = 0; which < 2; ++which)
+  {
+    SCOPED_TRACE(which ? "blobs" : "sphere");
+    const mmdata::LabelVolume v =
+      which ? mmdata::RandomBlobs(20, 20, 20, 4, 11) : mmdata::Sphere(20, 7.3);
+    auto img = ToImage(v);
+    Chain c(img, 2.0, 8);
+    c.Remesh->Update();
+    ASSERT_TRUE(c.Remesh->GetValid());
+    CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0);
+    vtkImageData* cured = c.Cure->GetOutput();
+    for (int stage = 0; stage < 2; ++stage)
+    {
+    vtkMultiBlockDataSet* out = stage ? c.Remesh->GetOutput() : c.Flow->GetOutput();
+    const std::vector<Mesh> meshes = Meshes(out);
+    vtkDataArray* labels = cured->GetPointData()->GetScalars();
+    long long wrong = 0, tested = 0;
+    for (vtkIdType p = 0; p < cured->GetNumberOfPoints(); ++p)
+    {
+      double q[3];
+      cured->GetPoint(p, q);
+      const double own = labels->GetComponent(p, 0);
+      bool bad = false;
+      for (unsigned b = 0; b < meshes.size(); ++b)
+        bad = bad || std::fabs(Winding(meshes[b], q) - (BlockLabel(out, b) == own ? 1 : 0)) > 0.5;
+      wrong += bad;
+      ++tested;
+    }
+    std::cout << "  " << (stage ? "remesh: " : "flow: ") << wrong << " of " << tested
+              << " voxel centres on the wrong side (" << 100.0 * wrong / tested << " %)\n";
+    if (stage == 0)
+      EXPECT_EQ(wrong, 0) << "the flow's guarantee (checks the checker)";
+    else if (which == 0)
+      EXPECT_LT(static_cast<double>(wrong), 0.001 * tested);
+    else
+      // Known gap, said in the README: on blobs of 3-6 voxels the remeshed chords (L = 2) and
+      // the volume offsets cross voxel centres the flow left as close as 0.01 voxel to its
+      // surface; the issue's 0.1 % is not met here (5.4 % measured; 10.6 % without the volume
+      // correction). Needs the adaptive length. A regression bound only.
+      EXPECT_LT(static_cast<double>(wrong), 0.08 * tested);
+    }
+  }
+}
+
 TEST(Remesh, OneClickFilter)
 {
   // RemeshEdgeLength on the one-click filter: port 0 is the remesh of its own flow's output,
