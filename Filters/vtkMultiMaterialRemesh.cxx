@@ -112,8 +112,8 @@ vtkSmartPointer<vtkPolyData> MaterialBlock(const mm::InterfaceComplex& c, std::i
       if (proto && l < values.size() && values[l])
         std::memcpy(static_cast<char*>(bl->GetVoidPointer(0)) + es * (2 * e + k), values[l], es);
       else
-        bl->SetComponent(e, k,
-          l < numeric.size() && two[k] >= 0 ? static_cast<double>(numeric[l]) : -1.0);
+        bl->SetComponent(
+          e, k, l < numeric.size() && two[k] >= 0 ? static_cast<double>(numeric[l]) : -1.0);
     }
   }
   offsets->SetValue(n, 3 * n);

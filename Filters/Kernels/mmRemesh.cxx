@@ -6,10 +6,10 @@
 #include "mmTiming.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -303,7 +303,7 @@ struct Remesher
 {
   const Reference& R;
   const RemeshParameters& Par;
-  double H = 1;             // voxel size
+  double H = 1;                      // voxel size
   double L = 2, Lo = 1.6, Hi = 2.67; // world units
   double Guard = 20;
   double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
@@ -603,8 +603,7 @@ struct Remesher
     std::vector<std::int32_t> na, nb, common, opposite;
     Neighbours(a, na);
     Neighbours(b, nb);
-    std::set_intersection(
-      na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
     for (const std::int32_t t : e)
       for (int k = 0; k < 3; ++k)
         if (Tri(t)[k] != a && Tri(t)[k] != b)
@@ -911,12 +910,16 @@ struct Remesher
       }
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
-          "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard %lld copy %lld\n",
-          (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3], (long long)Why[4],
-          (long long)Why[5], (long long)Why[6]);
+          "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard "
+          "%lld copy %lld\n",
+          (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3],
+          (long long)Why[4], (long long)Why[5], (long long)Why[6]);
       if (std::getenv("MM_REMESH_TIMING"))
-        std::fprintf(stderr, "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle %lld\n",
-          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2], (long long)GuardWhy[3]);
+        std::fprintf(stderr,
+          "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle "
+          "%lld\n",
+          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
+          (long long)GuardWhy[3]);
       timer.Lap("collapse");
       if (!report(2))
         return false;
@@ -961,7 +964,8 @@ struct Remesher
         const std::int32_t vs[3] = { q[0], q[1], q[2] };
         int shortest = 0;
         for (int k = 1; k < 3; ++k)
-          if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) < Dist2(X(vs[shortest]), X(vs[(shortest + 1) % 3])))
+          if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) <
+            Dist2(X(vs[shortest]), X(vs[(shortest + 1) % 3])))
             shortest = k;
         if (TryCollapse(vs[shortest], vs[(shortest + 1) % 3]))
         {
@@ -984,8 +988,8 @@ struct Remesher
   }
 
   /// Compact into `out`; origins of the kept vertices.
-  void Extract(InterfaceComplex& out, std::vector<std::int32_t>& origin,
-    std::vector<std::uint8_t>& cls) const
+  void Extract(
+    InterfaceComplex& out, std::vector<std::int32_t>& origin, std::vector<std::uint8_t>& cls) const
   {
     const InterfaceComplex& in = *R.In;
     out.Clear();
@@ -1065,8 +1069,7 @@ void Classify(const InterfaceComplex& in, Reference& R)
       sig.erase(std::unique(sig.begin(), sig.end()), sig.end());
       auto it = R.CurveOfSignature.find(sig);
       if (it == R.CurveOfSignature.end())
-        it = R.CurveOfSignature
-               .emplace(sig, static_cast<std::int32_t>(R.CurveOfSignature.size()))
+        it = R.CurveOfSignature.emplace(sig, static_cast<std::int32_t>(R.CurveOfSignature.size()))
                .first;
       const std::int32_t a = std::get<0>(e[i]), b = std::get<1>(e[i]);
       R.Segments.push_back(a);
@@ -1158,8 +1161,9 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
   std::vector<std::uint8_t> movable(c.NumberOfPoints());
   for (std::size_t v = 0; v < movable.size(); ++v)
     movable[v] = cls[v] == Surface;
-  auto X = [&](std::int32_t v)
-  { return P3{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] }; };
+  auto X = [&](std::int32_t v) {
+    return P3{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
+  };
   auto ringMin = [&](std::size_t v)
   {
     double m = 180;
@@ -1307,8 +1311,8 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
 
 } // namespace
 
-RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
-  const ProgressFunction& progress)
+RemeshResult RemeshComplex(
+  InterfaceComplex& c, const RemeshParameters& p, const ProgressFunction& progress)
 {
   RemeshResult res;
   res.InputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
@@ -1327,8 +1331,8 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
     double sum = 0;
     for (std::size_t t = 0; t < input.NumberOfTriangles(); ++t)
       for (int k = 0; k < 3; ++k)
-        sum += std::sqrt(Dist2(R.X(input.Triangles[3 * t + k]),
-          R.X(input.Triangles[3 * t + (k + 1) % 3])));
+        sum += std::sqrt(
+          Dist2(R.X(input.Triangles[3 * t + k]), R.X(input.Triangles[3 * t + (k + 1) % 3])));
     h = sum / (3.0 * input.NumberOfTriangles());
   }
   const double L = p.TargetEdgeLength * h;
@@ -1455,7 +1459,8 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
                    &c.Points[3 * static_cast<std::size_t>(v[1])],
                    &c.Points[3 * static_cast<std::size_t>(v[2])]) < 30.0;
       }
-      res.ShareBelow30Degrees = static_cast<double>(below) / std::max<std::size_t>(1, c.NumberOfTriangles());
+      res.ShareBelow30Degrees =
+        static_cast<double>(below) / std::max<std::size_t>(1, c.NumberOfTriangles());
       if (std::getenv("MM_REMESH_TIMING"))
       {
         std::int64_t nearJunction = 0, allJunction = 0, hist[7] = { 0, 0, 0, 0, 0, 0, 0 };
@@ -1472,8 +1477,11 @@ RemeshResult RemeshComplex(InterfaceComplex& c, const RemeshParameters& p,
             ++hist[std::min(6, static_cast<int>(a / 5))];
           }
         }
-        std::fprintf(stderr, "remesh: %lld with all 3 corners on curves or junction points\n", static_cast<long long>(allJunction));
-        std::fprintf(stderr, "remesh: %lld below 30 deg, %lld of them touch a curve or a junction point; by 5 deg: %lld %lld %lld %lld %lld %lld\n",
+        std::fprintf(stderr, "remesh: %lld with all 3 corners on curves or junction points\n",
+          static_cast<long long>(allJunction));
+        std::fprintf(stderr,
+          "remesh: %lld below 30 deg, %lld of them touch a curve or a junction point; by 5 deg: "
+          "%lld %lld %lld %lld %lld %lld\n",
           static_cast<long long>(below), static_cast<long long>(nearJunction),
           static_cast<long long>(hist[0]), static_cast<long long>(hist[1]),
           static_cast<long long>(hist[2]), static_cast<long long>(hist[3]),

@@ -80,18 +80,18 @@ struct RemeshResult
   std::int64_t Splits = 0, Collapses = 0, Flips = 0, Relaxations = 0;
   std::int64_t RejectedOperations = 0; ///< Operations refused by a guard.
   std::int64_t FixedVertices = 0, CurveVertices = 0;
-  int Runs = 0;                       ///< 1 + re-runs with frozen neighbourhoods.
-  std::int64_t FrozenVertices = 0;    ///< Input vertices kept as they were in the last run.
-  double MinimumAngle = 0;            ///< Smallest angle of the output, degrees.
-  double ShareBelow30Degrees = 0;     ///< Fraction of output triangles with an angle below 30.
+  int Runs = 0;                          ///< 1 + re-runs with frozen neighbourhoods.
+  std::int64_t FrozenVertices = 0;       ///< Input vertices kept as they were in the last run.
+  double MinimumAngle = 0;               ///< Smallest angle of the output, degrees.
+  double ShareBelow30Degrees = 0;        ///< Fraction of output triangles with an angle below 30.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, against the input complex.
-  double MaximumDistance = 0;         ///< Largest vertex distance to the input, in voxels.
-  std::int64_t Intersections = 0;     ///< Intersecting triangle pairs of the output.
-  std::int64_t TopologyErrors = 0;    ///< Materials not closed, manifold, oriented, or whose
-                                      ///< components / genus differ from the input's.
-  std::int64_t MovedJunctionPoints = 0; ///< Fixed vertices moved or missing (must be 0).
-  bool Valid = false;                 ///< Every guarantee holds.
-  std::string Failure;                ///< What failed, when !Valid.
+  double MaximumDistance = 0;            ///< Largest vertex distance to the input, in voxels.
+  std::int64_t Intersections = 0;        ///< Intersecting triangle pairs of the output.
+  std::int64_t TopologyErrors = 0;       ///< Materials not closed, manifold, oriented, or whose
+                                         ///< components / genus differ from the input's.
+  std::int64_t MovedJunctionPoints = 0;  ///< Fixed vertices moved or missing (must be 0).
+  bool Valid = false;                    ///< Every guarantee holds.
+  std::string Failure;                   ///< What failed, when !Valid.
   bool Aborted = false;
 };
 

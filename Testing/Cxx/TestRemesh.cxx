@@ -117,8 +117,9 @@ double PointTriangleDistance(const P3& p, const P3& a, const P3& b, const P3& c)
 {
   auto sub = [](const P3& x, const P3& y) { return P3{ x[0] - y[0], x[1] - y[1], x[2] - y[2] }; };
   auto dot = [](const P3& x, const P3& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-  auto cross = [](const P3& x, const P3& y)
-  { return P3{ x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0] }; };
+  auto cross = [](const P3& x, const P3& y) {
+    return P3{ x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0] };
+  };
   auto segment = [&](const P3& u, const P3& w)
   {
     const P3 d = sub(w, u);
@@ -223,8 +224,8 @@ Figures CheckRemesh(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, d
       std::set<std::array<P3, 3>> owned;
       const Mesh& m = m1[kv.first];
       for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
-        owned.insert(Key(At(m, m.Triangles[3 * t]), At(m, m.Triangles[3 * t + 1]),
-          At(m, m.Triangles[3 * t + 2])));
+        owned.insert(Key(
+          At(m, m.Triangles[3 * t]), At(m, m.Triangles[3 * t + 1]), At(m, m.Triangles[3 * t + 2])));
       for (const auto& k : kv.second)
         missing += owned.count(k) == 0;
     }
@@ -266,8 +267,9 @@ Figures CheckRemesh(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, d
         const P3 p = At(out, static_cast<std::int64_t>(v));
         double d = 1e300;
         for (std::size_t t = 0; t < in.NumberOfTriangles() && d > 1e-12; ++t)
-          d = std::min(d, PointTriangleDistance(p, At(in, in.Triangles[3 * t]),
-                            At(in, in.Triangles[3 * t + 1]), At(in, in.Triangles[3 * t + 2])));
+          d = std::min(d,
+            PointTriangleDistance(p, At(in, in.Triangles[3 * t]), At(in, in.Triangles[3 * t + 1]),
+              At(in, in.Triangles[3 * t + 2])));
         f.MaximumDistance = std::max(f.MaximumDistance, d / voxel);
       }
     }
@@ -284,8 +286,8 @@ std::string Bytes(vtkMultiBlockDataSet* mb)
     Mesh m;
     EXPECT_TRUE(mmtest::ExtractTriangles(vtkPolyData::SafeDownCast(mb->GetBlock(b)), m));
     s.append(reinterpret_cast<const char*>(m.Points.data()), m.Points.size() * sizeof(double));
-    s.append(reinterpret_cast<const char*>(m.Triangles.data()),
-      m.Triangles.size() * sizeof(std::int64_t));
+    s.append(
+      reinterpret_cast<const char*>(m.Triangles.data()), m.Triangles.size() * sizeof(std::int64_t));
   }
   return s;
 }
@@ -304,8 +306,7 @@ Figures RunAndCheck(const mmdata::LabelVolume& v, double edgeLength, std::string
   const Figures f = CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0);
   std::cout << "  triangles " << f.TrianglesBefore << " -> " << f.TrianglesAfter
             << ", smallest angle " << f.MinimumAngle << ", worst volume error "
-            << 100 * f.WorstVolumeError << " %, max distance " << f.MaximumDistance
-            << " voxel\n";
+            << 100 * f.WorstVolumeError << " %, max distance " << f.MaximumDistance << " voxel\n";
   if (bytes)
     *bytes = Bytes(c.Remesh->GetOutput());
   return f;
@@ -401,8 +402,8 @@ double Winding(const Mesh& m, const double* q)
     const double det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) -
       r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
       r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
-    const double den = l[0] * l[1] * l[2] + dot(r[0], r[1]) * l[2] + dot(r[1], r[2]) * l[0] +
-      dot(r[2], r[0]) * l[1];
+    const double den =
+      l[0] * l[1] * l[2] + dot(r[0], r[1]) * l[2] + dot(r[1], r[2]) * l[0] + dot(r[2], r[0]) * l[1];
     sum += 2 * std::atan2(det, den);
   }
   return sum / (4 * M_PI);
@@ -426,33 +427,33 @@ TEST(Remesh, VoxelCentresOnTheRightSide)
     vtkImageData* cured = c.Cure->GetOutput();
     for (int stage = 0; stage < 2; ++stage)
     {
-    vtkMultiBlockDataSet* out = stage ? c.Remesh->GetOutput() : c.Flow->GetOutput();
-    const std::vector<Mesh> meshes = Meshes(out);
-    vtkDataArray* labels = cured->GetPointData()->GetScalars();
-    long long wrong = 0, tested = 0;
-    for (vtkIdType p = 0; p < cured->GetNumberOfPoints(); ++p)
-    {
-      double q[3];
-      cured->GetPoint(p, q);
-      const double own = labels->GetComponent(p, 0);
-      bool bad = false;
-      for (unsigned b = 0; b < meshes.size(); ++b)
-        bad = bad || std::fabs(Winding(meshes[b], q) - (BlockLabel(out, b) == own ? 1 : 0)) > 0.5;
-      wrong += bad;
-      ++tested;
-    }
-    std::cout << "  " << (stage ? "remesh: " : "flow: ") << wrong << " of " << tested
-              << " voxel centres on the wrong side (" << 100.0 * wrong / tested << " %)\n";
-    if (stage == 0)
-      EXPECT_EQ(wrong, 0) << "the flow's guarantee (checks the checker)";
-    else if (which == 0)
-      EXPECT_LT(static_cast<double>(wrong), 0.001 * tested);
-    else
-      // Known gap, said in the README: on blobs of 3-6 voxels the remeshed chords (L = 2) and
-      // the volume offsets cross voxel centres the flow left as close as 0.01 voxel to its
-      // surface; the 0.1 % is not met here (5.4 % measured; 10.6 % without the volume
-      // correction). Needs the adaptive length. A regression bound only.
-      EXPECT_LT(static_cast<double>(wrong), 0.08 * tested);
+      vtkMultiBlockDataSet* out = stage ? c.Remesh->GetOutput() : c.Flow->GetOutput();
+      const std::vector<Mesh> meshes = Meshes(out);
+      vtkDataArray* labels = cured->GetPointData()->GetScalars();
+      long long wrong = 0, tested = 0;
+      for (vtkIdType p = 0; p < cured->GetNumberOfPoints(); ++p)
+      {
+        double q[3];
+        cured->GetPoint(p, q);
+        const double own = labels->GetComponent(p, 0);
+        bool bad = false;
+        for (unsigned b = 0; b < meshes.size(); ++b)
+          bad = bad || std::fabs(Winding(meshes[b], q) - (BlockLabel(out, b) == own ? 1 : 0)) > 0.5;
+        wrong += bad;
+        ++tested;
+      }
+      std::cout << "  " << (stage ? "remesh: " : "flow: ") << wrong << " of " << tested
+                << " voxel centres on the wrong side (" << 100.0 * wrong / tested << " %)\n";
+      if (stage == 0)
+        EXPECT_EQ(wrong, 0) << "the flow's guarantee (checks the checker)";
+      else if (which == 0)
+        EXPECT_LT(static_cast<double>(wrong), 0.001 * tested);
+      else
+        // Known gap, said in the README: on blobs of 3-6 voxels the remeshed chords (L = 2) and
+        // the volume offsets cross voxel centres the flow left as close as 0.01 voxel to its
+        // surface; the 0.1 % is not met here (5.4 % measured; 10.6 % without the volume
+        // correction). Needs the adaptive length. A regression bound only.
+        EXPECT_LT(static_cast<double>(wrong), 0.08 * tested);
     }
   }
 }
@@ -551,9 +552,9 @@ TEST(Remesh, Brodmann)
   EXPECT_LE(c.Remesh->GetMaximumDistanceDone(), 0.5);
   const Figures f = CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0, false);
   std::cout << "  Brodmann at 2 voxels: triangles (per-material sum) " << f.TrianglesBefore
-            << " -> " << f.TrianglesAfter << ", smallest angle " << f.MinimumAngle << ", below 30: "
-            << 100 * c.Remesh->GetShareBelow30Degrees() << " %, worst volume error "
-            << 100 * f.WorstVolumeError << " %, max distance "
+            << " -> " << f.TrianglesAfter << ", smallest angle " << f.MinimumAngle
+            << ", below 30: " << 100 * c.Remesh->GetShareBelow30Degrees()
+            << " %, worst volume error " << 100 * f.WorstVolumeError << " %, max distance "
             << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
   // The target: at most a quarter of the voxel-face mesh's 1,230,068 triangles.
   EXPECT_LE(f.TrianglesAfter, 307517);
