@@ -1153,9 +1153,13 @@ std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
 }
 
 /// Minimum-norm normal offsets of the patch vertices that bring the kept volumes back.
+/// A vertex whose move would take a triangle below `guard`, or whose total offset would pass
+/// `maxOffset` (it starts on the input), stays where it is and no longer moves.
 void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
-  const std::vector<std::uint8_t>& keep, const std::vector<double>& target, double guard)
+  const std::vector<std::uint8_t>& keep, const std::vector<double>& target, double guard,
+  double maxOffset)
 {
+  std::vector<double> moved(c.NumberOfPoints(), 0.0); // total offset so far
   VertexTriangles vt;
   BuildVertexTriangles(c, vt);
   std::vector<std::uint8_t> movable(c.NumberOfPoints());
@@ -1295,6 +1299,11 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
     {
       if (!movable[v] || vp[v] < 0)
         continue;
+      if (std::fabs(moved[v] + sp[vp[v]]) > maxOffset)
+      {
+        movable[v] = 0;
+        continue;
+      }
       const double before = ringMin(v);
       const P3 old = X(static_cast<std::int32_t>(v));
       const P3 n = Unit(g[v]);
@@ -1305,6 +1314,8 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
         std::copy(old.begin(), old.end(), &c.Points[3 * v]);
         movable[v] = 0;
       }
+      else
+        moved[v] += sp[vp[v]];
     }
   }
 }
@@ -1408,7 +1419,7 @@ RemeshResult RemeshComplex(
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     m.Extract(c, origin, cls);
     if (p.PreserveVolume)
-      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle);
+      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, 0.9 * p.MaximumDistance * h);
     timer.Lap("extract and volume correction");
     // Final checks.
     res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
@@ -1416,6 +1427,27 @@ RemeshResult RemeshComplex(
     const auto pairs = FindIntersectingTriangles(c.Points, c.Triangles, L);
     res.Intersections = static_cast<std::int64_t>(pairs.size());
     timer.Lap(("intersections (" + std::to_string(pairs.size()) + " pairs)").c_str());
+    // Materials whose volume the correction could not bring back (small ones at a long target
+    // length): their whole input surface is kept in the next run.
+    std::vector<std::uint8_t> badLabel(nl, 0);
+    bool anyBadLabel = false;
+    if (p.PreserveVolume)
+    {
+      const std::vector<double> V = MaterialVolumes(c);
+      for (int l = 0; l < nl; ++l)
+        if (keep[l] && V0[l] != 0 && std::fabs(V[l] - V0[l]) > p.VolumeTolerance * std::fabs(V0[l]))
+        {
+          badLabel[l] = 1;
+          anyBadLabel = true;
+        }
+    }
+    if (anyBadLabel && run + 1 < runs)
+      for (std::size_t t = 0; t < input.NumberOfTriangles(); ++t)
+        if (badLabel[input.Inner[t] + 1] || badLabel[input.Outer[t] + 1])
+          for (int k = 0; k < 3; ++k)
+            frozen[input.Triangles[3 * t + k]] = 1;
+    if (anyBadLabel && pairs.empty() && run + 1 < runs)
+      continue;
     if (!pairs.empty() && run + 1 < runs)
     {
       // Freeze the input around the intersecting triangles and run again.
