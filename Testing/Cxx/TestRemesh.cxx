@@ -451,9 +451,9 @@ TEST(Remesh, VoxelCentresOnTheRightSide)
       else
         // Known gap, said in the README: on blobs of 3-6 voxels the remeshed chords (L = 2) and
         // the volume offsets cross voxel centres the flow left as close as 0.01 voxel to its
-        // surface; the 0.1 % is not met here (5.4 % measured; 10.6 % without the volume
-        // correction). Needs the adaptive length. A regression bound only.
-        EXPECT_LT(static_cast<double>(wrong), 0.08 * tested);
+        // surface; the 0.1 % is not met here (0.875 % measured). Needs the adaptive
+        // length. A regression bound only.
+        EXPECT_LT(static_cast<double>(wrong), 0.02 * tested);
     }
   }
 }
