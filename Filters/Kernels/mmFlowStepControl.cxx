@@ -36,12 +36,21 @@ void Flow::SetUpBand()
     Band = false;
     return;
   }
+  Exact = Band && P.HasLattice && P.ExactVoxelCentres;
+  MayLeave.assign(C.NumberOfPoints(), 0);
+  if (Exact)
+    for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
+      MayLeave[v] = Class[v] != Fixed;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
     {
       const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
       Ainv[r][c] = (A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1]) / det;
     }
+  U0.resize(X0.size());
+  for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
+    ToLattice(&X0[3 * v], &U0[3 * v]);
+  OutProposed.assign(C.NumberOfPoints(), 0);
 }
 
 void Flow::ToLattice(const double* x, double* u) const
@@ -51,10 +60,158 @@ void Flow::ToLattice(const double* x, double* u) const
     u[r] = Ainv[r][0] * d[0] + Ainv[r][1] * d[1] + Ainv[r][2] * d[2];
 }
 
+bool Flow::InBox(std::size_t v, const double* x) const
+{
+  if (!Band)
+    return false;
+  double u[3];
+  ToLattice(x, u);
+  const double* u0 = &U0[3 * v];
+  const double w = P.BandHalfWidth * (1 + 1e-12);
+  return std::fabs(u[0] - u0[0]) <= w && std::fabs(u[1] - u0[1]) <= w &&
+    std::fabs(u[2] - u0[2]) <= w;
+}
+
+namespace
+{
+// 6 x the signed volume of (a, b, c, d), from differences (lattice coordinates, about 1).
+double Orient(const double* a, const double* b, const double* c, const double* d)
+{
+  const double b0 = b[0] - a[0], b1 = b[1] - a[1], b2 = b[2] - a[2];
+  const double c0 = c[0] - a[0], c1 = c[1] - a[1], c2 = c[2] - a[2];
+  const double d0 = d[0] - a[0], d1 = d[1] - a[1], d2 = d[2] - a[2];
+  return b0 * (c1 * d2 - c2 * d1) - b1 * (c0 * d2 - c2 * d0) + b2 * (c0 * d1 - c1 * d0);
+}
+
+// Whether p may lie in the closed tetrahedron (q0, q1, q2, q3), conservatively: the four
+// volumes with p in place of one corner all of one sign, within eps (a flat tetrahedron flags
+// the points near its plane).
+bool MayContain(const double* q0, const double* q1, const double* q2, const double* q3,
+  const double* p)
+{
+  constexpr double eps = 1e-9;
+  bool pos = true, neg = true; // all of one sign so far (within eps), either way
+  auto take = [&](double d)
+  {
+    pos = pos && d >= -eps;
+    neg = neg && d <= eps;
+    return pos || neg;
+  };
+  return take(Orient(p, q1, q2, q3)) && take(Orient(q0, p, q2, q3)) &&
+    take(Orient(q0, q1, p, q3)) && take(Orient(q0, q1, q2, p));
+}
+} // namespace
+
+bool Flow::SweepsVoxelCentre(const double* const x[3], std::int32_t t) const
+{
+  const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+  bool allIn = true;
+  for (int a = 0; a < 3 && allIn; ++a)
+  {
+    const std::size_t v = static_cast<std::size_t>(tri[a]);
+    allIn = x[a] == &Proposed[3 * v] ? !OutProposed[v] : InBox(v, x[a]);
+  }
+  if (allIn)
+    return false;
+  // The six corners in lattice coordinates; voxel centres are at integers + 1/2 there.
+  double q[6][3], lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    std::copy_n(&U0[3 * static_cast<std::size_t>(tri[a])], 3, q[a]);
+    ToLattice(x[a], q[a + 3]);
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    lo[k] = hi[k] = q[0][k];
+    for (int a = 1; a < 6; ++a)
+    {
+      lo[k] = std::min(lo[k], q[a][k]);
+      hi[k] = std::max(hi[k], q[a][k]);
+    }
+  }
+  // Two cheap separating directions first: the start and the current triangle's normals (most
+  // centres near a triangle lie clearly on one side of both hulls' planes).
+  double dirs[2][3];
+  for (int h = 0; h < 2; ++h)
+  {
+    double e1[3], e2[3];
+    Sub(q[3 * h + 1], q[3 * h], e1);
+    Sub(q[3 * h + 2], q[3 * h], e2);
+    Cross(e1, e2, dirs[h]);
+  }
+  auto separated = [&](const double* p)
+  {
+    for (const double* n : dirs)
+    {
+      const double len = Norm(n);
+      if (!(len > 0))
+        continue;
+      const double tol = 1e-9 * len;
+      int above = 0, below = 0;
+      for (int a = 0; a < 6; ++a)
+      {
+        const double s = n[0] * (q[a][0] - p[0]) + n[1] * (q[a][1] - p[1]) + n[2] * (q[a][2] - p[2]);
+        above += s > tol;
+        below += s < -tol;
+      }
+      if (above == 6 || below == 6)
+        return true;
+    }
+    return false;
+  };
+  const double m = 1e-9;
+  const long i0 = static_cast<long>(std::ceil(lo[0] - 0.5 - m)),
+             i1 = static_cast<long>(std::floor(hi[0] - 0.5 + m));
+  const long j0 = static_cast<long>(std::ceil(lo[1] - 0.5 - m)),
+             j1 = static_cast<long>(std::floor(hi[1] - 0.5 + m));
+  const long k0 = static_cast<long>(std::ceil(lo[2] - 0.5 - m)),
+             k1 = static_cast<long>(std::floor(hi[2] - 0.5 + m));
+  // Vertices leave their band by at most StepControlLimits::OuterHalfWidth lattice units, so
+  // a hull spans a few voxels at most; more (rounding on extreme lattices) counts as swept.
+  if ((i1 - i0 + 1) * (j1 - j0 + 1) * (k1 - k0 + 1) > StepControlLimits::MaximumHullCentres)
+    return true;
+  for (long k = k0; k <= k1; ++k)
+    for (long j = j0; j <= j1; ++j)
+      for (long i = i0; i <= i1; ++i)
+      {
+        const double p[3] = { i + 0.5, j + 0.5, k + 0.5 };
+        if (separated(p))
+          continue;
+        // Caratheodory: p is in the hull of the six corners iff it is in one of the
+        // tetrahedra of four of them.
+        for (int a = 0; a < 6; ++a)
+          for (int b = a + 1; b < 6; ++b)
+            for (int c = b + 1; c < 6; ++c)
+              for (int d = c + 1; d < 6; ++d)
+                if (MayContain(q[a], q[b], q[c], q[d], p))
+                  return true;
+      }
+  return false;
+}
+
 void Flow::ClampToBand(std::size_t v, double* p) const
 {
   if (!Band)
     return;
+  if (Exact && MayLeave[v])
+  {
+    // The outer box: the hull test then sees a few voxel centres at most.
+    double u[3];
+    ToLattice(p, u);
+    const double* u0 = &U0[3 * v];
+    const double w = StepControlLimits::OuterHalfWidth;
+    bool clamp = false;
+    for (int a = 0; a < 3; ++a)
+      if (u[a] < u0[a] - w || u[a] > u0[a] + w)
+      {
+        u[a] = std::min(u0[a] + w, std::max(u0[a] - w, u[a]));
+        clamp = true;
+      }
+    if (clamp)
+      for (int r = 0; r < 3; ++r)
+        p[r] = A[r][0] * u[0] + A[r][1] * u[1] + A[r][2] * u[2] + T[r];
+    return;
+  }
   double u[3], u0[3];
   ToLattice(p, u);
   ToLattice(&X0[3 * v], u0);
@@ -117,6 +274,19 @@ void Flow::ClampToBand(std::size_t v, double* p) const
     p[r] = A[r][0] * u[0] + A[r][1] * u[1] + A[r][2] * u[2] + T[r];
 }
 
+void Flow::SyncProposed()
+{
+  Proposed = C.Points;
+  if (Exact)
+    ParallelFor(static_cast<std::int64_t>(C.NumberOfPoints()), 20000,
+      [&](int, std::int64_t v0, std::int64_t v1)
+      {
+        for (std::int64_t v = v0; v < v1; ++v)
+          OutProposed[static_cast<std::size_t>(v)] = !InBox(
+            static_cast<std::size_t>(v), &Proposed[3 * static_cast<std::size_t>(v)]);
+      });
+}
+
 void Flow::Propose(std::int32_t v, const double* p)
 {
   MarkMoved(v);
@@ -147,22 +317,33 @@ bool Flow::TriangleBad(const std::vector<double>& pts, const std::vector<double>
   std::int32_t t, double slack) const
 {
   const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+  const double* x[3];
+  for (int a = 0; a < 3; ++a)
+    x[a] = &pts[3 * static_cast<std::size_t>(tri[a])];
+  return TriangleBadAt(x, ref, t, slack);
+}
+
+bool Flow::TriangleBadAt(
+  const double* const x[3], const std::vector<double>& ref, std::int32_t t, double slack) const
+{
+  const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
   auto at = [&](const std::vector<double>& q, int a)
   { return &q[3 * static_cast<std::size_t>(tri[a])]; };
   double e1[3], e2[3], n[3];
-  Sub(at(pts, 1), at(pts, 0), e1);
-  Sub(at(pts, 2), at(pts, 0), e2);
+  Sub(x[1], x[0], e1);
+  Sub(x[2], x[0], e2);
   Cross(e1, e2, n);
   const double n2 = Dot(n, n);
   const double d = Dot(n, &N0[3 * static_cast<std::size_t>(t)]);
   const double minArea2 = StepControlLimits::CollapsedArea * H * H;
   if (n2 < minArea2 * minArea2 || d < 0 || d * d < StepControlLimits::FoldedCos2 * n2)
     return true;
+  // The quality guard before the voxel-centre test (cheaper, and most bad triangles fail it).
   if (!(P.MinimumAngle > 0))
-    return false;
-  const double den = LongerEdgesProduct(at(pts, 0), at(pts, 1), at(pts, 2));
+    return Exact && SweepsVoxelCentre(x, t);
+  const double den = LongerEdgesProduct(x[0], x[1], x[2]);
   if (n2 >= Sin2Guard * den)
-    return false; // smallest angle at or above the guard
+    return Exact && SweepsVoxelCentre(x, t); // smallest angle at or above the guard
   double f1[3], f2[3], m[3];
   Sub(at(ref, 1), at(ref, 0), f1);
   Sub(at(ref, 2), at(ref, 0), f2);
@@ -173,7 +354,7 @@ bool Flow::TriangleBad(const std::vector<double>& pts, const std::vector<double>
     return true; // would cross the guard from above: never
   // Below the guard at ref already (anisotropic voxels, a generic input): bad only if worse
   // than at ref by more than the slack.
-  return n2 * den0 < m2 * den * (1 - slack);
+  return n2 * den0 < m2 * den * (1 - slack) || (Exact && SweepsVoxelCentre(x, t));
 }
 
 double Flow::Apply()
@@ -197,6 +378,8 @@ double Flow::Apply()
         if (len > maxD)
           for (int a = 0; a < 3; ++a)
             Proposed[3 * v + a] = X0[3 * v + a] + d[a] * (maxD / len);
+        if (Exact)
+          OutProposed[v] = !InBox(v, &Proposed[3 * v]);
       }
     });
   changed.assign(MovedList.begin(), MovedList.end());
@@ -252,18 +435,39 @@ double Flow::Apply()
       });
     for (const std::int64_t n : checkedByChunk)
       Checked += n;
+    // The vertices to hold back: of a bad triangle with several moved corners, those whose
+    // move alone, undone, makes it good (the others keep theirs); all of them if none does.
     bad.clear();
     for (const auto& f : found)
       for (const std::int32_t t : f)
+      {
+        const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+        int blame = 0, count = 0;
+        for (int a = 0; a < 3; ++a)
+          count += moved[tri[a]] != 0;
+        if (count > 1)
+          for (int a = 0; a < 3; ++a)
+          {
+            if (!moved[tri[a]])
+              continue;
+            const double* x[3];
+            for (int b = 0; b < 3; ++b)
+              x[b] = &(b == a ? C.Points : Proposed)[3 * static_cast<std::size_t>(tri[b])];
+            if (!TriangleBadAt(x, X0, t, StepControlLimits::QualitySlack))
+              blame |= 1 << a;
+          }
+        if (blame == 0)
+          blame = 7;
         for (int a = 0; a < 3; ++a)
         {
-          const std::int32_t v = C.Triangles[3 * static_cast<std::size_t>(t) + a];
-          if (moved[v] && vertStamp[v] != stamp)
+          const std::int32_t v = tri[a];
+          if ((blame >> a & 1) && moved[v] && vertStamp[v] != stamp)
           {
             vertStamp[v] = stamp;
             bad.push_back(v);
           }
         }
+      }
     if (bad.empty())
       break;
     // In vertex order, so that the next round walks the mesh arrays in order: a short list is
@@ -301,6 +505,8 @@ double Flow::Apply()
         moved[v] = 0;
         ++R.RejectedMoves;
       }
+      if (Exact)
+        OutProposed[v] = !InBox(static_cast<std::size_t>(v), p);
     }
     changed.swap(bad);
   }
