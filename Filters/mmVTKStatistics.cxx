@@ -4,6 +4,7 @@
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
 #include "vtkNew.h"
 #include "vtkTable.h"
 #include "vtkTypeInt64Array.h"
@@ -101,4 +102,20 @@ void mmAddFlowFigures(vtkFieldData* fd, const mm::FlowResult& r)
   mmSetScalar(fd, "RemainingIntersections", static_cast<double>(r.RemainingIntersections));
   mmSetScalar(fd, "MaximumRelativeVolumeError", r.MaximumRelativeVolumeError);
   mmSetScalar(fd, "MaximumDisplacementVoxels", r.MaximumDisplacement);
+}
+
+void mmAddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffix)
+{
+  const std::string s = suffix;
+  mmSetScalar(fd, ("MinimumAngle" + s).c_str(), q.MinimumAngle);
+  mmSetScalar(fd, ("MedianMinimumAngle" + s).c_str(), q.MedianMinimumAngle);
+  mmSetScalar(fd, ("ShareBelow25Degrees" + s).c_str(), q.ShareBelow25);
+  mmSetScalar(fd, ("MinimumRadiusRatio" + s).c_str(), q.MinimumRadiusRatio);
+  mmSetScalar(fd, ("MeanRadiusRatio" + s).c_str(), q.MeanRadiusRatio);
+  vtkNew<vtkIdTypeArray> h;
+  h->SetName((std::string("MinimumAngleHistogram") + suffix).c_str());
+  for (const auto c : q.AngleHistogram)
+    h->InsertNextValue(c);
+  fd->RemoveArray(h->GetName());
+  fd->AddArray(h);
 }

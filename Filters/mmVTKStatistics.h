@@ -12,6 +12,7 @@
 #define mmVTKStatistics_h
 
 #include "Kernels/mmGeometricFlow.h"
+#include "Kernels/mmMeshChecks.h"
 #include "Kernels/mmVoxelCures.h"
 
 class vtkFieldData;
@@ -28,6 +29,11 @@ void mmAddTableToFieldData(vtkTable* table, const char* prefix, vtkFieldData* fd
 /// IntersectionRepairs, RemainingIntersections, MaximumRelativeVolumeError,
 /// MaximumDisplacementVoxels.
 void mmAddFlowFigures(vtkFieldData* fd, const mm::FlowResult& r);
+
+/// A quality summary as field data: MinimumAngle, MedianMinimumAngle, ShareBelow25Degrees,
+/// MinimumRadiusRatio, MeanRadiusRatio (one value each) and MinimumAngleHistogram (its bins),
+/// each name followed by `suffix` ("Before", "After"), replacing arrays of the same names.
+void mmAddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffix);
 
 /// Set a one-value double array `name` in field data (replacing one of the same name).
 void mmSetScalar(vtkFieldData* fd, const char* name, double value);

@@ -25,25 +25,6 @@
 
 vtkStandardNewMacro(vtkConstrainedGeometricFlow);
 
-namespace
-{
-void AddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffix)
-{
-  const std::string s = suffix;
-  mmSetScalar(fd, ("MinimumAngle" + s).c_str(), q.MinimumAngle);
-  mmSetScalar(fd, ("MedianMinimumAngle" + s).c_str(), q.MedianMinimumAngle);
-  mmSetScalar(fd, ("ShareBelow25Degrees" + s).c_str(), q.ShareBelow25);
-  mmSetScalar(fd, ("MinimumRadiusRatio" + s).c_str(), q.MinimumRadiusRatio);
-  mmSetScalar(fd, ("MeanRadiusRatio" + s).c_str(), q.MeanRadiusRatio);
-  vtkNew<vtkIdTypeArray> h;
-  h->SetName((std::string("MinimumAngleHistogram") + suffix).c_str());
-  for (const auto c : q.AngleHistogram)
-    h->InsertNextValue(c);
-  fd->RemoveArray(h->GetName());
-  fd->AddArray(h);
-}
-
-} // namespace
 
 vtkConstrainedGeometricFlow::vtkConstrainedGeometricFlow() = default;
 vtkConstrainedGeometricFlow::~vtkConstrainedGeometricFlow() = default;
@@ -172,12 +153,12 @@ int vtkConstrainedGeometricFlow::RequestData(
     vtkNew<vtkFieldData> fd;
     fd->ShallowCopy(outBlocks[b]->GetFieldData());
     outBlocks[b]->SetFieldData(fd);
-    AddQuality(fd, blockBefore[blockLabel[b] + 1], "Before");
-    AddQuality(fd, blockAfter[blockLabel[b] + 1], "After");
+    mmAddQuality(fd, blockBefore[blockLabel[b] + 1], "Before");
+    mmAddQuality(fd, blockAfter[blockLabel[b] + 1], "After");
   }
   vtkFieldData* fd = output->GetFieldData();
-  AddQuality(fd, before, "Before");
-  AddQuality(fd, after, "After");
+  mmAddQuality(fd, before, "Before");
+  mmAddQuality(fd, after, "After");
   mmAddFlowFigures(fd, r);
   timer.Lap("complex to blocks");
   return 1;

@@ -31,21 +31,6 @@ vtkStandardNewMacro(vtkMultiMaterialRemesh);
 
 namespace
 {
-void AddQuality(vtkFieldData* fd, const mm::QualitySummary& q, const char* suffix)
-{
-  const std::string s = suffix;
-  mmSetScalar(fd, ("MinimumAngle" + s).c_str(), q.MinimumAngle);
-  mmSetScalar(fd, ("MedianMinimumAngle" + s).c_str(), q.MedianMinimumAngle);
-  mmSetScalar(fd, ("ShareBelow25Degrees" + s).c_str(), q.ShareBelow25);
-  mmSetScalar(fd, ("MinimumRadiusRatio" + s).c_str(), q.MinimumRadiusRatio);
-  mmSetScalar(fd, ("MeanRadiusRatio" + s).c_str(), q.MeanRadiusRatio);
-  vtkNew<vtkIdTypeArray> h;
-  h->SetName((std::string("MinimumAngleHistogram") + suffix).c_str());
-  for (const auto c : q.AngleHistogram)
-    h->InsertNextValue(c);
-  fd->RemoveArray(h->GetName());
-  fd->AddArray(h);
-}
 
 /// Material `self`'s mesh from the complex, as mmComplexToMaterials lays it out; `values[l]`
 /// (l a compact label) points at the bytes of label l's value in `proto`'s type, or is null.
@@ -269,14 +254,14 @@ int vtkMultiMaterialRemesh::RequestData(
       vtkNew<vtkFieldData> fd;
       fd->DeepCopy(inBlocks[b]->GetFieldData());
       mesh->SetFieldData(fd);
-      AddQuality(fd, blockBefore[label + 1], "Before");
-      AddQuality(fd, blockAfter[label + 1], "After");
+      mmAddQuality(fd, blockBefore[label + 1], "Before");
+      mmAddQuality(fd, blockAfter[label + 1], "After");
       output->SetDataSet(it, mesh);
     }
   }
   vtkFieldData* fd = output->GetFieldData();
-  AddQuality(fd, before, "Before");
-  AddQuality(fd, after, "After");
+  mmAddQuality(fd, before, "Before");
+  mmAddQuality(fd, after, "After");
   mmSetScalar(fd, "RemeshTrianglesBefore", static_cast<double>(r.InputTriangles));
   mmSetScalar(fd, "RemeshTrianglesAfter", static_cast<double>(r.OutputTriangles));
   mmSetScalar(fd, "RemeshShareBelow30Degrees", r.ShareBelow30Degrees);
