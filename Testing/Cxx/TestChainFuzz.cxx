@@ -4,14 +4,17 @@
 // iterations). Volumes: 1..40 voxels per axis, 1..12 labels, patterns blobs / noise /
 // checkerboard / mixtures, random spacing (isotropic or anisotropic up to 4:1), sometimes cell
 // labels or a rotated direction; every volume comes from its seed alone (SplitMix64).
-// Invariants, checked test-side after every stage (mmBlockChecks.h, mmIntersections.h):
+// Invariants, checked test-side after every stage (mmBlockChecks.h, mmIntersections.h,
+// mmVoxelSides.h):
 //   cure       no error; no region below the threshold but each label's kept largest (and the
 //              background's outside region); no non-manifold voxel configuration;
 //   partition  no error or warning; one block per label; each block closed, oriented, 2-manifold;
 //              volume exact (1e-9); interfaces shared exactly;
 //   flow       no error or warning (but "volume is off": judged by the volumes); the same;
 //              volume within 0.5 %; connectivity unchanged,
-//              displacement bound, no fold-over; no self-intersection (independent check).
+//              displacement bound, no fold-over; no self-intersection (independent check);
+//              every voxel centre of the cured labels inside its own material's mesh and no
+//              other (ray parity in index space, exact).
 // MM_FUZZ_COUNT volumes (default 40, 10 to 20 s) from seed MM_FUZZ_FIRST (default 1). A
 // violating volume prints its reproducer (MM_FUZZ_FIRST=seed MM_FUZZ_COUNT=1) and, with
 // MM_FUZZ_DUMP=DIR, is written to DIR/fuzz-SEED.vti; MM_FUZZ_VERBOSE=1 names each volume first.
@@ -21,6 +24,7 @@
 #include "mmIO.h"
 #include "mmIntersections.h"
 #include "mmMeshChecker.h"
+#include "mmVoxelSides.h"
 #include "mmOutputFiles.h"
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
@@ -388,6 +392,40 @@ Outcome RunVolume(const mmdata::LabelVolume& v, const FuzzCase& c,
   const long long crossings = mmcheck::CountIntersections(mmtest::MeshesOf(flow->GetOutput()), h);
   if (crossings)
     out.Add("flow", std::to_string(crossings) + " intersecting triangle pairs (test-side check)");
+  {
+    // Every voxel centre of the cured labels inside its own material's mesh and no other
+    // (mmVoxelSides.h, by ray parity in index space: any spacing, direction, cell or point data).
+    vtkMultiBlockDataSet* mb = flow->GetOutput();
+    std::vector<mmtest::Mesh> meshes;
+    std::vector<long long> labelOfMesh;
+    for (unsigned b = 0; b < mb->GetNumberOfBlocks(); ++b)
+    {
+      vtkPolyData* pd = vtkPolyData::SafeDownCast(mb->GetBlock(b));
+      vtkDataArray* la = pd ? pd->GetFieldData()->GetArray("Label") : nullptr;
+      meshes.emplace_back();
+      if (!la || !mmtest::ExtractTriangles(pd, meshes.back()))
+      {
+        out.Add("flow", "block " + std::to_string(b) + " without triangles or Label");
+        meshes.pop_back();
+        continue;
+      }
+      labelOfMesh.push_back(static_cast<long long>(la->GetComponent(0, 0)));
+    }
+    std::vector<long long> values(static_cast<std::size_t>(cured->GetNumberOfTuples()));
+    for (vtkIdType t = 0; t < cured->GetNumberOfTuples(); ++t)
+      values[static_cast<std::size_t>(t)] = static_cast<long long>(cured->GetTuple1(t));
+    vtkImageData* img = cure->GetOutput();
+    int ext[6];
+    img->GetExtent(ext);
+    const double half = c.Geometry.CellData ? 0.5 : 0.0;
+    const mmcheck::VoxelSides sides = mmcheck::CheckVoxelCentreSidesMapped(meshes, labelOfMesh,
+      values, dims,
+      [&](double i, double j, double k, double* xyz)
+      { img->TransformContinuousIndexToPhysicalPoint(ext[0] + i + half, ext[2] + j + half, ext[4] + k + half, xyz); });
+    if (sides.Wrong != 0)
+      out.Add("flow", std::to_string(sides.Wrong) + " (voxel centre, material) pairs on the wrong side, first voxel " +
+        std::to_string(sides.FirstWrongVoxel));
+  }
   if (c.Seed % 4 == 0)
     out.Add("write", CheckWrites(flow->GetOutput(), cure->GetOutput(), static_cast<int>(c.Seed)));
   return out;

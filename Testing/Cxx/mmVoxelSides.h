@@ -134,6 +134,61 @@ inline VoxelSides CheckVoxelCentreSides(const std::vector<mmtest::Mesh>& meshes,
   return out;
 }
 
+/**
+ * The same for any image geometry: `centre(i, j, k, xyz)` gives voxel (i, j, k)'s centre in the
+ * meshes' space (origin, spacing, a rotated or mirrored direction matrix, cell or point data).
+ * The meshes are mapped into index space by the inverse of that affine map, where the centres
+ * are the integers; a mirroring map turns outward meshes inward, so the windings are negated.
+ * Returns Wrong = -1 when the map is singular.
+ */
+template <typename CentreFunction>
+VoxelSides CheckVoxelCentreSidesMapped(const std::vector<mmtest::Mesh>& meshes,
+  const std::vector<long long>& labelOfMesh, const std::vector<long long>& labels,
+  const int dims[3], CentreFunction centre)
+{
+  double o[3], e[3][3];
+  centre(0, 0, 0, o);
+  for (int a = 0; a < 3; ++a)
+  {
+    double p[3];
+    centre(a == 0, a == 1, a == 2, p);
+    for (int r = 0; r < 3; ++r)
+      e[r][a] = p[r] - o[r]; // column a: the step of index a
+  }
+  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+    e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+    e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+  VoxelSides bad;
+  bad.Wrong = -1;
+  if (!(std::fabs(det) > 0) || !std::isfinite(det))
+    return bad;
+  double inv[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+    {
+      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+      inv[r][c] = (e[r1][c1] * e[r2][c2] - e[r1][c2] * e[r2][c1]) / det;
+    }
+  std::vector<mmtest::Mesh> mapped(meshes.size());
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+  {
+    mapped[m].Triangles = meshes[m].Triangles;
+    if (det < 0) // mirrored: reverse every triangle so the meshes face outward in index space
+      for (std::size_t t = 0; t < mapped[m].NumberOfTriangles(); ++t)
+        std::swap(mapped[m].Triangles[3 * t + 1], mapped[m].Triangles[3 * t + 2]);
+    mapped[m].Points.resize(meshes[m].Points.size());
+    for (std::size_t v = 0; v < meshes[m].NumberOfPoints(); ++v)
+    {
+      const double d[3] = { meshes[m].Points[3 * v] - o[0], meshes[m].Points[3 * v + 1] - o[1],
+        meshes[m].Points[3 * v + 2] - o[2] };
+      for (int r = 0; r < 3; ++r)
+        mapped[m].Points[3 * v + r] = inv[r][0] * d[0] + inv[r][1] * d[1] + inv[r][2] * d[2];
+    }
+  }
+  const double zero[3] = { 0, 0, 0 }, one[3] = { 1, 1, 1 };
+  return CheckVoxelCentreSides(mapped, labelOfMesh, labels, dims, zero, one);
+}
+
 } // namespace mmcheck
 
 #endif
