@@ -236,6 +236,22 @@ std::string PatchName(const mmComplexLabels& labels, std::int32_t inner, std::in
 }
 } // namespace
 
+vtkSmartPointer<vtkPolyData> mmMaterialGeometry(
+  const mm::InterfaceComplex& c, const mmComplexLabels& labels, std::int32_t self)
+{
+  std::vector<std::int64_t> entries;
+  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+  {
+    if (c.Inner[t] == self)
+      entries.push_back(2 * static_cast<std::int64_t>(t));
+    else if (c.Outer[t] == self)
+      entries.push_back(2 * static_cast<std::int64_t>(t) + 1);
+  }
+  std::vector<std::int32_t> local(c.NumberOfPoints(), -1), stamp(c.NumberOfPoints(), -1);
+  return MakeMesh(c, entries.data(), static_cast<std::int64_t>(entries.size()), local, stamp, 0,
+    labels, self, true);
+}
+
 void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& labels,
   bool includeBackground, vtkMultiBlockDataSet* out)
 {

@@ -14,7 +14,8 @@
 #define mmVTKComplex_h
 
 #include "Kernels/mmInterfaceComplex.h"
-#include "vtkType.h" // For vtkIdType
+#include "vtkSmartPointer.h" // For the geometry block
+#include "vtkType.h"         // For vtkIdType
 
 #include <array> // For std::array
 #include <string>
@@ -46,6 +47,12 @@ struct mmComplexLabels
 /// One block per material present (the background only when includeBackground).
 void mmComplexToMaterials(const mm::InterfaceComplex& c, const mmComplexLabels& labels,
   bool includeBackground, vtkMultiBlockDataSet* out);
+
+/// Material `self`'s mesh alone, as mmComplexToMaterials lays it out (points, "GlobalIds",
+/// "LabelCount", "BoundaryLabels" from labels.Values), without the block's field data but
+/// labels' VoxelSize and LatticeToWorld.
+vtkSmartPointer<vtkPolyData> mmMaterialGeometry(
+  const mm::InterfaceComplex& c, const mmComplexLabels& labels, std::int32_t self);
 
 /// One block per interface patch (A, B), each interface once.
 void mmComplexToPatches(

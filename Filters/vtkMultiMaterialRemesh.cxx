@@ -29,90 +29,6 @@
 
 vtkStandardNewMacro(vtkMultiMaterialRemesh);
 
-namespace
-{
-
-/// Material `self`'s mesh from the complex, as mmComplexToMaterials lays it out; `values[l]`
-/// (l a compact label) points at the bytes of label l's value in `proto`'s type, or is null.
-vtkSmartPointer<vtkPolyData> MaterialBlock(const mm::InterfaceComplex& c, std::int32_t self,
-  vtkDataArray* proto, const std::vector<const void*>& values,
-  const std::vector<long double>& numeric)
-{
-  std::vector<std::int64_t> entries;
-  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
-  {
-    if (c.Inner[t] == self)
-      entries.push_back(2 * static_cast<std::int64_t>(t));
-    else if (c.Outer[t] == self)
-      entries.push_back(2 * static_cast<std::int64_t>(t) + 1);
-  }
-  std::vector<std::int32_t> used;
-  for (const std::int64_t e : entries)
-    for (int k = 0; k < 3; ++k)
-      used.push_back(c.Triangles[3 * (e >> 1) + k]);
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  std::vector<std::int32_t> local(c.NumberOfPoints(), -1);
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(used.size()));
-  vtkNew<vtkIdTypeArray> gids;
-  gids->SetName("GlobalIds");
-  gids->SetNumberOfTuples(static_cast<vtkIdType>(used.size()));
-  vtkNew<vtkUnsignedCharArray> classes;
-  classes->SetName("LabelCount");
-  classes->SetNumberOfTuples(static_cast<vtkIdType>(used.size()));
-  double* p = static_cast<double*>(points->GetVoidPointer(0));
-  for (std::size_t q = 0; q < used.size(); ++q)
-  {
-    const std::int32_t v = used[q];
-    local[v] = static_cast<std::int32_t>(q);
-    std::memcpy(p + 3 * q, &c.Points[3 * static_cast<std::size_t>(v)], 3 * sizeof(double));
-    gids->SetValue(static_cast<vtkIdType>(q), v);
-    classes->SetValue(static_cast<vtkIdType>(q), c.LabelCount[v]);
-  }
-  const vtkIdType n = static_cast<vtkIdType>(entries.size());
-  vtkNew<vtkIdTypeArray> offsets, conn;
-  offsets->SetNumberOfTuples(n + 1);
-  conn->SetNumberOfTuples(3 * n);
-  auto bl = proto ? vtkSmartPointer<vtkDataArray>::Take(proto->NewInstance())
-                  : vtkSmartPointer<vtkDataArray>(vtkSmartPointer<vtkIntArray>::New());
-  bl->SetName("BoundaryLabels");
-  bl->SetNumberOfComponents(2);
-  bl->SetNumberOfTuples(n);
-  const int es = bl->GetDataTypeSize();
-  for (vtkIdType e = 0; e < n; ++e)
-  {
-    const std::int64_t t = entries[e] >> 1;
-    const bool flip = entries[e] & 1;
-    const std::int32_t* tri = &c.Triangles[3 * t];
-    offsets->SetValue(e, 3 * e);
-    conn->SetValue(3 * e, local[tri[0]]);
-    conn->SetValue(3 * e + 1, local[flip ? tri[2] : tri[1]]);
-    conn->SetValue(3 * e + 2, local[flip ? tri[1] : tri[2]]);
-    const std::int32_t two[2] = { self, flip ? c.Inner[t] : c.Outer[t] };
-    for (int k = 0; k < 2; ++k)
-    {
-      const std::size_t l = static_cast<std::size_t>(two[k] + 1);
-      if (proto && l < values.size() && values[l])
-        std::memcpy(static_cast<char*>(bl->GetVoidPointer(0)) + es * (2 * e + k), values[l], es);
-      else
-        bl->SetComponent(
-          e, k, l < numeric.size() && two[k] >= 0 ? static_cast<double>(numeric[l]) : -1.0);
-    }
-  }
-  offsets->SetValue(n, 3 * n);
-  vtkNew<vtkCellArray> polys;
-  polys->SetData(offsets, conn);
-  auto mesh = vtkSmartPointer<vtkPolyData>::New();
-  mesh->SetPoints(points);
-  mesh->SetPolys(polys);
-  mesh->GetPointData()->SetGlobalIds(gids);
-  mesh->GetPointData()->AddArray(classes);
-  mesh->GetCellData()->AddArray(bl);
-  return mesh;
-}
-} // namespace
 
 vtkMultiMaterialRemesh::vtkMultiMaterialRemesh() = default;
 vtkMultiMaterialRemesh::~vtkMultiMaterialRemesh() = default;
@@ -218,25 +134,35 @@ int vtkMultiMaterialRemesh::RequestData(
     output->Initialize();
     return 0;
   }
-  // The value bytes of every compact label, from the input blocks' "BoundaryLabels".
+  // Each compact label's value (tuple = compact id), in the type of the input blocks'
+  // "BoundaryLabels" (their first tuple's own label, bytes copied), else as a number.
   vtkDataArray* proto = nullptr;
-  std::vector<const void*> values(static_cast<std::size_t>(complex.NumberOfLabels) + 1, nullptr);
-  std::vector<long double> numeric(values.size(), -1);
-  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
+  for (std::size_t b = 0; b < mapping.Blocks.size() && !proto; ++b)
   {
-    const std::size_t l = static_cast<std::size_t>(mapping.BlockLabel[b] + 1);
-    if (l < numeric.size())
-      numeric[l] = mapping.BlockLabelValue[b];
     vtkDataArray* a =
       mapping.Blocks[b] ? mapping.Blocks[b]->GetCellData()->GetArray("BoundaryLabels") : nullptr;
     if (a && a->GetNumberOfComponents() == 2 && a->GetNumberOfTuples() > 0)
-    {
-      if (!proto)
-        proto = a;
-      if (a->GetDataType() == proto->GetDataType() && l < values.size())
-        values[l] = a->GetVoidPointer(0);
-    }
+      proto = a;
   }
+  auto values = proto ? vtkSmartPointer<vtkDataArray>::Take(proto->NewInstance())
+                      : vtkSmartPointer<vtkDataArray>(vtkSmartPointer<vtkIntArray>::New());
+  values->SetNumberOfTuples(std::max(0, complex.NumberOfLabels));
+  values->Fill(-1);
+  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
+  {
+    const std::int32_t l = mapping.BlockLabel[b];
+    if (l < 0 || l >= complex.NumberOfLabels)
+      continue;
+    vtkDataArray* a =
+      mapping.Blocks[b] ? mapping.Blocks[b]->GetCellData()->GetArray("BoundaryLabels") : nullptr;
+    if (proto && a && a->GetNumberOfComponents() == 2 && a->GetNumberOfTuples() > 0 &&
+      a->GetDataType() == proto->GetDataType())
+      std::memcpy(values->GetVoidPointer(l), a->GetVoidPointer(0), values->GetDataTypeSize());
+    else
+      values->SetComponent(l, 0, static_cast<double>(mapping.BlockLabelValue[b]));
+  }
+  mmComplexLabels geometryLabels;
+  geometryLabels.Values = values;
   mm::QualitySummary after;
   const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(
     complex.Points, complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
@@ -250,7 +176,7 @@ int vtkMultiMaterialRemesh::RequestData(
       if (b >= mapping.BlockLabel.size() || !inBlocks[b])
         continue;
       const std::int32_t label = mapping.BlockLabel[b];
-      vtkSmartPointer<vtkPolyData> mesh = MaterialBlock(complex, label, proto, values, numeric);
+      vtkSmartPointer<vtkPolyData> mesh = mmMaterialGeometry(complex, geometryLabels, label);
       vtkNew<vtkFieldData> fd;
       fd->DeepCopy(inBlocks[b]->GetFieldData());
       mesh->SetFieldData(fd);
