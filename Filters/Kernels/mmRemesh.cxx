@@ -234,23 +234,24 @@ struct Reference
     return d;
   }
 
-  /// Nearest point of the input triangles of `patch` (-1: any) to p, searching up to `radius`:
-  /// boxes of growing half-width r; a point found within r is the nearest (every triangle
-  /// within r of p overlaps a cell of the box).
-  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
+  /// Nearest point to p of the items (boxes `boxes`) in `grid` that `keep` accepts, searching up
+  /// to `radius`: boxes of growing half-width r; a point found within r is the nearest (every
+  /// item within r of p overlaps a cell of the box). `closest(i)` is item i's point nearest p.
+  template <typename Grid, typename Keep, typename Closest>
+  bool Nearest(const Grid& grid, const std::vector<double>& boxes, const P3& p, double radius,
+    Keep keep, Closest closest, P3& out, double& d2) const
   {
     d2 = std::numeric_limits<double>::max();
     bool found = false;
-    for (double r = 0.25 * TriGrid.Cell;; r *= 2)
+    for (double r = 0.25 * grid.Cell;; r *= 2)
     {
       const double rr = std::min(r, radius);
-      TriGrid.Box(p, rr,
-        [&](std::int32_t t)
+      grid.Box(p, rr,
+        [&](std::int32_t i)
         {
-          if ((patch >= 0 && TriPatch[t] != patch) || BoxDist2(TriBoxes, t, p) >= d2)
+          if (!keep(i) || BoxDist2(boxes, i, p) >= d2)
             return;
-          const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
-          const P3 q = ClosestOnTriangle(p, X(tri[0]), X(tri[1]), X(tri[2]));
+          const P3 q = closest(i);
           const double e = Dist2(p, q);
           if (e < d2)
           {
@@ -265,31 +266,28 @@ struct Reference
     return found && d2 <= radius * radius;
   }
 
+  /// Nearest point of the input triangles of `patch` (-1: any) to p, up to `radius`.
+  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
+  {
+    return Nearest(
+      TriGrid, TriBoxes, p, radius, [&](std::int32_t t) { return patch < 0 || TriPatch[t] == patch; },
+      [&](std::int32_t t)
+      {
+        const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
+        return ClosestOnTriangle(p, X(tri[0]), X(tri[1]), X(tri[2]));
+      },
+      out, d2);
+  }
+
+  /// Nearest point of the input segments of junction curve `curve` to p, up to `radius`.
   bool NearestOnCurve(const P3& p, std::int32_t curve, double radius, P3& out) const
   {
-    double d2 = std::numeric_limits<double>::max();
-    bool found = false;
-    for (double r = 0.25 * SegGrid.Cell;; r *= 2)
-    {
-      const double rr = std::min(r, radius);
-      SegGrid.Box(p, rr,
-        [&](std::int32_t s)
-        {
-          if (SegCurve[s] != curve || BoxDist2(SegBoxes, s, p) >= d2)
-            return;
-          const P3 q = ClosestOnSegment(p, X(Segments[2 * s]), X(Segments[2 * s + 1]));
-          const double e = Dist2(p, q);
-          if (e < d2)
-          {
-            d2 = e;
-            out = q;
-            found = true;
-          }
-        });
-      if ((found && d2 <= rr * rr) || rr >= radius)
-        break;
-    }
-    return found && d2 <= radius * radius;
+    double d2;
+    return Nearest(
+      SegGrid, SegBoxes, p, radius, [&](std::int32_t s) { return SegCurve[s] == curve; },
+      [&](std::int32_t s)
+      { return ClosestOnSegment(p, X(Segments[2 * s]), X(Segments[2 * s + 1])); },
+      out, d2);
   }
 };
 
