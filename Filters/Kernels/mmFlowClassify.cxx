@@ -132,6 +132,7 @@ void Flow::Start()
   R.VoxelSize = H;
   Proposed = C.Points;
   Moved.assign(C.NumberOfPoints(), 0);
+  Pinned.assign(C.NumberOfPoints(), 0);
   TriStamp.assign(nt, 0);
   VertStamp.assign(C.NumberOfPoints(), 0);
   V0 = MaterialVolumes(C);

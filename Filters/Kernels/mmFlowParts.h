@@ -99,6 +99,10 @@ struct Flow
   // Reused work arrays of the step control (no per-call allocation of mesh-sized arrays).
   std::vector<double> Proposed;
   std::vector<std::uint8_t> Moved;
+  // Vertices whose move the last step control rejected. They sit out the next step: its patch
+  // solve pins them where they are (FairingSystem::Step's pins), so that their neighbours fair
+  // around them instead of running ahead and leaving a crease at each held vertex.
+  std::vector<std::uint8_t> Pinned;
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).

@@ -383,6 +383,7 @@ double Flow::Apply()
       }
     });
   changed.assign(MovedList.begin(), MovedList.end());
+  Pinned.assign(np, 0);
   auto badTriangle = [&](std::int32_t t)
   { return TriangleBad(Proposed, X0, t, StepControlLimits::QualitySlack); };
   std::vector<std::uint32_t>& vertStamp = VertStamp;
@@ -506,6 +507,7 @@ double Flow::Apply()
         for (int a = 0; a < 3; ++a)
           p[a] = x[a];
         moved[v] = 0;
+        Pinned[v] = 1;
         ++R.RejectedMoves;
       }
       if (Exact)

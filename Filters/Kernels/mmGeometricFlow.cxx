@@ -123,8 +123,12 @@ double Flow::Step()
   xc.resize(3 * SheetRows.size());
   for (std::size_t i = 0; i < SheetRows.size(); ++i)
     std::copy_n(&x[3 * static_cast<std::size_t>(SheetRows[i])], 3, &xc[3 * i]);
-  SolverIterations +=
-    SurfaceSystem.Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance).Iterations;
+  // The vertices the last step control rejected are pinned (Pinned).
+  SolverIterations += SurfaceSystem
+                        .Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance,
+                          Pinned.data())
+                        .Iterations;
+  const std::size_t np = C.NumberOfPoints();
   ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
     [&](int, std::int64_t i0, std::int64_t i1)
     {
@@ -144,7 +148,6 @@ double Flow::Step()
   // to the current surface). The volume correction is computed at the proposed positions
   // (C.Points swapped with them meanwhile) and added to the patch interiors.
   UpdateDirections();
-  const std::size_t np = C.NumberOfPoints();
   if (P.TangentialWeight > 0)
   {
     std::vector<double>& t = WorkTangent;

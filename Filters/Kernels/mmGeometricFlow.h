@@ -37,6 +37,8 @@
  * - fold-over and collapse: no triangle turns more than ~87 degrees from its start normal;
  * - quality: no triangle's smallest angle goes below MinimumAngle (or below its start value when
  *   that is lower); offending moves are halved twice, then rejected (RejectedMoves).
+ * A vertex whose move was rejected sits out the next step: the patch solve pins it where it is,
+ * so that its neighbours fair around it rather than run ahead and leave a crease at it.
  * Beyond the paper: per-material volume correction (a graph-Laplacian solve over the patches,
  * normal offsets of the patch interiors, computed at the proposed positions of each step), and an
  * end phase that repeats, until all hold at once: self-intersection repair (vertices of

@@ -18,6 +18,9 @@ using Vec3 = std::array<double, 3>;
 /// every thread count.
 constexpr std::int64_t ReductionBlock = 8192;
 
+/// A pinned row's penalty, relative to its Jacobi diagonal.
+constexpr double PinWeight = 1e3;
+
 template <typename F>
 Vec3 BlockSum(std::int64_t n, F&& term)
 {
@@ -50,6 +53,7 @@ struct System
   std::vector<float> W, TW;             // their weights (float: half the operator's memory traffic)
   bool Symmetric = false;               // B^T equals B, weights included (Apply reads B twice)
   std::vector<double> M, S, InvM, Diag; // mass, sum of the row's weights, 1 / mass, diag of A
+  std::vector<double> Pin;              // per row: the weight holding it at y (0: free)
   double Tau = 0;
   std::vector<double> T; // work: (B x) / d, 3 per row
 
@@ -105,7 +109,7 @@ struct System
         }
         for (int k = 0; k < 3; ++k)
         {
-          y[3 * rr + k] = M[rr] * x[3 * rr + k] + Tau * s[k];
+          y[3 * rr + k] = (M[rr] + Pin[rr]) * x[3 * rr + k] + Tau * s[k];
           acc[k] += x[3 * rr + k] * y[3 * rr + k];
         }
       });
@@ -195,12 +199,13 @@ void FairingSystem::SetGraph(const FairingGraph& g, std::size_t numberOfVertices
   s.S.resize(n);
   s.InvM.resize(n);
   s.Diag.resize(n);
+  s.Pin.assign(n, 0.0);
   for (std::vector<double>* a : { &s.T, &s.X, &s.Rhs, &s.Res, &s.Z, &s.P, &s.Ap })
     a->resize(3 * n);
 }
 
 FairingResult FairingSystem::Step(const FairingGraph& g, std::vector<double>& points, double tau,
-  int maxIterations, double tolerance)
+  int maxIterations, double tolerance, const std::uint8_t* pinned)
 {
   FairingResult result;
   const std::size_t n = g.Rows.size();
@@ -275,6 +280,8 @@ FairingResult FairingSystem::Step(const FairingGraph& g, std::vector<double>& po
         s.Diag[r] = s.M[r] + tau * t;
         if (!(s.Diag[r] > 0))
           s.Diag[r] = 1;
+        s.Pin[r] = pinned && pinned[g.Rows[r]] ? PinWeight * s.Diag[r] : 0.0;
+        s.Diag[r] += s.Pin[r];
         for (int k = 0; k < 3; ++k)
         {
           x[3 * r + k] = points[3 * static_cast<std::size_t>(g.Rows[r]) + k];
@@ -293,7 +300,7 @@ FairingResult FairingSystem::Step(const FairingGraph& g, std::vector<double>& po
           for (std::int64_t q = s.TOff[r]; q < s.TOff[r + 1]; ++q)
             t += s.TW[static_cast<std::size_t>(q)] *
               tb[3 * static_cast<std::size_t>(s.TCol[static_cast<std::size_t>(q)]) + k];
-          rhs[3 * r + k] = s.M[r] * x[3 * r + k] - tau * t;
+          rhs[3 * r + k] = (s.M[r] + s.Pin[r]) * x[3 * r + k] - tau * t;
         }
     });
   // Preconditioned conjugate gradients, three columns in lockstep, each with its own scalars.

@@ -73,8 +73,13 @@ public:
 
   /// ImplicitFairingStep on `g`, which must have the connectivity given to SetGraph (a graph
   /// with other row or entry counts, or points for another vertex count, is analysed anew).
+  /// `pinned` (one flag per vertex id, or null): rows flagged non-zero are held at y by a
+  /// penalty (E gains PinWeight = 1000 times the row's Jacobi diagonal times |x_r - y_r|^2),
+  /// so they move by about a thousandth of their free step while their bending terms still
+  /// shape their neighbours.
   FairingResult Step(const FairingGraph& g, std::vector<double>& points, double tau,
-    int maxIterations = 200, double tolerance = 1e-4);
+    int maxIterations = 200, double tolerance = 1e-4,
+    const std::uint8_t* pinned = nullptr);
 
   /// Frees the analysis and the work arrays (the next Step analyses its graph anew).
   void ReleaseMemory();

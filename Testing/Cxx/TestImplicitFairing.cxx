@@ -32,9 +32,10 @@ mm::FairingGraph Chain(int n, bool closed)
   return g;
 }
 
-// Dense reference: (M + tau B^T M^-1 B) x = M y - tau B^T M^-1 b, Gaussian elimination.
-std::vector<double> DenseSolve(
-  const mm::FairingGraph& g, const std::vector<double>& points, double tau)
+// Dense reference: (M + tau B^T M^-1 B) x = M y - tau B^T M^-1 b, Gaussian elimination; a
+// pinned row (flag per vertex id) gains 1000 times its diagonal on both sides.
+std::vector<double> DenseSolve(const mm::FairingGraph& g, const std::vector<double>& points,
+  double tau, const std::vector<std::uint8_t>& pinned = {})
 {
   const std::size_t n = g.Rows.size(), nv = points.size() / 3;
   std::vector<int> rowOf(nv, -1);
@@ -71,6 +72,14 @@ std::vector<double> DenseSolve(
       for (std::size_t r = 0; r < n; ++r)
         rhs[i] -= tau * B[r * n + i] * b[3 * r + k] / m[r];
     }
+    if (!pinned.empty())
+      for (std::size_t i = 0; i < n; ++i)
+        if (pinned[g.Rows[i]])
+        {
+          const double pin = 1e3 * A[i * n + i];
+          A[i * n + i] += pin;
+          rhs[i] += pin * points[3 * g.Rows[i] + k];
+        }
     for (std::size_t c = 0; c < n; ++c)
       for (std::size_t i = c + 1; i < n; ++i)
       {
@@ -144,6 +153,41 @@ TEST(ImplicitFairing, WeightedMatchesDenseSolve)
   const std::vector<double> x = DenseSolve(g, p, 3.0);
   for (int i = 0; i < 3 * n; ++i)
     EXPECT_NEAR(q[i], x[i], 1e-9);
+}
+
+TEST(ImplicitFairing, PinnedRowsHoldTheirPlace)
+{
+  // The zig-zag chain with rows 3 and 6 pinned: the dense solve with their penalties, and the
+  // pinned vertices move by under a hundredth of what they move free.
+  const int n = 11;
+  mm::FairingGraph g = Chain(n, false);
+  std::vector<double> p(3 * (n + 2), 0.0);
+  for (int r = 0; r < n; ++r)
+  {
+    p[3 * r] = r;
+    p[3 * r + 1] = r % 2 ? 0.5 : -0.5;
+  }
+  p[3 * n] = -1;
+  p[3 * (n + 1)] = 12;
+  std::vector<std::uint8_t> pinned(n + 2, 0);
+  pinned[3] = pinned[6] = 1;
+  std::vector<double> free = p, held = p;
+  mm::ImplicitFairingStep(g, free, 4.0, 500, 1e-13);
+  mm::FairingSystem system;
+  const mm::FairingResult r = system.Step(g, held, 4.0, 500, 1e-13, pinned.data());
+  EXPECT_LE(r.RelativeResidual, 1e-13);
+  const std::vector<double> x = DenseSolve(g, p, 4.0, pinned);
+  for (int v = 0; v < n; ++v)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(held[3 * v + k], x[3 * v + k], 1e-9);
+  for (const int v : { 3, 6 })
+  {
+    const double moveFree = std::fabs(free[3 * v + 1] - p[3 * v + 1]);
+    EXPECT_GT(moveFree, 0.1);
+    EXPECT_LT(std::fabs(held[3 * v + 1] - p[3 * v + 1]), 1e-2 * moveFree);
+  }
+  // The neighbours still move: the pins shape them, they do not freeze them.
+  EXPECT_GT(std::fabs(held[3 * 4 + 1] - p[3 * 4 + 1]), 0.1);
 }
 
 TEST(ImplicitFairing, PlanesStayAndNoiseIsDamped)
