@@ -106,8 +106,7 @@ struct Flow
   std::vector<std::int32_t> MovedList;
   std::vector<std::uint32_t> TriStamp, VertStamp;
   // Reused work arrays of the flow steps (fresh mesh-sized allocations cost page faults).
-  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross, WorkTangent,
-    WorkSheet;
+  std::vector<double> WorkOffset, WorkGradient, WorkGradientNorm, WorkCross, WorkTangent, WorkSheet;
   std::vector<std::int32_t> WorkBad, WorkChanged;
   std::uint32_t Stamp = 0;
   std::int64_t Rounds = 0, Checked = 0; // step-control statistics (MM_FLOW_TIMING)
@@ -206,10 +205,10 @@ struct Flow
   // material often continue each other smoothly (a T-junction: a wall meeting a smooth surface,
   // the cortex cut by the boundary of two areas). Sheet[v] is that material for curve vertex v
   // (its two patches' start normals, averaged over two rings, within 60 degrees of each other:
-  // SheetCos), else NoSheet. Such a curve vertex is also a row of the surface graph (its neighbours: the
-  // sheet's triangles), and each step takes its motion across the sheet from that solve and the
-  // rest from the curve solve: the curve settles where the smooth sheet runs, not where the
-  // voxel staircase put it.
+  // SheetCos), else NoSheet. Such a curve vertex is also a row of the surface graph (its
+  // neighbours: the sheet's triangles), and each step takes its motion across the sheet from that
+  // solve and the rest from the curve solve: the curve settles where the smooth sheet runs, not
+  // where the voxel staircase put it.
   static constexpr std::int32_t NoSheet = INT32_MIN;
   static constexpr double SheetCos = 0.5;
   std::vector<std::int32_t> Sheet;
@@ -252,6 +251,20 @@ struct Flow
   // Correct until every kept volume is within 1e-10 (relative) or `passes` passes: vertices the
   // step control holds back leave part of the error to the next pass.
   void CorrectVolumes(int passes);
+
+  // The end phase's repairs pull a few vertices back: restore the volumes near them only, so
+  // that the next intersection search sees only that neighbourhood moved. Per patch (pair of
+  // labels) the change of its triangles' signed volume since `reference` (where the volumes
+  // were corrected) is undone by normal offsets of its surface vertices within `rings` rings
+  // of the changed vertices (not those themselves), through the step control; the patch sums
+  // of a material add up to its volume, so restoring each patch restores every material.
+  // Passes repeat (moves the step control halves leave a remainder) until each patch is
+  // within 1e-13 h^3, at most LocalPasses. Returns false (positions as the step control left
+  // them) when some kept volume is then off by more than 1e-10 (relative): the caller widens
+  // the rings (LocalRings, then WideRings) and at last corrects globally.
+  static constexpr int LocalRings = 3, WideRings = 12, LocalPasses = 12;
+  bool RestoreVolumesLocally(const std::vector<double>& reference, int rings);
+  std::vector<double> VolumeReference;
 
   // Last resort for the volume guarantee: when a kept material is still off by more than
   // `tolerance` (its patches have too few movable vertices), blend the vertices of the

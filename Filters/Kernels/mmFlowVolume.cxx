@@ -5,6 +5,7 @@
 #include "mmParallel.h"
 
 #include <algorithm>
+#include <map>
 
 namespace mm
 {
@@ -173,6 +174,140 @@ void Flow::CorrectVolumes(int passes)
     }
     Apply();
   }
+}
+
+bool Flow::RestoreVolumesLocally(const std::vector<double>& reference, int rings)
+{
+  const std::size_t np = C.NumberOfPoints();
+  if (reference.size() != C.Points.size())
+    return false;
+  auto differs = [&](std::size_t v)
+  {
+    return C.Points[3 * v] != reference[3 * v] || C.Points[3 * v + 1] != reference[3 * v + 1] ||
+      C.Points[3 * v + 2] != reference[3 * v + 2];
+  };
+  std::vector<std::int32_t> changed;
+  for (std::size_t v = 0; v < np; ++v)
+    if (differs(v))
+      changed.push_back(static_cast<std::int32_t>(v));
+  if (changed.empty())
+    return true;
+  SyncProposed(); // the repairs moved vertices directly
+  UpdateDirections();
+  // One origin for every signed volume (near the changes, for the rounding).
+  const double* o = &reference[3 * static_cast<std::size_t>(changed[0])];
+  auto volume = [&](const std::vector<double>& pts, std::size_t t)
+  {
+    const std::int32_t* tri = &C.Triangles[3 * t];
+    double a[3], b[3], c[3], bc[3];
+    Sub(&pts[3 * static_cast<std::size_t>(tri[0])], o, a);
+    Sub(&pts[3 * static_cast<std::size_t>(tri[1])], o, b);
+    Sub(&pts[3 * static_cast<std::size_t>(tri[2])], o, c);
+    Cross(b, c, bc);
+    return Dot(a, bc) / 6.0;
+  };
+  // The correction vertices: surface vertices within `rings` rings of the changed ones.
+  std::vector<std::uint8_t> ring(np, 0); // 1: changed, 2: to correct
+  for (const std::int32_t v : changed)
+    ring[v] = 1;
+  std::vector<std::int32_t> front = changed, next, correct;
+  for (int r = 0; r < rings; ++r)
+  {
+    next.clear();
+    for (const std::int32_t v : front)
+      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q]) + a];
+          if (ring[u])
+            continue;
+          ring[u] = 2;
+          next.push_back(u);
+          if (Class[u] == Surface)
+            correct.push_back(u);
+        }
+    std::sort(next.begin(), next.end());
+    front.swap(next);
+  }
+  std::sort(correct.begin(), correct.end());
+  // The triangles whose signed volume can differ from the reference: those with a changed or
+  // correction corner, each once, ascending.
+  std::vector<std::int32_t> tris;
+  for (std::size_t v = 0; v < np; ++v)
+    if (ring[v])
+      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        tris.push_back(VT.Triangles[q]);
+  std::sort(tris.begin(), tris.end());
+  tris.erase(std::unique(tris.begin(), tris.end()), tris.end());
+  std::vector<double> patchRef(Patches.size(), 0.0);
+  std::vector<std::uint8_t> touched(Patches.size(), 0);
+  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> patchOf;
+  for (std::size_t q = 0; q < Patches.size(); ++q)
+    patchOf.emplace(Patches[q], static_cast<std::int32_t>(q));
+  std::vector<std::int32_t> triPatch(tris.size(), -1);
+  for (std::size_t i = 0; i < tris.size(); ++i)
+  {
+    const std::size_t t = static_cast<std::size_t>(tris[i]);
+    const auto it = patchOf.find(std::make_pair(C.Inner[t], C.Outer[t]));
+    if (it == patchOf.end())
+    {
+      // A patch without surface vertices: its volume must not have changed.
+      if (volume(C.Points, t) != volume(reference, t))
+        return false;
+      continue;
+    }
+    triPatch[i] = it->second;
+    patchRef[static_cast<std::size_t>(it->second)] += volume(reference, t);
+    touched[static_cast<std::size_t>(it->second)] = 1;
+  }
+  std::vector<double> g(3 * correct.size()), patchNow(Patches.size()), gg(Patches.size());
+  for (int pass = 0; pass < LocalPasses; ++pass)
+  {
+    std::fill(patchNow.begin(), patchNow.end(), 0.0);
+    for (std::size_t i = 0; i < tris.size(); ++i)
+      if (triPatch[i] >= 0)
+        patchNow[static_cast<std::size_t>(triPatch[i])] +=
+          volume(C.Points, static_cast<std::size_t>(tris[i]));
+    // Volume gradients of the correction vertices (their triangles are all in their patch).
+    std::fill(gg.begin(), gg.end(), 0.0);
+    for (std::size_t i = 0; i < correct.size(); ++i)
+    {
+      const std::int32_t v = correct[i];
+      double* gv = &g[3 * i];
+      gv[0] = gv[1] = gv[2] = 0;
+      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+      {
+        double ab[3], ac[3], bc[3], n[3];
+        Edges(&C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q])], ab, ac, bc, n);
+        for (int k = 0; k < 3; ++k)
+          gv[k] += n[k] / 6.0;
+      }
+      gg[static_cast<std::size_t>(Patch[v])] += Dot(gv, gv);
+    }
+    bool any = false;
+    const double done = 1e-13 * H * H * H; // per patch, in world volume
+    for (std::size_t i = 0; i < correct.size(); ++i)
+    {
+      const std::size_t q = static_cast<std::size_t>(Patch[correct[i]]);
+      const double dv = patchRef[q] - patchNow[q];
+      if (!touched[q] || std::fabs(dv) <= done || !(gg[q] > 0))
+        continue;
+      const double lambda = dv / gg[q];
+      double x[3];
+      for (int k = 0; k < 3; ++k)
+        x[k] = C.Points[3 * static_cast<std::size_t>(correct[i]) + k] + lambda * g[3 * i + k];
+      Propose(correct[i], x);
+      any = true;
+    }
+    if (!any)
+      break;
+    Apply();
+  }
+  const std::vector<double> V = MaterialVolumes(C);
+  for (std::size_t l = 0; l < V.size(); ++l)
+    if (!FreeVolume[l] && V0[l] != 0 && std::fabs(V[l] - V0[l]) > 1e-10 * std::fabs(V0[l]))
+      return false;
+  return true;
 }
 
 bool Flow::EnforceVolumeTolerance(double tolerance)

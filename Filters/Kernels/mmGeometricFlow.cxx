@@ -124,10 +124,9 @@ double Flow::Step()
   for (std::size_t i = 0; i < SheetRows.size(); ++i)
     std::copy_n(&x[3 * static_cast<std::size_t>(SheetRows[i])], 3, &xc[3 * i]);
   // The vertices the last step control rejected are pinned (Pinned).
-  SolverIterations += SurfaceSystem
-                        .Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance,
-                          Pinned.data())
-                        .Iterations;
+  SolverIterations +=
+    SurfaceSystem.Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance, Pinned.data())
+      .Iterations;
   const std::size_t np = C.NumberOfPoints();
   ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
     [&](int, std::int64_t i0, std::int64_t i1)
@@ -263,7 +262,10 @@ FlowResult RunGeometricFlow(
   f.CurveSystem.ReleaseMemory();
   f.SurfaceSystem.ReleaseMemory();
   if (p.PreserveVolume)
+  {
     f.CorrectVolumes(30);
+    f.VolumeReference = c.Points;
+  }
   bool pulledBack = false; // by the last round's quality check
   for (int round = 0; round < 20; ++round)
   {
@@ -281,7 +283,11 @@ FlowResult RunGeometricFlow(
     // round's intersections, the last round's quality) took from the volumes.
     if (p.PreserveVolume && (repaired || pulledBack) && round < 3)
     {
-      f.CorrectVolumes(30);
+      // Near the repaired vertices first (the next search then sees only those), else all.
+      if (!f.RestoreVolumesLocally(f.VolumeReference, Flow::LocalRings) &&
+        !f.RestoreVolumesLocally(f.VolumeReference, Flow::WideRings))
+        f.CorrectVolumes(30);
+      f.VolumeReference = c.Points;
       changed = true; // the next round checks the corrected positions for intersections
     }
     if (p.PreserveVolume)

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The flow's end phase on a complex small enough to reason about (kernel level, no pipeline):
+// after a repair-like move of one vertex, the local volume restore brings every kept volume back
+// to its start within 1e-10 and moves only vertices within its rings of the changed one.
+#include "Kernels/mmFlowParts.h"
+#include "Kernels/mmInterfaceComplex.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace
+{
+// Two boxes, labels 1 | 2, in a background of 0: voxels 2..5 and 6..9 along x, 2..6 along y
+// and z, in a 12 x 9 x 9 grid (lattice coordinates: voxel i spans [i, i + 1]), sharing the
+// plane x = 6.
+mm::InterfaceComplex TwoBoxes()
+{
+  mm::Dims d;
+  d.nx = 12;
+  d.ny = 9;
+  d.nz = 9;
+  std::vector<std::int32_t> ids(static_cast<std::size_t>(d.nx * d.ny * d.nz), 0);
+  for (int k = 2; k <= 6; ++k)
+    for (int j = 2; j <= 6; ++j)
+      for (int i = 2; i <= 9; ++i)
+        ids[static_cast<std::size_t>((k * d.ny + j) * d.nx + i)] = i <= 5 ? 1 : 2;
+  mm::InterfaceComplex c;
+  mm::BuildFromVoxels(ids.data(), d, 0, 3, mm::LatticeToWorld(), c);
+  return c;
+}
+
+// Edge rings from vertex `v` (BFS over the triangles' edges).
+std::vector<int> Rings(const mm::InterfaceComplex& c, std::int32_t v)
+{
+  mm::VertexTriangles vt;
+  mm::BuildVertexTriangles(c, vt);
+  std::vector<int> ring(c.NumberOfPoints(), -1);
+  std::vector<std::int32_t> front{ v }, next;
+  ring[static_cast<std::size_t>(v)] = 0;
+  for (int r = 1; !front.empty(); ++r)
+  {
+    next.clear();
+    for (const std::int32_t u : front)
+      for (std::int64_t q = vt.Offsets[u]; q < vt.Offsets[u + 1]; ++q)
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int32_t w = c.Triangles[3 * static_cast<std::size_t>(vt.Triangles[q]) + a];
+          if (ring[static_cast<std::size_t>(w)] < 0)
+          {
+            ring[static_cast<std::size_t>(w)] = r;
+            next.push_back(w);
+          }
+        }
+    front.swap(next);
+  }
+  return ring;
+}
+} // namespace
+
+TEST(FlowEndPhase, LocalVolumeRestoreStaysNearTheChange)
+{
+  mm::InterfaceComplex c = TwoBoxes();
+  mm::FlowParameters p;
+  p.HasLattice = true;
+  p.VoxelSize = 1;
+  p.FreeVolumeLabels = { 0 };
+  mm::FlowResult r;
+  mm::flow::Flow f(c, p, r);
+  f.Classify();
+  f.Start();
+  f.SetUpBand();
+  ASSERT_TRUE(f.Exact);
+  // The surface vertex (4, 4, 7) inside box 1's top face (z = 7), pushed 0.3 voxel up, as a
+  // repair would leave it: box 1 gains 0.3 * (area of its ring) / 3 of volume.
+  std::int32_t v = -1;
+  double best = 1e300;
+  for (std::size_t u = 0; u < c.NumberOfPoints(); ++u)
+  {
+    const double* x = &c.Points[3 * u];
+    const double d2 = (x[0] - 4) * (x[0] - 4) + (x[1] - 4) * (x[1] - 4) + (x[2] - 7) * (x[2] - 7);
+    if (f.Class[u] == mm::flow::Surface && d2 < best)
+    {
+      best = d2;
+      v = static_cast<std::int32_t>(u);
+    }
+  }
+  ASSERT_GE(v, 0);
+  ASSERT_EQ(best, 0.0); // a voxel corner of the top face
+  const std::vector<double> reference = c.Points;
+  c.Points[3 * static_cast<std::size_t>(v) + 2] += 0.3;
+  const std::vector<double> moved = c.Points;
+  const std::vector<double> V1 = mm::MaterialVolumes(c);
+  ASSERT_GT(std::fabs(V1[2] - f.V0[2]), 0.05); // label 1 (index label + 1) changed
+  ASSERT_TRUE(f.RestoreVolumesLocally(reference, mm::flow::Flow::LocalRings));
+  const std::vector<double> V = mm::MaterialVolumes(c);
+  for (const int l : { 1, 2 })
+    EXPECT_NEAR(V[static_cast<std::size_t>(l) + 1], f.V0[static_cast<std::size_t>(l) + 1],
+      1e-10 * f.V0[static_cast<std::size_t>(l) + 1]);
+  // The changed vertex keeps its place; every vertex that moved is within the rings.
+  const std::vector<int> ring = Rings(c, v);
+  std::size_t movedCount = 0;
+  for (std::size_t u = 0; u < c.NumberOfPoints(); ++u)
+  {
+    bool same = true;
+    for (int k = 0; k < 3; ++k)
+      same = same && c.Points[3 * u + k] == moved[3 * u + k];
+    if (same)
+      continue;
+    ++movedCount;
+    EXPECT_NE(static_cast<std::int32_t>(u), v);
+    EXPECT_GE(ring[u], 1);
+    EXPECT_LE(ring[u], mm::flow::Flow::LocalRings);
+  }
+  EXPECT_GT(movedCount, 5u);
+  // Nothing changed since the reference: nothing to do, nothing moves.
+  const std::vector<double> now = c.Points;
+  EXPECT_TRUE(f.RestoreVolumesLocally(c.Points, mm::flow::Flow::LocalRings));
+  EXPECT_EQ(now, c.Points);
+}
