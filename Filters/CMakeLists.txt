@@ -24,6 +24,7 @@ add_library(mmKernels STATIC
   "${_mm_dir}/Kernels/mmGeometricFlow.cxx"
   "${_mm_dir}/Kernels/mmFlowClassify.cxx"
   "${_mm_dir}/Kernels/mmFlowStepControl.cxx"
+  "${_mm_dir}/Kernels/mmFlowFlips.cxx"
   "${_mm_dir}/Kernels/mmFlowVolume.cxx"
   "${_mm_dir}/Kernels/mmFlowIntersections.cxx"
   "${_mm_dir}/Kernels/mmFlowParts.h"

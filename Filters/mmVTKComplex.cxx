@@ -683,5 +683,10 @@ bool mmMaterialsToComplex(
             "than two blocks or with the same orientation)";
     return false;
   }
+  const std::vector<std::int32_t>& toComplex = builder.TriangleOfInput();
+  mapping.CellToTriangle.resize(mapping.Blocks.size());
+  for (std::size_t b = 0; b < mapping.Blocks.size(); ++b)
+    mapping.CellToTriangle[b].assign(toComplex.begin() + static_cast<std::ptrdiff_t>(firstEntry[b]),
+      toComplex.begin() + static_cast<std::ptrdiff_t>(firstEntry[b] + count[b]));
   return true;
 }

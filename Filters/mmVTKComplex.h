@@ -86,6 +86,8 @@ struct mmComplexMapping
 {
   std::vector<vtkPolyData*> Blocks;
   std::vector<std::vector<std::int32_t>> PointToVertex;
+  /// Block b's cell q is complex triangle CellToTriangle[b][q].
+  std::vector<std::vector<std::int32_t>> CellToTriangle;
   /// Block b's label in the complex: the rank of its field data "Label" among the blocks'
   /// (else of its leaf index), so that Inner / Outer and the per-label results index by it.
   std::vector<std::int32_t> BlockLabel;

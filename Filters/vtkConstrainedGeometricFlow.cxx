@@ -8,9 +8,11 @@
 #include "mmVTKFilter.h"
 #include "mmVTKStatistics.h"
 
+#include "vtkCellArray.h"
 #include "vtkDataObjectTreeIterator.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -24,7 +26,6 @@
 #include <algorithm>
 
 vtkStandardNewMacro(vtkConstrainedGeometricFlow);
-
 
 vtkConstrainedGeometricFlow::vtkConstrainedGeometricFlow() = default;
 vtkConstrainedGeometricFlow::~vtkConstrainedGeometricFlow() = default;
@@ -42,7 +43,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outputVector);
   this->NumberOfIterationsDone = 0;
   this->NumberOfRejectedMoves = this->NumberOfIntersectionRepairs = 0;
-  this->NumberOfRemainingIntersections = 0;
+  this->NumberOfRemainingIntersections = this->NumberOfDiagonalFlips = 0;
   this->MaximumRelativeVolumeError = this->MaximumDisplacementDone = 0;
   if (!input || !output)
   {
@@ -101,6 +102,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   p.ConvergenceTolerance = this->ConvergenceTolerance;
   p.PreventIntersections = this->PreventIntersections;
   p.MinimumAngle = this->MinimumAngle;
+  p.FlipDiagonals = this->FlipDiagonals;
   p.VoxelSize = mapping.VoxelSize;
   // Block b holds complex label mapping.BlockLabel[b]; the background block, if any, keeps no
   // volume.
@@ -126,6 +128,7 @@ int vtkConstrainedGeometricFlow::RequestData(
   this->NumberOfRemainingIntersections = r.RemainingIntersections;
   this->MaximumRelativeVolumeError = r.MaximumRelativeVolumeError;
   this->MaximumDisplacementDone = r.MaximumDisplacement;
+  this->NumberOfDiagonalFlips = r.DiagonalFlips;
   if (this->PreserveVolume && r.MaximumRelativeVolumeError > 1e-3)
   {
     vtkWarningMacro(<< "a material's volume is off by " << 100 * r.MaximumRelativeVolumeError
@@ -139,6 +142,64 @@ int vtkConstrainedGeometricFlow::RequestData(
   const std::vector<mm::QualitySummary> blockAfter = mm::SummarizeQualityByLabel(
     complex.Points, complex.Triangles, complex.Inner, complex.Outer, complex.NumberOfLabels, after);
   timer.Lap("quality after");
+  // The faces whose diagonal flipped: each block's cells anew from their complex triangles,
+  // in the block's own cell order (cell data stays with its cell: a face's two triangles keep
+  // their labels) and orientation (outward of the block's label).
+  std::vector<std::int32_t> localOf;
+  if (r.DiagonalFlips > 0)
+    localOf.assign(complex.NumberOfPoints(), -1);
+  for (std::size_t b = 0; b < outBlocks.size() && r.DiagonalFlips > 0; ++b)
+  {
+    const auto& map = mapping.PointToVertex[b];
+    const auto& cells = mapping.CellToTriangle[b];
+    for (std::size_t q = 0; q < map.size(); ++q)
+      localOf[static_cast<std::size_t>(map[q])] = static_cast<std::int32_t>(q);
+    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    offsets->SetNumberOfValues(static_cast<vtkIdType>(cells.size()) + 1);
+    connectivity->SetNumberOfValues(3 * static_cast<vtkIdType>(cells.size()));
+    bool complete = true;
+    vtkCellArray* old = outBlocks[b]->GetPolys();
+    vtkNew<vtkIdList> scratch;
+    for (std::size_t q = 0; q < cells.size(); ++q)
+    {
+      const std::size_t t = static_cast<std::size_t>(cells[q]);
+      const std::int32_t* tri = &complex.Triangles[3 * t];
+      // A cell whose face kept (or got back) its diagonal keeps its own point ids, as they were.
+      vtkIdType npts = 0;
+      const vtkIdType* pts = nullptr;
+      old->GetCellAtId(static_cast<vtkIdType>(q), npts, pts, scratch);
+      bool same = npts == 3;
+      for (int a = 0; a < 3 && same; ++a)
+      {
+        const std::int32_t v = map[static_cast<std::size_t>(pts[a])];
+        same = v == tri[0] || v == tri[1] || v == tri[2];
+      }
+      const bool inner = complex.Inner[t] == blockLabel[b];
+      const std::int32_t order[3] = { tri[0], inner ? tri[1] : tri[2], inner ? tri[2] : tri[1] };
+      for (int a = 0; a < 3; ++a)
+      {
+        const std::int32_t local =
+          same ? static_cast<std::int32_t>(pts[a]) : localOf[static_cast<std::size_t>(order[a])];
+        complete = complete && local >= 0;
+        connectivity->SetValue(3 * static_cast<vtkIdType>(q) + a, local);
+      }
+      offsets->SetValue(static_cast<vtkIdType>(q), 3 * static_cast<vtkIdType>(q));
+    }
+    offsets->SetValue(
+      static_cast<vtkIdType>(cells.size()), 3 * static_cast<vtkIdType>(cells.size()));
+    for (const std::int32_t v : map)
+      localOf[static_cast<std::size_t>(v)] = -1;
+    if (!complete)
+    {
+      // A flipped face's corner missing from a block holding the face: no partition does this.
+      vtkErrorMacro("a flipped voxel face has a corner outside a block that holds it");
+      output->Initialize();
+      return 0;
+    }
+    vtkNew<vtkCellArray> polys;
+    polys->SetData(offsets, connectivity);
+    outBlocks[b]->SetPolys(polys);
+  }
   // New points: each block's points from the one complex position of their vertex.
   for (std::size_t b = 0; b < outBlocks.size(); ++b)
   {
@@ -178,5 +239,6 @@ void vtkConstrainedGeometricFlow::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ConvergenceTolerance: " << this->ConvergenceTolerance << "\n";
   os << indent << "PreventIntersections: " << this->PreventIntersections << "\n";
   os << indent << "MinimumAngle: " << this->MinimumAngle << "\n";
+  os << indent << "FlipDiagonals: " << this->FlipDiagonals << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
 }

@@ -152,6 +152,17 @@ public:
   ///@}
 
   ///@{
+  /// With the voxel band (the partition's output): after each step, the two triangles of a
+  /// voxel face take the face's other diagonal when that raises their smaller smallest angle
+  /// and the new pair passes the step control's tests (a Delaunay flip within the face; both
+  /// new triangles lie on the face at the start, so every guarantee holds as without). The
+  /// output's cells keep their order and cell data; their points may change. Default on.
+  vtkSetMacro(FlipDiagonals, bool);
+  vtkGetMacro(FlipDiagonals, bool);
+  vtkBooleanMacro(FlipDiagonals, bool);
+  ///@}
+
+  ///@{
   /// The background label: its block (if any) has no volume constraint. Default 0.
   vtkSetMacro(BackgroundLabel, vtkTypeInt64);
   vtkGetMacro(BackgroundLabel, vtkTypeInt64);
@@ -164,6 +175,7 @@ public:
   vtkGetMacro(NumberOfRemainingIntersections, vtkIdType);
   vtkGetMacro(MaximumRelativeVolumeError, double);
   vtkGetMacro(MaximumDisplacementDone, double);
+  vtkGetMacro(NumberOfDiagonalFlips, vtkIdType);
 
 protected:
   vtkConstrainedGeometricFlow();
@@ -184,6 +196,7 @@ protected:
   double ConvergenceTolerance = 1e-4;
   bool PreventIntersections = true;
   double MinimumAngle = 25.0;
+  bool FlipDiagonals = true;
   vtkTypeInt64 BackgroundLabel = 0;
 
   int NumberOfIterationsDone = 0;
@@ -192,6 +205,7 @@ protected:
   vtkIdType NumberOfRemainingIntersections = 0;
   double MaximumRelativeVolumeError = 0;
   double MaximumDisplacementDone = 0;
+  vtkIdType NumberOfDiagonalFlips = 0;
 
 private:
   vtkConstrainedGeometricFlow(const vtkConstrainedGeometricFlow&) = delete;

@@ -132,6 +132,10 @@
         <BooleanDomain name="bool" />
         <Documentation>On the partition's output (field data LatticeToWorld): a vertex may leave its voxel band, up to Maximum Displacement, wherever an exact test shows no voxel centre changes side, so the surfaces can reach what the voxels sample. Off: every vertex stays in its band. Default on.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="FlipDiagonals" label="Flip Diagonals" command="SetFlipDiagonals" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>On the partition's output: after each step, the two triangles of a voxel face take the face's other diagonal when that raises their smallest angle (to at least Minimum Angle) and the step control's tests pass; both new triangles lie on the face at the start, so every guarantee holds as without. Cells keep their order and cell data. Off: the partition's connectivity is kept. Default on.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PreserveVolume" label="Preserve Volume" command="SetPreserveVolume" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool" />
         <Documentation>Keep every material's enclosed volume. Default on.</Documentation>

@@ -167,12 +167,18 @@ void Flow::BuildGraphs()
       const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
       if (!InSheet(v, t))
         continue;
-      for (int a = 0; a < 3; ++a)
-      {
-        const std::int32_t u = C.Triangles[3 * t + a];
-        if (u != static_cast<std::int32_t>(v))
-          nbrs.push_back(u);
-      }
+      // Every corner of the voxel face t lies on (when it is one): the face may flip its
+      // diagonal, the connectivity analysed once must hold both (weights of non-edges are 0).
+      const std::int32_t face[2] = { static_cast<std::int32_t>(t),
+        FacePartner.empty() ? -1 : FacePartner[t] };
+      for (const std::int32_t f : face)
+        if (f >= 0)
+          for (int a = 0; a < 3; ++a)
+          {
+            const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(f) + a];
+            if (u != static_cast<std::int32_t>(v))
+              nbrs.push_back(u);
+          }
     }
     std::sort(nbrs.begin(), nbrs.end());
     nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
@@ -243,7 +249,8 @@ void Flow::ChooseSheets()
         if (in != m && out != m)
           continue;
         const std::int32_t other = in == m ? out : in;
-        const int which = other == labels[(i + 1) % 3] ? 0 : (other == labels[(i + 2) % 3] ? 1 : -1);
+        const int which =
+          other == labels[(i + 1) % 3] ? 0 : (other == labels[(i + 2) % 3] ? 1 : -1);
         if (which < 0)
           continue;
         double e1[3], e2[3], e3[3], c[3];

@@ -160,6 +160,20 @@ struct Flow
   bool InBox(std::size_t v, const double* x) const;
   bool SweepsVoxelCentre(const double* const x[3], std::int32_t t) const;
 
+  // Diagonal flips (FlipDiagonals, with the band): FacePartner[t] is the other triangle of t's
+  // partition voxel face (same labels, the four corners a unit square of one lattice plane at
+  // the start), -1 when there is none; Flipped[t] whether the face has the other diagonal now.
+  std::vector<std::int32_t> FacePartner;
+  std::vector<std::uint8_t> Flipped;
+  std::vector<std::int32_t> StartTriangles; // the partition's, to flip back to exactly
+  void FindFaces();
+  // After a step: every face (in triangle order) whose pair gets a larger smallest angle from
+  // the other diagonal, the new pair passing TriangleBad against the start (the voxel centres
+  // included), takes it; VT is rebuilt when any did. The new triangles reuse the two slots,
+  // the labels and start normals; a face flipping back gets its two start triangles, in their
+  // slots, as they were. Returns the number of flips.
+  std::int64_t FlipDiagonals();
+
   // mmFlowClassify.cxx: vertex classes and curve neighbours; start positions, normals, volumes,
   // the voxel size h.
   void Classify();

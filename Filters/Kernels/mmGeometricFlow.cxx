@@ -163,16 +163,22 @@ double Flow::Step()
             t[3 * v] = t[3 * v + 1] = t[3 * v + 2] = 0;
             continue;
           }
-          const std::int64_t q0 = g.Offsets[static_cast<std::size_t>(r)],
-                             q1 = g.Offsets[static_cast<std::size_t>(r) + 1];
+          // The ring's centroid over v's edges now (its closed fan: every neighbour twice).
+          const std::int64_t q0 = VT.Offsets[v], q1 = VT.Offsets[v + 1];
           double c[3] = { 0, 0, 0 };
           for (std::int64_t q = q0; q < q1; ++q)
-            for (int k = 0; k < 3; ++k)
-              c[k] +=
-                x[3 * static_cast<std::size_t>(g.Neighbours[static_cast<std::size_t>(q)]) + k];
+            for (int a = 0; a < 3; ++a)
+            {
+              const std::size_t u = static_cast<std::size_t>(
+                C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q]) + a]);
+              if (u != v)
+                for (int k = 0; k < 3; ++k)
+                  c[k] += x[3 * u + k];
+            }
           const double* n = &Dir[3 * v];
           for (int k = 0; k < 3; ++k)
-            c[k] = c[k] / static_cast<double>(std::max<std::int64_t>(1, q1 - q0)) - x[3 * v + k];
+            c[k] =
+              c[k] / static_cast<double>(std::max<std::int64_t>(1, 2 * (q1 - q0))) - x[3 * v + k];
           const double cn = Dot(c, n);
           for (int k = 0; k < 3; ++k)
             t[3 * v + k] = P.TangentialWeight * (c[k] - cn * n[k]);
@@ -207,6 +213,8 @@ double Flow::Step()
       MarkMoved(static_cast<std::int32_t>(v));
   ProposeSeconds += stopwatch.Lap("propose");
   const double m = Apply();
+  if (P.FlipDiagonals && !FacePartner.empty())
+    R.DiagonalFlips += FlipDiagonals();
   ApplySeconds += stopwatch.Lap("step control");
   return m;
 }
@@ -231,6 +239,7 @@ FlowResult RunGeometricFlow(
   f.Classify();
   f.Start();
   f.SetUpBand();
+  f.FindFaces();
   f.BuildGraphs();
   const double tSetup = stopwatch.Lap("setup");
   if (timing)
@@ -263,7 +272,9 @@ FlowResult RunGeometricFlow(
   f.SurfaceSystem.ReleaseMemory();
   if (p.PreserveVolume)
   {
-    f.CorrectVolumes(30);
+    // Passes stop at 1e-10; where the step control holds most vertices back (a lone,
+    // anisotropic voxel) each pass gains a fifth of the error, and 100 passes still get there.
+    f.CorrectVolumes(100);
     f.VolumeReference = c.Points;
   }
   bool pulledBack = false; // by the last round's quality check

@@ -77,6 +77,12 @@ struct FlowParameters
   /// wherever no voxel centre would change side (an exact test of the centres near each moved
   /// triangle). Off, or without a lattice: every vertex stays in its band.
   bool ExactVoxelCentres = true;
+  /// With the voxel band: after each step's moves, the two triangles of a partition voxel face
+  /// take the face's other diagonal when that raises their smaller smallest angle and the new
+  /// pair passes the step control's tests (a Delaunay flip within the face: both new triangles
+  /// lie on that face at the start, so the voxel-centre argument holds as it is). Off: the
+  /// partition's connectivity is kept.
+  bool FlipDiagonals = true;
   bool HasLattice = false;            ///< Lattice below is the voxel grid (else boxes along
   LatticeToWorld Lattice;             ///< the world axes, VoxelSize wide).
   double MaximumDisplacement = 1.0;   ///< Bound on |x - x0|, in voxels. Range (0, 10].
@@ -99,6 +105,7 @@ struct FlowResult
   std::int64_t RemainingIntersections = 0;
   int VolumeFallbacks = 0; ///< Times vertices were blended back to keep a volume within 0.1 %.
   std::int64_t AngleRepairs = 0;         ///< Vertices pulled back by the end phase's angle check.
+  std::int64_t DiagonalFlips = 0;        ///< Voxel faces whose diagonal the steps flipped (net).
   std::int64_t SolverIterations = 0;     ///< Conjugate-gradient iterations of all implicit steps.
   double MaximumDisplacement = 0;        ///< Largest |x - x0| at the end, in voxels.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, at the end.

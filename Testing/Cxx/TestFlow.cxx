@@ -127,7 +127,7 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
   for (std::size_t b = 0; b < m1.size(); ++b)
   {
     SCOPED_TRACE("block " + std::to_string(b));
-    ASSERT_EQ(m0[b].Triangles, m1[b].Triangles) << "connectivity changed";
+    ASSERT_EQ(mmtest::DiagonalFlipsOnly(m0[b], m1[b]), "");
     const auto r = mmcheck::CheckTriangleMesh(m1[b].Points.data(), m1[b].NumberOfPoints(),
       m1[b].Triangles.data(), m1[b].NumberOfTriangles());
     EXPECT_EQ(r.Surface.BoundaryEdges, 0);
@@ -202,6 +202,40 @@ void CheckFlowOutput(vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, 
   }
 }
 } // namespace
+
+TEST(Flow, DiagonalFlipsOnlyWhenAsked)
+{
+  // A sphere's voxel faces flip their diagonals by default, each output cell stays on its own
+  // voxel face (CheckFlowOutput), and off, the partition's connectivity is kept to the last id.
+  mmdata::LabelVolume v = mmdata::Sphere(20, 6.5);
+  auto img = ToImage(v);
+  for (const bool flips : { true, false })
+  {
+    SCOPED_TRACE(flips);
+    Chain c(img);
+    c.Flow->SetFlipDiagonals(flips);
+    c.Flow->Update();
+    vtkMultiBlockDataSet* before = c.Partition->GetOutput(0);
+    vtkMultiBlockDataSet* after = c.Flow->GetOutput();
+    CheckFlowOutput(before, after, 1.0, c.Flow->GetMaximumDisplacement(), true);
+    CheckVoxelCentres(c.Cure->GetOutput(), after);
+    std::size_t changedCells = 0;
+    const std::vector<Mesh> m0 = Meshes(before), m1 = Meshes(after);
+    for (std::size_t b = 0; b < m0.size(); ++b)
+      for (std::size_t q = 0; q < m0[b].Triangles.size(); ++q)
+        changedCells += m0[b].Triangles[q] != m1[b].Triangles[q];
+    if (flips)
+    {
+      EXPECT_GT(c.Flow->GetNumberOfDiagonalFlips(), 0);
+      EXPECT_GT(changedCells, 0u);
+    }
+    else
+    {
+      EXPECT_EQ(c.Flow->GetNumberOfDiagonalFlips(), 0);
+      EXPECT_EQ(changedCells, 0u);
+    }
+  }
+}
 
 TEST(Flow, SphereGetsRounderAndKeepsVolume)
 {
@@ -587,8 +621,10 @@ TEST(Flow, VoxelCentreCheckCatchesAWrongCentre)
   double other = -1;
   for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
   {
-    labelOfMesh.push_back(static_cast<long long>(
-      vtkPolyData::SafeDownCast(out->GetBlock(b))->GetFieldData()->GetArray("Label")->GetComponent(0, 0)));
+    labelOfMesh.push_back(static_cast<long long>(vtkPolyData::SafeDownCast(out->GetBlock(b))
+                                                   ->GetFieldData()
+                                                   ->GetArray("Label")
+                                                   ->GetComponent(0, 0)));
     if (labelOfMesh.back() != own && other < 0)
       other = labelOfMesh.back();
   }
@@ -601,7 +637,8 @@ TEST(Flow, VoxelCentreCheckCatchesAWrongCentre)
   std::vector<long long> values(static_cast<std::size_t>(a->GetNumberOfTuples()));
   for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
     values[static_cast<std::size_t>(p)] = static_cast<long long>(a->GetComponent(p, 0));
-  EXPECT_EQ(mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing).Wrong, 0);
+  EXPECT_EQ(
+    mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing).Wrong, 0);
   values[static_cast<std::size_t>(centre)] = static_cast<long long>(other);
   const mmcheck::VoxelSides r =
     mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing);

@@ -1,13 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The flow's end phase on a complex small enough to reason about (kernel level, no pipeline):
-// after a repair-like move of one vertex, the local volume restore brings every kept volume back
-// to its start within 1e-10 and moves only vertices within its rings of the changed one.
+// Parts of the flow on a complex small enough to reason about (kernel level, no pipeline): after
+// a repair-like move of one vertex, the local volume restore brings every kept volume back to its
+// start within 1e-10 and moves only vertices within its rings of the changed one; the diagonal
+// flips stay within their voxel faces, keep every material closed, and flip back exactly.
 #include "Kernels/mmFlowParts.h"
 #include "Kernels/mmInterfaceComplex.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
+#include <utility>
 #include <vector>
 
 namespace
@@ -118,4 +123,100 @@ TEST(FlowEndPhase, LocalVolumeRestoreStaysNearTheChange)
   const std::vector<double> now = c.Points;
   EXPECT_TRUE(f.RestoreVolumesLocally(c.Points, mm::flow::Flow::LocalRings));
   EXPECT_EQ(now, c.Points);
+}
+
+namespace
+{
+// Each directed edge of each material's triangles (oriented outward of it) once, and its
+// reverse once: every material closed, 2-manifold, oriented.
+bool MaterialsClosed(const mm::InterfaceComplex& c)
+{
+  std::map<std::pair<std::int32_t, std::pair<std::int32_t, std::int32_t>>, int> directed;
+  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+    for (const int side : { 0, 1 })
+    {
+      const std::int32_t label = side ? c.Outer[t] : c.Inner[t];
+      const std::int32_t* tri = &c.Triangles[3 * t];
+      for (int a = 0; a < 3; ++a)
+      {
+        std::int32_t u = tri[a], w = tri[(a + 1) % 3];
+        if (side)
+          std::swap(u, w);
+        ++directed[{ label, { u, w } }];
+      }
+    }
+  for (const auto& e : directed)
+  {
+    const auto reverse =
+      std::make_pair(e.first.first, std::make_pair(e.first.second.second, e.first.second.first));
+    const auto it = directed.find(reverse);
+    if (e.second != 1 || it == directed.end() || it->second != 1)
+      return false;
+  }
+  return true;
+}
+} // namespace
+
+TEST(FlowEndPhase, DiagonalFlipsStayOnTheirFacesAndFlipBack)
+{
+  mm::InterfaceComplex c = TwoBoxes();
+  mm::FlowParameters p;
+  p.HasLattice = true;
+  p.VoxelSize = 1;
+  p.FreeVolumeLabels = { 0 };
+  mm::FlowResult r;
+  mm::flow::Flow f(c, p, r);
+  f.Classify();
+  f.Start();
+  f.SetUpBand();
+  f.FindFaces();
+  // Every partition triangle lies on a voxel face with its partner.
+  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+  {
+    ASSERT_GE(f.FacePartner[t], 0);
+    EXPECT_EQ(
+      f.FacePartner[static_cast<std::size_t>(f.FacePartner[t])], static_cast<std::int32_t>(t));
+  }
+  const std::vector<std::int32_t> start = c.Triangles;
+  EXPECT_EQ(f.FlipDiagonals(), 0); // unit squares: both diagonals alike, nothing to gain
+  EXPECT_EQ(c.Triangles, start);
+  // The top face's vertex (4, 4, 7) slides 0.4 along x: the faces around it are skewed, and
+  // the flips that raise their smallest angle keep each face's four corners.
+  std::size_t v = 0;
+  for (std::size_t u = 0; u < c.NumberOfPoints(); ++u)
+    if (c.Points[3 * u] == 4 && c.Points[3 * u + 1] == 4 && c.Points[3 * u + 2] == 7)
+      v = u;
+  c.Points[3 * v] += 0.4;
+  f.SyncProposed();
+  const std::int64_t flips = f.FlipDiagonals();
+  EXPECT_GT(flips, 0);
+  std::int64_t changed = 0;
+  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+  {
+    const std::size_t u = static_cast<std::size_t>(f.FacePartner[t]);
+    std::set<std::int32_t> before{ start[3 * t], start[3 * t + 1], start[3 * t + 2], start[3 * u],
+      start[3 * u + 1], start[3 * u + 2] };
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(before.count(c.Triangles[3 * t + a]), 1u);
+    changed += !std::equal(&start[3 * t], &start[3 * t] + 3, &c.Triangles[3 * t]);
+    EXPECT_EQ(
+      f.Flipped[t] != 0, !std::equal(&start[3 * t], &start[3 * t] + 3, &c.Triangles[3 * t]));
+  }
+  EXPECT_EQ(changed, 2 * flips);
+  EXPECT_TRUE(MaterialsClosed(c));
+  // Skewed the other way (-0.4 from the start), faces flip back: each face back on its start
+  // diagonal has its two start triangles in their slots exactly, as they were.
+  const std::vector<std::uint8_t> wasFlipped = f.Flipped;
+  c.Points[3 * v] -= 0.8;
+  f.SyncProposed();
+  EXPECT_GT(f.FlipDiagonals(), 0);
+  std::int64_t back = 0;
+  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+  {
+    const bool same = std::equal(&start[3 * t], &start[3 * t] + 3, &c.Triangles[3 * t]);
+    EXPECT_EQ(f.Flipped[t] == 0, same);
+    back += wasFlipped[t] && !f.Flipped[t];
+  }
+  EXPECT_GT(back, 0);
+  EXPECT_TRUE(MaterialsClosed(c));
 }

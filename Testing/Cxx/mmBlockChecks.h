@@ -261,7 +261,8 @@ inline std::vector<std::string> CheckMaterials(vtkMultiBlockDataSet* mb, const E
   return bad;
 }
 
-/// The flow's motion: same blocks and connectivity, displacement <= bound, no normal flipped.
+/// The flow's motion: same blocks and connectivity (but for voxel faces that took their other
+/// diagonal), displacement <= bound, no normal flipped.
 inline std::vector<std::string> CheckFlowMotion(
   vtkMultiBlockDataSet* before, vtkMultiBlockDataSet* after, double bound)
 {
@@ -280,9 +281,10 @@ inline std::vector<std::string> CheckFlowMotion(
       bad.push_back("block " + std::to_string(b) + ": not triangles");
       continue;
     }
-    if (m0.Triangles != m1.Triangles || m0.NumberOfPoints() != m1.NumberOfPoints())
+    const std::string flips = DiagonalFlipsOnly(m0, m1);
+    if (!flips.empty())
     {
-      bad.push_back("block " + std::to_string(b) + ": connectivity changed");
+      bad.push_back("block " + std::to_string(b) + ": " + flips);
       continue;
     }
     double worst = 0;

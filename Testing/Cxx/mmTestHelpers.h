@@ -26,11 +26,13 @@
 #include "vtkType.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -263,6 +265,116 @@ struct Mesh
   std::size_t NumberOfPoints() const { return Points.size() / 3; }
   std::size_t NumberOfTriangles() const { return Triangles.size() / 3; }
 };
+
+/// Empty when `after` has `before`'s connectivity but for voxel faces that took their other
+/// diagonal (the flow's FlipDiagonals); else what differs. Each changed cell must pair with
+/// another changed cell: in `before` the two share an edge (a diagonal) and span four
+/// vertices that are coplanar with diagonals of equal length at `before`'s positions (a voxel
+/// face's square); in `after` they use the same four vertices and share the other diagonal,
+/// each with the orientation of the cell it replaces.
+inline std::string DiagonalFlipsOnly(const Mesh& before, const Mesh& after)
+{
+  const std::size_t nt = before.NumberOfTriangles();
+  if (nt != after.NumberOfTriangles() || before.NumberOfPoints() != after.NumberOfPoints())
+    return "connectivity changed (counts)";
+  std::vector<std::size_t> changed;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (!std::equal(
+          &before.Triangles[3 * t], &before.Triangles[3 * t] + 3, &after.Triangles[3 * t]))
+      changed.push_back(t);
+  if (changed.empty())
+    return "";
+  using Edge = std::pair<std::int64_t, std::int64_t>;
+  auto edge = [](std::int64_t a, std::int64_t b) { return a < b ? Edge(a, b) : Edge(b, a); };
+  std::map<Edge, std::vector<std::size_t>> cellsOfEdge;
+  for (const std::size_t t : changed)
+    for (int a = 0; a < 3; ++a)
+      cellsOfEdge[edge(before.Triangles[3 * t + a], before.Triangles[3 * t + (a + 1) % 3])]
+        .push_back(t);
+  auto corners = [](const Mesh& m, std::size_t t)
+  {
+    std::set<std::int64_t> c(&m.Triangles[3 * t], &m.Triangles[3 * t] + 3);
+    return c;
+  };
+  auto x = [&](std::int64_t v) { return &before.Points[3 * static_cast<std::size_t>(v)]; };
+  auto dist2 = [&](std::int64_t a, std::int64_t b)
+  {
+    double d = 0;
+    for (int k = 0; k < 3; ++k)
+      d += (x(a)[k] - x(b)[k]) * (x(a)[k] - x(b)[k]);
+    return d;
+  };
+  std::vector<std::uint8_t> done(nt, 0);
+  for (const std::size_t t : changed)
+  {
+    if (done[t])
+      continue;
+    bool paired = false;
+    for (int a = 0; a < 3 && !paired; ++a)
+    {
+      const Edge d1 = edge(before.Triangles[3 * t + a], before.Triangles[3 * t + (a + 1) % 3]);
+      for (const std::size_t u : cellsOfEdge[d1])
+      {
+        if (u == t || done[u])
+          continue;
+        std::set<std::int64_t> quad = corners(before, t);
+        const std::set<std::int64_t> cu = corners(before, u);
+        quad.insert(cu.begin(), cu.end());
+        if (quad.size() != 4)
+          continue;
+        const std::set<std::int64_t> o1 = corners(after, t), o2 = corners(after, u);
+        bool inside = true;
+        for (const std::int64_t v : o1)
+          inside = inside && quad.count(v);
+        for (const std::int64_t v : o2)
+          inside = inside && quad.count(v);
+        std::vector<std::int64_t> shared;
+        for (const std::int64_t v : o1)
+          if (o2.count(v))
+            shared.push_back(v);
+        if (!inside || o1.size() != 3 || o2.size() != 3 || shared.size() != 2 ||
+          edge(shared[0], shared[1]) == d1)
+          continue;
+        // The start square: coplanar, equal diagonals.
+        std::vector<std::int64_t> q(quad.begin(), quad.end());
+        double e1[3], e2[3], e3[3];
+        for (int k = 0; k < 3; ++k)
+        {
+          e1[k] = x(q[1])[k] - x(q[0])[k];
+          e2[k] = x(q[2])[k] - x(q[0])[k];
+          e3[k] = x(q[3])[k] - x(q[0])[k];
+        }
+        const double vol = e1[0] * (e2[1] * e3[2] - e2[2] * e3[1]) -
+          e1[1] * (e2[0] * e3[2] - e2[2] * e3[0]) + e1[2] * (e2[0] * e3[1] - e2[1] * e3[0]);
+        const double l1 = dist2(d1.first, d1.second), l2 = dist2(shared[0], shared[1]);
+        const double scale = std::max(l1, l2);
+        if (!(std::fabs(vol) <= 1e-9 * scale * std::sqrt(scale)) ||
+          !(std::fabs(l1 - l2) <= 1e-9 * scale))
+          continue;
+        // Orientation: the new pair turns the same way as the old (same edge directions on
+        // the square's boundary).
+        std::set<Edge> boundaryOld, boundaryNew;
+        for (const Mesh* m : { &before, &after })
+          for (const std::size_t c : { t, u })
+            for (int k = 0; k < 3; ++k)
+            {
+              const std::int64_t p0 = m->Triangles[3 * c + k],
+                                 p1 = m->Triangles[3 * c + (k + 1) % 3];
+              if (edge(p0, p1) != (m == &before ? d1 : edge(shared[0], shared[1])))
+                (m == &before ? boundaryOld : boundaryNew).insert(Edge(p0, p1));
+            }
+        if (boundaryOld != boundaryNew)
+          continue;
+        done[t] = done[u] = 1;
+        paired = true;
+        break;
+      }
+    }
+    if (!paired)
+      return "cell " + std::to_string(t) + " changed beyond a voxel face's diagonal flip";
+  }
+  return "";
+}
 
 /// The triangles of a vtkPolyData; false when it holds anything but triangles.
 inline bool ExtractTriangles(vtkPolyData* pd, Mesh& m)
