@@ -9,8 +9,10 @@
  *   mmImplicitFairing.h, proposals) and RunGeometricFlow with its end phase;
  * - mmFlowStepControl.cxx: the voxel band, the fold-over / collapse / quality test and the step
  *   control that applies proposals (halving, then rejecting); the end phase's quality check;
- * - mmFlowVolume.cxx: the per-material volume correction and the 0.1 % fallback;
- * - mmFlowIntersections.cxx: the self-intersection repair.
+ * - mmFlowVolume.cxx: the per-material volume correction (global, and local after the end
+ *   phase's repairs) and the 0.1 % fallback;
+ * - mmFlowIntersections.cxx: the self-intersection repair;
+ * - mmFlowFlips.cxx: the voxel faces and their diagonal flips.
  * Not installed; include it only from those files.
  */
 #ifndef mmFlowParts_h
