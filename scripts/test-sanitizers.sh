@@ -28,7 +28,8 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
 fi
 # The gtest suites, mmphantom (its read test) and nothing else: no benchmarks, no mmmesh.
 TARGETS=(TestPhantoms TestVoxelCures TestCureFilters TestPartition TestFlow TestBadInput
-  TestChainFuzz TestDeterminism TestMeshChecks TestImplicitFairing TestIO TestMultiMaterialMesh
+  TestChainFuzz TestDeterminism TestMeshChecks TestImplicitFairing TestFlowEndPhase TestIO
+  TestMultiMaterialMesh
   TestPieces TestLabelTable mmphantom)
 cmake --build "$BUILD_DIR" -j "$JOBS" --target "${TARGETS[@]}"
 cd "$BUILD_DIR"
