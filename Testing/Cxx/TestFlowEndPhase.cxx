@@ -36,6 +36,25 @@ mm::InterfaceComplex TwoBoxes()
   return c;
 }
 
+// The flow on TwoBoxes (background volume free), set up as RunGeometricFlow does before its
+// steps: classes, start state, voxel band.
+struct TwoBoxesFlow
+{
+  mm::InterfaceComplex C = TwoBoxes();
+  mm::FlowParameters P;
+  mm::FlowResult R;
+  mm::flow::Flow F{ C, P, R };
+  TwoBoxesFlow()
+  {
+    P.HasLattice = true;
+    P.VoxelSize = 1;
+    P.FreeVolumeLabels = { 0 };
+    F.Classify();
+    F.Start();
+    F.SetUpBand();
+  }
+};
+
 // Edge rings from vertex `v` (BFS over the triangles' edges).
 std::vector<int> Rings(const mm::InterfaceComplex& c, std::int32_t v)
 {
@@ -66,16 +85,9 @@ std::vector<int> Rings(const mm::InterfaceComplex& c, std::int32_t v)
 
 TEST(FlowEndPhase, LocalVolumeRestoreStaysNearTheChange)
 {
-  mm::InterfaceComplex c = TwoBoxes();
-  mm::FlowParameters p;
-  p.HasLattice = true;
-  p.VoxelSize = 1;
-  p.FreeVolumeLabels = { 0 };
-  mm::FlowResult r;
-  mm::flow::Flow f(c, p, r);
-  f.Classify();
-  f.Start();
-  f.SetUpBand();
+  TwoBoxesFlow fx;
+  mm::InterfaceComplex& c = fx.C;
+  mm::flow::Flow& f = fx.F;
   ASSERT_TRUE(f.Exact);
   // The surface vertex (4, 4, 7) inside box 1's top face (z = 7), pushed 0.3 voxel up, as a
   // repair would leave it: box 1 gains 0.3 * (area of its ring) / 3 of volume.
@@ -159,16 +171,9 @@ bool MaterialsClosed(const mm::InterfaceComplex& c)
 
 TEST(FlowEndPhase, DiagonalFlipsStayOnTheirFacesAndFlipBack)
 {
-  mm::InterfaceComplex c = TwoBoxes();
-  mm::FlowParameters p;
-  p.HasLattice = true;
-  p.VoxelSize = 1;
-  p.FreeVolumeLabels = { 0 };
-  mm::FlowResult r;
-  mm::flow::Flow f(c, p, r);
-  f.Classify();
-  f.Start();
-  f.SetUpBand();
+  TwoBoxesFlow fx;
+  mm::InterfaceComplex& c = fx.C;
+  mm::flow::Flow& f = fx.F;
   f.FindFaces();
   // Every partition triangle lies on a voxel face with its partner.
   for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
