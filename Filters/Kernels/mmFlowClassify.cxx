@@ -20,7 +20,8 @@ void Flow::Classify()
   CurveA.assign(np, -1);
   CurveB.assign(np, -1);
   Patch.assign(np, -1);
-  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> patchIds;
+  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t>& patchIds = PatchOfPair;
+  patchIds.clear();
   std::vector<std::int32_t> nbrs, labels;
   for (std::size_t v = 0; v < np; ++v)
   {

@@ -24,6 +24,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -93,6 +94,7 @@ struct Flow
   std::vector<std::int32_t> CurveVertices;
   std::vector<std::int32_t> Patch;                            // per vertex, -1 unless surface
   std::vector<std::pair<std::int32_t, std::int32_t>> Patches; // (inner, outer)
+  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> PatchOfPair; // its inverse
   std::vector<double> X0;
   std::vector<double> N0; // unit start normal per triangle
   std::vector<double> V0; // start volume per label (+1)

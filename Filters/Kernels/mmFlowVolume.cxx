@@ -5,7 +5,6 @@
 #include "mmParallel.h"
 
 #include <algorithm>
-#include <map>
 
 namespace mm
 {
@@ -241,15 +240,12 @@ bool Flow::RestoreVolumesLocally(const std::vector<double>& reference, int rings
   tris.erase(std::unique(tris.begin(), tris.end()), tris.end());
   std::vector<double> patchRef(Patches.size(), 0.0);
   std::vector<std::uint8_t> touched(Patches.size(), 0);
-  std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> patchOf;
-  for (std::size_t q = 0; q < Patches.size(); ++q)
-    patchOf.emplace(Patches[q], static_cast<std::int32_t>(q));
   std::vector<std::int32_t> triPatch(tris.size(), -1);
   for (std::size_t i = 0; i < tris.size(); ++i)
   {
     const std::size_t t = static_cast<std::size_t>(tris[i]);
-    const auto it = patchOf.find(std::make_pair(C.Inner[t], C.Outer[t]));
-    if (it == patchOf.end())
+    const auto it = PatchOfPair.find(std::make_pair(C.Inner[t], C.Outer[t]));
+    if (it == PatchOfPair.end())
     {
       // A patch without surface vertices: its volume must not have changed.
       if (volume(C.Points, t) != volume(reference, t))

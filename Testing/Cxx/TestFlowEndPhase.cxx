@@ -5,12 +5,12 @@
 // flips stay within their voxel faces, keep every material closed, and flip back exactly.
 #include "Kernels/mmFlowParts.h"
 #include "Kernels/mmInterfaceComplex.h"
+#include "mmMeshChecker.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -139,30 +139,23 @@ TEST(FlowEndPhase, LocalVolumeRestoreStaysNearTheChange)
 
 namespace
 {
-// Each directed edge of each material's triangles (oriented outward of it) once, and its
-// reverse once: every material closed, 2-manifold, oriented.
+// Every material's triangles (oriented outward of it) form a closed, 2-manifold, consistently
+// oriented mesh, by the independent checker.
 bool MaterialsClosed(const mm::InterfaceComplex& c)
 {
-  std::map<std::pair<std::int32_t, std::pair<std::int32_t, std::int32_t>>, int> directed;
-  for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
-    for (const int side : { 0, 1 })
-    {
-      const std::int32_t label = side ? c.Outer[t] : c.Inner[t];
-      const std::int32_t* tri = &c.Triangles[3 * t];
-      for (int a = 0; a < 3; ++a)
-      {
-        std::int32_t u = tri[a], w = tri[(a + 1) % 3];
-        if (side)
-          std::swap(u, w);
-        ++directed[{ label, { u, w } }];
-      }
-    }
-  for (const auto& e : directed)
+  for (std::int32_t label = 0; label < c.NumberOfLabels; ++label)
   {
-    const auto reverse =
-      std::make_pair(e.first.first, std::make_pair(e.first.second.second, e.first.second.first));
-    const auto it = directed.find(reverse);
-    if (e.second != 1 || it == directed.end() || it->second != 1)
+    std::vector<std::int64_t> tris;
+    for (std::size_t t = 0; t < c.NumberOfTriangles(); ++t)
+      if (c.Inner[t] == label || c.Outer[t] == label)
+      {
+        const std::int32_t* tri = &c.Triangles[3 * t];
+        const bool outer = c.Outer[t] == label;
+        tris.insert(tris.end(), { tri[0], outer ? tri[2] : tri[1], outer ? tri[1] : tri[2] });
+      }
+    if (!mmcheck::CheckTriangleMesh(
+          c.Points.data(), c.NumberOfPoints(), tris.data(), tris.size() / 3)
+           .Surface.Ok())
       return false;
   }
   return true;

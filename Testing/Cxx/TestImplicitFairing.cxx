@@ -32,6 +32,22 @@ mm::FairingGraph Chain(int n, bool closed)
   return g;
 }
 
+// Positions for the open chain of n rows: row r at (r, +-0.5, bend r^2), a zig-zag; its fixed
+// ends (ids n and n + 1) at (-1, 0, 0) and (12, 0, 0).
+std::vector<double> ZigZag(int n, double bend)
+{
+  std::vector<double> p(3 * static_cast<std::size_t>(n + 2), 0.0);
+  for (int r = 0; r < n; ++r)
+  {
+    p[3 * r] = r;
+    p[3 * r + 1] = r % 2 ? 0.5 : -0.5;
+    p[3 * r + 2] = bend * r * r;
+  }
+  p[3 * n] = -1;
+  p[3 * (n + 1)] = 12;
+  return p;
+}
+
 // Dense reference: (M + tau B^T M^-1 B) x = M y - tau B^T M^-1 b, Gaussian elimination; a
 // pinned row (flag per vertex id) gains 1000 times its diagonal on both sides.
 std::vector<double> DenseSolve(const mm::FairingGraph& g, const std::vector<double>& points,
@@ -105,15 +121,7 @@ TEST(ImplicitFairing, MatchesDenseSolveWithFixedEnds)
   // An open chain with a zig-zag, ends fixed at (-1, 0, 0) and (12, 0, 0).
   const int n = 11;
   mm::FairingGraph g = Chain(n, false);
-  std::vector<double> p(3 * (n + 2), 0.0);
-  for (int r = 0; r < n; ++r)
-  {
-    p[3 * r] = r;
-    p[3 * r + 1] = r % 2 ? 0.5 : -0.5;
-    p[3 * r + 2] = 0.1 * r * r;
-  }
-  p[3 * n] = -1;
-  p[3 * (n + 1)] = 12;
+  const std::vector<double> p = ZigZag(n, 0.1);
   for (const double tau : { 0.5, 4.0, 50.0 })
   {
     SCOPED_TRACE(tau);
@@ -161,14 +169,7 @@ TEST(ImplicitFairing, PinnedRowsHoldTheirPlace)
   // pinned vertices move by under a hundredth of what they move free.
   const int n = 11;
   mm::FairingGraph g = Chain(n, false);
-  std::vector<double> p(3 * (n + 2), 0.0);
-  for (int r = 0; r < n; ++r)
-  {
-    p[3 * r] = r;
-    p[3 * r + 1] = r % 2 ? 0.5 : -0.5;
-  }
-  p[3 * n] = -1;
-  p[3 * (n + 1)] = 12;
+  const std::vector<double> p = ZigZag(n, 0.0);
   std::vector<std::uint8_t> pinned(n + 2, 0);
   pinned[3] = pinned[6] = 1;
   std::vector<double> free = p, held = p;
