@@ -87,9 +87,10 @@ public:
   ///@}
 
   ///@{
-  /// The junction curves' tau as a fraction of TimeStep (their operator is the curve umbrella,
-  /// whose explicit step of weight 0.4 is the paper's 0.2/0.6/0.2 average); 0 keeps the curves
-  /// fixed. Default 1; range [0, 1].
+  /// The junction curves' tau as a fraction of the patches' (their operator is the curve
+  /// umbrella, whose explicit step of weight 0.4 is the paper's 0.2/0.6/0.2 average; its tau is
+  /// scaled by 4 (h / e)^4, e the mean curve edge, so that at 1 a wavelength is damped on the
+  /// curves as on the patches); 0 keeps the curves fixed. Default 1; range [0, 1].
   vtkSetClampMacro(CurveSmoothing, double, 0.0, 1.0);
   vtkGetMacro(CurveSmoothing, double);
   ///@}

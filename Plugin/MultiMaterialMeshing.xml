@@ -122,7 +122,7 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CurveSmoothing" label="Curve Smoothing" command="SetCurveSmoothing" number_of_elements="1" default_values="1.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="1.0" />
-        <Documentation>The junction curves' step as a fraction of Time Step (their operator's explicit step is the paper's 0.2/0.6/0.2 average); 0 fixes the curves. Default 1.</Documentation>
+        <Documentation>The junction curves' step as a fraction of the patches' (their operator's explicit step is the paper's 0.2/0.6/0.2 average; at 1 a wavelength is damped on the curves as on the patches); 0 fixes the curves. Default 1.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="BandHalfWidth" label="Voxel Band" command="SetBandHalfWidth" number_of_elements="1" default_values="0.49" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.0" max="0.499" />

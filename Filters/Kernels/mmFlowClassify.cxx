@@ -149,12 +149,20 @@ void Flow::BuildGraphs()
   const std::size_t np = C.NumberOfPoints();
   CurveGraph.Rows = CurveVertices;
   CurveGraph.Offsets.assign(1, 0);
+  double curveLength = 0;
   for (const std::int32_t v : CurveVertices)
   {
+    double d[3];
+    Sub(X(CurveA[v]), X(v), d);
+    curveLength += Norm(d);
     CurveGraph.Neighbours.push_back(CurveA[v]);
     CurveGraph.Neighbours.push_back(CurveB[v]);
     CurveGraph.Offsets.push_back(static_cast<std::int64_t>(CurveGraph.Neighbours.size()));
   }
+  // The umbrella of a curve with edges of about e is (e^2 / 2) d^2/ds^2, its square
+  // (e^4 / 4) d^4/ds^4: tau 4 (h / e)^4 in its units damps a wavelength as the patches' tau h^4.
+  const double e = CurveVertices.empty() ? H : curveLength / CurveVertices.size();
+  CurveTimeScale = e > 0 ? 4 * std::pow(H / e, 4) : 1.0;
   ChooseSheets();
   SurfaceGraph.Offsets.assign(1, 0);
   std::vector<std::int32_t> nbrs;

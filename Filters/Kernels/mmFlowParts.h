@@ -243,6 +243,8 @@ struct Flow
   // each incident triangle's) of the patch interiors at the current positions.
   std::vector<double> TriangleCot;
   void UpdateSurfaceWeights();
+  // The curve solve's tau per TimeStep: 4 (h / e)^4, e the mean curve edge at the start.
+  double CurveTimeScale = 1.0;
 
   // Dir (see ClampToBand) at the current positions: surface vertices' area-weighted normals,
   // curve vertices' tangents (from one curve neighbour to the other).

@@ -110,12 +110,14 @@ double Flow::Step()
   PhaseTimer stopwatch("flow step", nullptr);
   std::vector<double>& x = Work;
   x = C.Points;
-  // The curves' umbrella works in edge lengths (about h), the patches' cotangent operator in
-  // world units: tau h^4 there.
+  // The patches' cotangent operator is in world units: tau h^4 there. The curves' umbrella is
+  // in edges: CurveTimeScale gives it the same damping per wavelength.
   const double tau = P.TimeStep;
   if (P.CurveSmoothing > 0)
-    SolverIterations +=
-      CurveSystem.Step(CurveGraph, x, P.CurveSmoothing * tau, 100, SolverTolerance).Iterations;
+    SolverIterations += CurveSystem
+                          .Step(CurveGraph, x, P.CurveSmoothing * tau * CurveTimeScale, 100,
+                            SolverTolerance)
+                          .Iterations;
   UpdateSurfaceWeights();
   // Curve vertices in a sheet are rows of the surface solve too: keep their curve-solve
   // positions, then take from the surface solve only the part across the sheet.

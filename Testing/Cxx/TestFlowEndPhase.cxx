@@ -218,3 +218,14 @@ TEST(FlowEndPhase, DiagonalFlipsStayOnTheirFacesAndFlipBack)
   EXPECT_GT(back, 0);
   EXPECT_TRUE(MaterialsClosed(c));
 }
+
+TEST(FlowEndPhase, CurveTimeScaleFromTheCurveEdges)
+{
+  // The two boxes' junction curves run along voxel edges (length h = 1): the curve solve's tau is
+  // 4 (h / e)^4 = 4 times the patches' TimeStep (ImplicitFairing.CurveTimeScaleMatchesThePatchDamping).
+  TwoBoxesFlow f;
+  f.F.FindFaces();
+  f.F.BuildGraphs();
+  ASSERT_FALSE(f.F.CurveVertices.empty());
+  EXPECT_NEAR(f.F.CurveTimeScale, 4.0, 1e-12);
+}

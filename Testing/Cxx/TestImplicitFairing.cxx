@@ -238,6 +238,35 @@ TEST(ImplicitFairing, PlanesStayAndNoiseIsDamped)
   EXPECT_LT(worst, 0.2);
 }
 
+TEST(ImplicitFairing, CurveTimeScaleMatchesThePatchDamping)
+{
+  // The flow's curves use the umbrella on a chain of edges e, which is (e^2 / 2) d^2/ds^2: with
+  // tau 4 (h / e)^4 times the patches' TimeStep, a wavelength w is damped as on the patches,
+  // by 1 / (1 + tau h^4 (2 pi / w)^4) (flow::Flow::CurveTimeScale). A closed chain of 64
+  // vertices 0.5 apart (h = 1), a sine of wavelength 8 across it; only the sine's coordinate
+  // (y) is measured (the chain's x wraps around).
+  const int n = 64, waves = 4;
+  const double e = 0.5, tau = 0.7, pi = std::acos(-1.0);
+  const mm::FairingGraph g = Chain(n, true);
+  std::vector<double> p(3 * n, 0.0);
+  for (int r = 0; r < n; ++r)
+  {
+    p[3 * r] = e * r;
+    p[3 * r + 1] = 0.3 * std::sin(2 * pi * waves * r / n);
+  }
+  std::vector<double> q = p;
+  mm::ImplicitFairingStep(g, q, tau * 4 / std::pow(e, 4), 500, 1e-12);
+  const double w = n * e / waves;
+  const double expected = 1 / (1 + tau * std::pow(2 * pi / w, 4));
+  for (int r = 0; r < n; ++r)
+    if (std::fabs(p[3 * r + 1]) > 0.2)
+      EXPECT_NEAR(q[3 * r + 1] / p[3 * r + 1], expected, 0.01) << r;
+  // Without the scale (tau alone, as the curves had before) the sine would keep 99.6 %.
+  q = p;
+  mm::ImplicitFairingStep(g, q, tau, 500, 1e-12);
+  EXPECT_GT(q[3 * 4 + 1] / p[3 * 4 + 1], 0.99);
+}
+
 TEST(ImplicitFairing, SameBitsForAnyThreadCount)
 {
   // A long closed chain (several reduction blocks) with noise.
