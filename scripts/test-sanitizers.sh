@@ -29,7 +29,7 @@ fi
 # The gtest suites, mmphantom (its read test) and nothing else: no benchmarks, no mmmesh.
 TARGETS=(TestPhantoms TestVoxelCures TestCureFilters TestPartition TestFlow TestBadInput
   TestChainFuzz TestDeterminism TestMeshChecks TestImplicitFairing TestFlowEndPhase TestIO
-  TestMultiMaterialMesh
+  TestMultiMaterialMesh TestParallel
   TestPieces TestLabelTable mmphantom)
 cmake --build "$BUILD_DIR" -j "$JOBS" --target "${TARGETS[@]}"
 cd "$BUILD_DIR"

@@ -238,11 +238,17 @@ FlowResult RunGeometricFlow(
   const bool timing = std::getenv("MM_FLOW_TIMING") != nullptr;
   PhaseTimer stopwatch("flow", nullptr); // summed up in one line below
   Flow f(c, p, r);
+  PhaseTimer setup("flow setup", "MM_FLOW_TIMING");
   f.Classify();
+  setup.Lap("classify");
   f.Start();
+  setup.Lap("start");
   f.SetUpBand();
+  setup.Lap("band");
   f.FindFaces();
+  setup.Lap("faces");
   f.BuildGraphs();
+  setup.Lap("graphs");
   const double tSetup = stopwatch.Lap("setup");
   if (timing)
     std::fprintf(stderr, "flow: %lld surface, %lld curve (%zu in a sheet), %lld fixed vertices\n",

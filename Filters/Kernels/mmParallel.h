@@ -6,22 +6,29 @@
  * The range [0, n) is cut into contiguous chunks, one per thread; results that each chunk writes
  * to its own slot are merged in chunk order, so output does not depend on the thread count.
  * The thread count is process-wide: SetNumberOfThreads (default: hardware concurrency).
+ *
+ * The chunks run on a process-wide pool of threads, started on first use and kept (a flow on
+ * Brodmann makes about 3,000 parallel calls: starting threads for each cost more than some of
+ * the loops). A call from inside a chunk, or while another thread uses the pool, starts its own
+ * threads instead, so nesting and concurrent callers work as before.
  */
 #ifndef mmParallel_h
 #define mmParallel_h
 
-#include <algorithm> // For std::min
-#include <atomic>    // For std::atomic
-#include <cstdint>   // For int64_t
-#include <thread>    // For std::thread
-#include <vector>    // For std::vector
+#include <algorithm>  // For std::min
+#include <atomic>     // For std::atomic
+#include <cstdint>    // For int64_t
+#include <functional> // For std::function
 
 namespace mm
 {
 int GetNumberOfThreads();
 void SetNumberOfThreads(int n);
 
-/// Call fn(chunk, begin, end) for every chunk of [0, n); returns the number of chunks used.
+/// Runs job(0) on the calling thread and job(1) ... job(workers - 1) on others; returns when
+/// all are done.
+void RunWorkers(int workers, const std::function<void(int)>& job);
+
 template <typename F>
 int ParallelFor(std::int64_t n, std::int64_t grain, F&& fn)
 {
@@ -33,17 +40,9 @@ int ParallelFor(std::int64_t n, std::int64_t grain, F&& fn)
       fn(0, std::int64_t(0), n);
     return 1;
   }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&, t]() { fn(t, n * t / threads, n * (t + 1) / threads); });
-  fn(0, std::int64_t(0), n / threads);
-  for (auto& th : pool)
-    th.join();
+  RunWorkers(threads, [&](int t) { fn(t, n * t / threads, n * (t + 1) / threads); });
   return threads;
 }
-/// Call fn(worker, i) for every i in [0, n), handing out the indices one at a time (for a few
-/// tasks of uneven size, such as one per material). Each call must write only its own results;
-/// `worker` in [0, threads) identifies the thread, for per-thread scratch space.
 template <typename F>
 void ParallelForEach(std::int64_t n, F&& fn)
 {
@@ -55,20 +54,16 @@ void ParallelForEach(std::int64_t n, F&& fn)
     for (std::int64_t i; (i = next++) < n;)
       fn(worker, i);
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool)
-    th.join();
+  if (threads <= 1)
+    work(0);
+  else
+    RunWorkers(threads, work);
 }
-/// Number of workers ParallelForEach(n, ...) will use.
 inline int ParallelWorkers(std::int64_t n)
 {
   return static_cast<int>(
     std::max<std::int64_t>(1, std::min<std::int64_t>(GetNumberOfThreads(), n)));
 }
-/// Number of chunks ParallelFor(n, grain, ...) will use.
 inline int ParallelChunks(std::int64_t n, std::int64_t grain)
 {
   return std::max<int>(
