@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <unistd.h> // For getpid
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -22,7 +23,8 @@ public:
   // Whether this call got the pool (else the caller starts its own threads).
   bool Run(int workers, const std::function<void(int)>& job)
   {
-    if (InPool || !this->Busy.try_lock())
+    // In a child forked after the pool started, its threads do not exist: no pool there.
+    if (InPool || getpid() != this->Owner || !this->Busy.try_lock())
       return false;
     std::unique_lock<std::mutex> lock(this->Mutex);
     while (static_cast<int>(this->Workers.size()) < workers - 1)
@@ -76,6 +78,7 @@ private:
   const std::function<void(int)>* Job = nullptr;
   int Count = 0, Remaining = 0;
   std::uint64_t Generation = 0;
+  const pid_t Owner = getpid();
 };
 thread_local bool Pool::InPool = false;
 

@@ -9,8 +9,9 @@
  *
  * The chunks run on a process-wide pool of threads, started on first use and kept (a flow on
  * Brodmann makes about 3,000 parallel calls: starting threads for each cost more than some of
- * the loops). A call from inside a chunk, or while another thread uses the pool, starts its own
- * threads instead, so nesting and concurrent callers work as before.
+ * the loops). A call from inside a chunk, while another thread uses the pool, or in a child
+ * process forked after the pool started, starts its own threads instead, so nesting,
+ * concurrent callers and fork (Python's multiprocessing) work as before.
  */
 #ifndef mmParallel_h
 #define mmParallel_h

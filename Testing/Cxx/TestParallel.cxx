@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // mm::ParallelFor and mm::ParallelForEach on their pool of threads: every index exactly once, in
 // the documented contiguous chunks (the determinism of every kernel rests on them), for several
-// thread counts and sizes; calls from inside a chunk and from two threads at once (which do not
-// get the pool and start their own threads) are as correct.
+// thread counts and sizes; calls from inside a chunk, from two threads at once and in a forked
+// child (which do not get the pool and start their own threads) are as correct.
 #include "Kernels/mmParallel.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +11,9 @@
 #include <cstdint>
 #include <thread>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace
 {
@@ -128,4 +131,27 @@ TEST(Parallel, TwoCallersAtOnce)
   const std::int64_t once = 5000LL * 4999 / 2;
   EXPECT_EQ(totals[0], 300 * once);
   EXPECT_EQ(totals[1], 300 * once);
+}
+
+TEST(Parallel, ChildOfAForkAfterThePoolStarted)
+{
+  // The pool's threads are not in a forked child: its calls must start their own (a pool that
+  // waited for them would hang).
+  ThreadCount keep;
+  mm::SetNumberOfThreads(2);
+  std::atomic<int> warm{ 0 };
+  mm::ParallelFor(100, 1, [&](int, std::int64_t b, std::int64_t e) { warm += static_cast<int>(e - b); });
+  ASSERT_EQ(warm.load(), 100);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0)
+  {
+    std::atomic<int> n{ 0 };
+    mm::ParallelFor(1000, 1, [&](int, std::int64_t b, std::int64_t e) { n += static_cast<int>(e - b); });
+    _exit(n.load() == 1000 ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
