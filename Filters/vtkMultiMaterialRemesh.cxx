@@ -101,6 +101,8 @@ int vtkMultiMaterialRemesh::RequestData(
   p.MinimumAngle = this->MinimumAngle;
   p.MaximumDistance = this->MaximumDistance;
   p.VoxelSize = mapping.VoxelSize;
+  p.HasLattice = mapping.HasLattice; // the voxel centres stay on their side
+  p.Lattice = mapping.Lattice;
   p.PreserveVolume = this->PreserveVolume;
   for (std::size_t b = 0; b < mapping.BlockLabel.size(); ++b)
     if (mapping.BlockLabelValue[b] == static_cast<long double>(this->BackgroundLabel))

@@ -191,6 +191,137 @@ struct UniformGrid
   }
 };
 
+/**
+ * The voxel centres of the lattice (lattice coordinates (i + 1/2, j + 1/2, k + 1/2)) that a
+ * change of the mesh moves to the other side of it. Every operation is a sequence of
+ * one-vertex moves and insertions: a corner moving from p to y sweeps the tetrahedron of its
+ * old triangle and y (relaxation, collapse, volume offset), a split sweeps the tetrahedra of
+ * the old triangles and the new vertex, a flip the tetrahedron of its four corners. A centre's
+ * winding number in the closed surface (old triangles, new ones reversed) is the sum of the
+ * orientations of the tetrahedra that contain it, counted per material (a triangle is on the
+ * surface of its Inner material as it is oriented, of its Outer one reversed); the change
+ * moves the centre into or out of a material iff that material's sum is not 0. Exact but for the centres within ~1e-9 voxel of a tetrahedron's face (and
+ * of flat tetrahedra), which count as moved, so no centre ever lies on the surface either.
+ */
+struct CentreGuard
+{
+  bool On = false;
+  double Ainv[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  double T[3] = { 0, 0, 0 };
+  mutable std::int64_t Rejected = 0;
+  mutable std::vector<std::pair<std::array<long, 4>, int>> Sums; // scratch
+
+  void Init(const LatticeToWorld& l)
+  {
+    const double det = l.Determinant();
+    On = std::fabs(det) > 0 && std::isfinite(det);
+    if (!On)
+      return;
+    for (int r = 0; r < 3; ++r)
+    {
+      T[r] = l.M[r][3];
+      for (int c = 0; c < 3; ++c)
+      {
+        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        Ainv[r][c] = (l.M[r1][c1] * l.M[r2][c2] - l.M[r1][c2] * l.M[r2][c1]) / det;
+      }
+    }
+  }
+  P3 ToLattice(const P3& x) const
+  {
+    const double d[3] = { x[0] - T[0], x[1] - T[1], x[2] - T[2] };
+    P3 u;
+    for (int r = 0; r < 3; ++r)
+      u[r] = Ainv[r][0] * d[0] + Ainv[r][1] * d[1] + Ainv[r][2] * d[2];
+    return u;
+  }
+  /// 6 x the signed volume of (a, b, c, d).
+  static double Orient(const P3& a, const P3& b, const P3& c, const P3& d)
+  {
+    return Dot(Sub(b, a), Cross(Sub(c, a), Sub(d, a)));
+  }
+  /// Whether the swept tetrahedra `tets` (4 world points each: the old triangle, oriented,
+  /// and the new point) move a centre into or out of a material (or onto the surface);
+  /// `sides` holds the Inner and Outer labels of each tetrahedron's triangle.
+  bool Sweeps(const std::vector<P3>& tets, const std::vector<std::int32_t>& sides) const
+  {
+    if (!On)
+      return false;
+    Sums.clear();
+    constexpr double m = 1e-9, eps = 1e-9;
+    for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
+    {
+      const P3 q[4] = { ToLattice(tets[t]), ToLattice(tets[t + 1]), ToLattice(tets[t + 2]),
+        ToLattice(tets[t + 3]) };
+      long lo[3], hi[3];
+      bool empty = false;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double l = std::min({ q[0][k], q[1][k], q[2][k], q[3][k] });
+        const double h = std::max({ q[0][k], q[1][k], q[2][k], q[3][k] });
+        lo[k] = static_cast<long>(std::ceil(l - 0.5 - m));
+        hi[k] = static_cast<long>(std::floor(h - 0.5 + m));
+        empty = empty || hi[k] < lo[k];
+      }
+      if (empty)
+        continue;
+      const double o = Orient(q[0], q[1], q[2], q[3]);
+      const bool flat = std::fabs(o) <= eps;
+      const double s = o < 0 ? -1.0 : 1.0;
+      for (long k = lo[2]; k <= hi[2]; ++k)
+        for (long j = lo[1]; j <= hi[1]; ++j)
+          for (long i = lo[0]; i <= hi[0]; ++i)
+          {
+            const P3 p{ i + 0.5, j + 0.5, k + 0.5 };
+            const double v[4] = { Orient(p, q[1], q[2], q[3]), Orient(q[0], p, q[2], q[3]),
+              Orient(q[0], q[1], p, q[3]), Orient(q[0], q[1], q[2], p) };
+            if (flat)
+            {
+              bool pos = true, neg = true;
+              for (const double x : v)
+              {
+                pos = pos && x >= -eps;
+                neg = neg && x <= eps;
+              }
+              if (pos || neg)
+                return Reject(); // a centre on a flat tetrahedron: on the surface
+              continue;
+            }
+            bool outside = false, onFace = false;
+            for (const double x : v)
+            {
+              outside = outside || s * x < -eps;
+              onFace = onFace || s * x <= eps;
+            }
+            if (outside)
+              continue;
+            if (onFace)
+              return Reject();
+            for (int side = 0; side < 2; ++side)
+            {
+              const std::array<long, 4> key{ i, j, k, sides[t / 2 + side] };
+              const int w = (o < 0) == (side == 0) ? -1 : 1;
+              auto it = std::find_if(Sums.begin(), Sums.end(),
+                [&](const std::pair<std::array<long, 4>, int>& e) { return e.first == key; });
+              if (it == Sums.end())
+                Sums.emplace_back(key, w);
+              else
+                it->second += w;
+            }
+          }
+    }
+    for (const auto& e : Sums)
+      if (e.second != 0)
+        return Reject();
+    return false;
+  }
+  bool Reject() const
+  {
+    ++Rejected;
+    return true;
+  }
+};
+
 enum VertexClass : std::uint8_t
 {
   Surface = 0,
@@ -307,6 +438,7 @@ struct Remesher
   double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
   double OpGuard = 20;    // the guard in force
   RemeshResult& Res;
+  CentreGuard Centres; // off without a lattice
 
   std::vector<double> P;
   std::vector<std::uint8_t> Cls;
@@ -455,6 +587,25 @@ struct Remesher
     }
     return true;
   }
+  /// The tetrahedron triangle t sweeps when one of its corners moves to (or a new vertex
+  /// appears at) y.
+  void AddTet(
+    std::vector<P3>& tets, std::vector<std::int32_t>& sides, std::int32_t t, const P3& y) const
+  {
+    const std::int32_t* q = Tri(t);
+    tets.push_back(X(q[0]));
+    tets.push_back(X(q[1]));
+    tets.push_back(X(q[2]));
+    tets.push_back(y);
+    sides.push_back(R.PatchPairs[TPatch[t]].first);
+    sides.push_back(R.PatchPairs[TPatch[t]].second);
+  }
+  /// Normal offsets tried when the voxel-centre guard refuses a patch vertex's position.
+  std::vector<double> Offsets() const
+  {
+    const double d = Par.MaximumDistance * H;
+    return { 0.3 * d, -0.3 * d, 0.6 * d, -0.6 * d };
+  }
   double MinAngleOf(const std::vector<std::int32_t>& tris) const
   {
     double m = 180;
@@ -531,6 +682,15 @@ struct Remesher
     }
     if (!Acceptable(cands, MinAngleOf(e), OpGuard))
       return false;
+    if (Centres.On)
+    {
+      std::vector<P3> tets;
+      std::vector<std::int32_t> sides;
+      for (const std::int32_t t : e)
+        AddTet(tets, sides, t, m);
+      if (Centres.Sweeps(tets, sides))
+        return false;
+    }
     const std::int32_t mv = static_cast<std::int32_t>(VAlive.size());
     P.insert(P.end(), m.begin(), m.end());
     Cls.push_back(cls);
@@ -659,6 +819,21 @@ struct Remesher
     old.insert(old.end(), e.begin(), e.end());
     if (!Acceptable(cands, MinAngleOf(old), OpGuard))
       return Reject(5);
+    // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
+    // triangles of b but the edge's, which are flat by then).
+    if (Centres.On)
+    {
+      std::vector<P3> tets;
+      std::vector<std::int32_t> sides;
+      for (const std::int32_t t : VT[a])
+        AddTet(tets, sides, t, x);
+      if (moveB)
+        for (const std::int32_t t : VT[b])
+          if (std::find(e.begin(), e.end(), t) == e.end())
+            AddTet(tets, sides, t, x);
+      if (Centres.Sweeps(tets, sides))
+        return Reject(7);
+    }
     // No triangle may become a copy of another.
     for (const std::int32_t t : VT[a])
     {
@@ -706,11 +881,28 @@ struct Remesher
       return false;
     if (Cls[a] < Cls[b])
       return Collapse(a, b, X(b));
-    // Same class: the midpoint on the input, else either end.
+    // Same class: the midpoint on the input, else either end; for patch vertices refused by
+    // the voxel-centre guard, the midpoint offset along the normal (a vertex may sit up to
+    // MaximumDistance off the input: the chord then wraps the centre instead of cutting it).
     P3 m;
-    if (Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m) && Collapse(a, b, m))
+    const bool projected = Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m);
+    const std::int64_t refusals = Centres.Rejected;
+    if (projected && Collapse(a, b, m))
       return true;
-    return Collapse(a, b, X(b)) || Collapse(b, a, X(a));
+    if (Collapse(a, b, X(b)) || Collapse(b, a, X(a)))
+      return true;
+    if (projected && Cls[a] == Surface && Centres.Rejected > refusals)
+    {
+      P3 n{ 0, 0, 0 };
+      for (const std::int32_t v : { a, b })
+        for (const std::int32_t t : VT[v])
+          n = Add(n, TriCross(t));
+      n = Unit(n);
+      for (const double d : Offsets())
+        if (Collapse(a, b, Add(m, Scale(n, d))))
+          return true;
+    }
+    return false;
   }
 
   //------------------------------------------------------------------ flip
@@ -763,6 +955,11 @@ struct Remesher
       return false;
     if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, OpGuard))
       return false;
+    // The tetrahedron of the four corners: t1 = (a, b, c) and d.
+    if (Centres.On &&
+      Centres.Sweeps({ xa, xb, xc, xd },
+        { R.PatchPairs[TPatch[t1]].first, R.PatchPairs[TPatch[t1]].second }))
+      return false;
     // (a, b, c), (b, a, d) -> (c, a, d), (d, b, c)
     const std::int32_t q1[3] = { c, a, d }, q2[3] = { d, b, c };
     std::copy(q1, q1 + 3, &T[3 * static_cast<std::size_t>(t1)]);
@@ -786,6 +983,7 @@ struct Remesher
       if (Frozen[u])
         return false;
     const P3 x = X(v);
+    const std::int64_t refusalsBefore = Centres.Rejected;
     P3 target;
     if (Cls[v] == Surface)
     {
@@ -822,11 +1020,34 @@ struct Remesher
       target = Add(x, Scale(Sub(Scale(Add(X(curveNb[0]), X(curveNb[1])), 0.5), x), 0.5));
     }
     const double oldMin = MinAngleOf(VT[v]);
-    for (double lambda : { 1.0, 0.5 })
+    P3 n{ 0, 0, 0 };
+    for (const std::int32_t t : VT[v])
+      n = Add(n, TriCross(t));
+    n = Unit(n);
+    // The target, then half way, each projected onto the input; then (a patch vertex the
+    // voxel-centre guard refused) the projected target offset along the normal.
+    const std::vector<double> offsets = Offsets();
+    P3 projected{ 0, 0, 0 };
+    bool hasProjected = false;
+    for (std::size_t c = 0; c < 2 + offsets.size(); ++c)
     {
       P3 y;
-      if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), lambda)), y))
-        continue;
+      if (c < 2)
+      {
+        if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), c == 0 ? 1.0 : 0.5)), y))
+          continue;
+        if (c == 0)
+        {
+          projected = y;
+          hasProjected = true;
+        }
+      }
+      else
+      {
+        if (!hasProjected || Cls[v] != Surface || Centres.Rejected == refusalsBefore)
+          return false;
+        y = Add(projected, Scale(n, offsets[c - 2]));
+      }
       if (Dist2(x, y) < 1e-12 * L * L)
         return false;
       std::vector<Candidate> cands;
@@ -836,7 +1057,18 @@ struct Remesher
         auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
         cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
       }
-      if (Acceptable(cands, oldMin, OpGuard))
+      if (!Acceptable(cands, oldMin, OpGuard))
+        continue;
+      bool swept = false;
+      if (Centres.On)
+      {
+        std::vector<P3> tets;
+        std::vector<std::int32_t> sides;
+        for (const std::int32_t t : VT[v])
+          AddTet(tets, sides, t, y);
+        swept = Centres.Sweeps(tets, sides);
+      }
+      if (!swept)
       {
         SetX(v, y);
         return true;
@@ -881,7 +1113,7 @@ struct Remesher
             ++Res.RejectedOperations;
         }
       }
-      timer.Lap("split");
+      timer.Lap(("split, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(1))
         return false;
       // Collapse short edges, shortest first.
@@ -909,16 +1141,16 @@ struct Remesher
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard "
-          "%lld copy %lld\n",
+          "%lld copy %lld centre %lld\n",
           (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3],
-          (long long)Why[4], (long long)Why[5], (long long)Why[6]);
+          (long long)Why[4], (long long)Why[5], (long long)Why[6], (long long)Why[7]);
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle "
           "%lld\n",
           (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
           (long long)GuardWhy[3]);
-      timer.Lap("collapse");
+      timer.Lap(("collapse, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(2))
         return false;
       // Flips that raise the smallest angle.
@@ -929,7 +1161,7 @@ struct Remesher
           if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
             ++Res.Flips;
       }
-      timer.Lap("flip");
+      timer.Lap(("flip, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(3))
         return false;
       // Tangential relaxation with projection.
@@ -937,7 +1169,7 @@ struct Remesher
         for (std::size_t v = 0; v < VAlive.size(); ++v)
           if (VAlive[v] && Relax(static_cast<std::int32_t>(v)))
             ++Res.Relaxations;
-      timer.Lap("relax");
+      timer.Lap(("relax, centre refusals " + std::to_string(Centres.Rejected)).c_str());
     }
     // Clean-up: triangles still below the guard get flips, the collapse of their shortest
     // edge and relaxations around them (each only if no triangle gets worse).
@@ -981,7 +1213,7 @@ struct Remesher
       if (!any)
         break;
     }
-    timer.Lap("clean-up");
+    timer.Lap(("clean-up, centre refusals " + std::to_string(Centres.Rejected)).c_str());
     return ReportProgress(progress, hi);
   }
 
@@ -1152,10 +1384,11 @@ std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
 
 /// Minimum-norm normal offsets of the patch vertices that bring the kept volumes back.
 /// A vertex whose move would take a triangle below `guard`, or whose total offset would pass
-/// `maxOffset` (it starts on the input), stays where it is and no longer moves.
+/// `maxOffset[v]` (the distance it may still go from the input), or that would move a voxel
+/// centre to the other side, stays where it is and no longer moves.
 void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
   const std::vector<std::uint8_t>& keep, const std::vector<double>& target, double guard,
-  double maxOffset)
+  const std::vector<double>& maxOffset, const CentreGuard& centres)
 {
   std::vector<double> moved(c.NumberOfPoints(), 0.0); // total offset so far
   VertexTriangles vt;
@@ -1297,7 +1530,7 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
     {
       if (!movable[v] || vp[v] < 0)
         continue;
-      if (std::fabs(moved[v] + sp[vp[v]]) > maxOffset)
+      if (std::fabs(moved[v] + sp[vp[v]]) > maxOffset[v])
       {
         movable[v] = 0;
         continue;
@@ -1307,7 +1540,24 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
       const P3 n = Unit(g[v]);
       for (int q = 0; q < 3; ++q)
         c.Points[3 * v + q] += sp[vp[v]] * n[q];
-      if (ringMin(v) < std::min(guard, before))
+      const P3 now = X(static_cast<std::int32_t>(v));
+      bool swept = false;
+      if (centres.On)
+      {
+        std::vector<P3> tets;
+        std::vector<std::int32_t> sides;
+        for (std::int64_t q = vt.Offsets[v]; q < vt.Offsets[v + 1]; ++q)
+        {
+          const std::int32_t* t = &c.Triangles[3 * static_cast<std::size_t>(vt.Triangles[q])];
+          for (int k = 0; k < 3; ++k)
+            tets.push_back(t[k] == static_cast<std::int32_t>(v) ? old : X(t[k]));
+          tets.push_back(now);
+          sides.push_back(c.Inner[static_cast<std::size_t>(vt.Triangles[q])]);
+          sides.push_back(c.Outer[static_cast<std::size_t>(vt.Triangles[q])]);
+        }
+        swept = centres.Sweeps(tets, sides);
+      }
+      if (swept || ringMin(v) < std::min(guard, before))
       {
         std::copy(old.begin(), old.end(), &c.Points[3 * v]);
         movable[v] = 0;
@@ -1406,6 +1656,8 @@ RemeshResult RemeshComplex(
     m.Guard = p.MinimumAngle;
     m.EarlyGuard = p.MinimumAngle;
     m.Init(frozen);
+    if (p.HasLattice)
+      m.Centres.Init(p.Lattice);
     const double span = 0.9 / runs;
     if (!m.Run(progress, run * span, (run + 0.8) * span))
     {
@@ -1417,7 +1669,20 @@ RemeshResult RemeshComplex(
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     m.Extract(c, origin, cls);
     if (p.PreserveVolume)
-      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, 0.9 * p.MaximumDistance * h);
+    {
+      // Each vertex's offset budget: 0.9 MaximumDistance less its distance to the input.
+      std::vector<double> budget(c.NumberOfPoints(), 0.0);
+      for (std::size_t v = 0; v < c.NumberOfPoints(); ++v)
+      {
+        const P3 x{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
+        P3 y;
+        double d2;
+        if (R.NearestOnPatch(x, -1, 4 * h, y, d2))
+          budget[v] = std::max(0.0, 0.9 * p.MaximumDistance * h - std::sqrt(d2));
+      }
+      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres);
+    }
+    res.CentreRejections = m.Centres.Rejected;
     timer.Lap("extract and volume correction");
     // Final checks.
     res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());

@@ -38,7 +38,7 @@
 #ifndef mmRemesh_h
 #define mmRemesh_h
 
-#include "mmGrid.h"             // For ProgressFunction
+#include "mmGrid.h"             // For ProgressFunction, LatticeToWorld
 #include "mmInterfaceComplex.h" // For InterfaceComplex
 
 #include <cstdint> // For int64_t
@@ -71,6 +71,12 @@ struct RemeshParameters
   std::vector<std::int32_t> FreeVolumeLabels;
   /// Re-runs with the neighbourhood of intersecting triangles frozen. Range [0, 10].
   int IntersectionRetries = 3;
+  /// The voxel lattice of the labels the input was meshed from (voxel corner (i, j, k) ->
+  /// world; the centres at (i + 1/2, j + 1/2, k + 1/2)). With it, no operation (nor the volume
+  /// correction) sweeps a triangle across a voxel centre: every centre stays in the material
+  /// the input put it in (the flow's output has every centre in its own material).
+  bool HasLattice = false;
+  LatticeToWorld Lattice;
 };
 
 struct RemeshResult
@@ -82,6 +88,7 @@ struct RemeshResult
   std::int64_t FixedVertices = 0, CurveVertices = 0;
   int Runs = 0;                          ///< 1 + re-runs with frozen neighbourhoods.
   std::int64_t FrozenVertices = 0;       ///< Input vertices kept as they were in the last run.
+  std::int64_t CentreRejections = 0;     ///< Operations refused: they swept a voxel centre.
   double MinimumAngle = 0;               ///< Smallest angle of the output, degrees.
   double ShareBelow30Degrees = 0;        ///< Fraction of output triangles with an angle below 30.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, against the input complex.

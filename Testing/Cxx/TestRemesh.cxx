@@ -10,6 +10,7 @@
 #include "mmMeshChecker.h"
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
+#include "mmVoxelSides.h"
 
 #include "Kernels/mmMeshChecks.h"
 #include "Kernels/mmParallel.h"
@@ -18,6 +19,7 @@
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialPartition.h"
@@ -87,6 +89,36 @@ double BlockLabel(vtkMultiBlockDataSet* mb, unsigned b)
 P3 At(const Mesh& m, std::int64_t v)
 {
   return { m.Points[3 * v], m.Points[3 * v + 1], m.Points[3 * v + 2] };
+}
+
+/// Voxel centres of `labels` (axis-aligned, point data) not inside their own material's mesh
+/// alone, by ray parity (mmVoxelSides.h); -1 when the image does not suit the check.
+long long WrongSideCentres(vtkImageData* labels, vtkMultiBlockDataSet* out, long long* tested)
+{
+  const double* dir = labels->GetDirectionMatrix()->GetData();
+  for (int r = 0; r < 9; ++r)
+    if (dir[r] != (r % 4 == 0 ? 1.0 : 0.0))
+      return -1;
+  int dims[3];
+  double origin[3], spacing[3];
+  labels->GetDimensions(dims);
+  labels->GetOrigin(origin);
+  labels->GetSpacing(spacing);
+  vtkDataArray* arr = labels->GetPointData()->GetScalars();
+  if (!arr)
+    return -1;
+  std::vector<long long> values(static_cast<std::size_t>(arr->GetNumberOfTuples()));
+  for (vtkIdType p = 0; p < arr->GetNumberOfTuples(); ++p)
+    values[static_cast<std::size_t>(p)] = static_cast<long long>(arr->GetComponent(p, 0));
+  std::vector<Mesh> meshes = Meshes(out);
+  std::vector<long long> labelOfMesh;
+  for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+    labelOfMesh.push_back(static_cast<long long>(BlockLabel(out, b)));
+  const mmcheck::VoxelSides r =
+    mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing);
+  if (tested)
+    *tested = r.Tested;
+  return r.Wrong;
 }
 
 /// A triangle as its three corners, rotated so the smallest comes first (orientation kept).
@@ -410,8 +442,8 @@ double Winding(const Mesh& m, const double* q)
 }
 
 // Issue 15: fewer than 0.1 % of the voxel centres on the wrong side of the remeshed surfaces
-// (a centre is wrong when it is not inside its own material's mesh alone), on a sphere (met)
-// and on random blobs with junction curves and points (not met: see below).
+// (a centre is wrong when it is not inside its own material's mesh alone), on a sphere and on
+// random blobs with junction curves and points: none, by construction.
 TEST(Remesh, VoxelCentresOnTheRightSide)
 {
   for (int which = 0; which < 2; ++which)
@@ -446,15 +478,11 @@ TEST(Remesh, VoxelCentresOnTheRightSide)
                 << " voxel centres on the wrong side (" << 100.0 * wrong / tested << " %)\n";
       if (stage == 0)
         EXPECT_EQ(wrong, 0) << "the flow's guarantee (checks the checker)";
-      else if (which == 0)
-        EXPECT_LT(static_cast<double>(wrong), 0.001 * tested);
       else
-        // Known gap, said in the README: on blobs of 3-6 voxels the remeshed chords (L = 2) and
-        // the volume offsets cross voxel centres the flow left as close as 0.01 voxel to its
-        // surface; the issue's 0.1 % is not met here (0.9 % measured on the flow of a22387f,
-        // 2.8 % on the flow of 3618f0c: it depends on where the flow leaves its surface). Needs
-        // the adaptive length. A regression bound only.
-        EXPECT_LT(static_cast<double>(wrong), 0.06 * tested);
+        // The remesh refuses every operation that would move a voxel centre to another
+        // material (the input has none on the wrong side): none may be wrong, on the sphere
+        // and on blobs of 3-6 voxels alike (2.8 % were before that guard).
+        EXPECT_EQ(wrong, 0);
     }
   }
 }
@@ -559,5 +587,11 @@ TEST(Remesh, Brodmann)
             << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
   // The issue's target: at most a quarter of the voxel-face mesh's 1,230,068 triangles.
   EXPECT_LE(f.TrianglesAfter, 307517);
+  // Every voxel centre in its own material (the flow's output has them all there).
+  long long tested = 0;
+  const long long wrong = WrongSideCentres(c.Cure->GetOutput(), c.Remesh->GetOutput(), &tested);
+  std::cout << "  voxel centres on the wrong side: " << wrong << " of " << tested
+            << " (voxel centre, material) pairs\n";
+  EXPECT_EQ(wrong, 0);
 }
 } // namespace
