@@ -200,8 +200,9 @@ struct UniformGrid
  * winding number in the closed surface (old triangles, new ones reversed) is the sum of the
  * orientations of the tetrahedra that contain it, counted per material (a triangle is on the
  * surface of its Inner material as it is oriented, of its Outer one reversed); the change
- * moves the centre into or out of a material iff that material's sum is not 0. Exact but for the centres within ~1e-9 voxel of a tetrahedron's face (and
- * of flat tetrahedra), which count as moved, so no centre ever lies on the surface either.
+ * moves the centre into or out of a material iff that material's sum is not 0. Exact but for the
+ * centres within ~1e-9 voxel of a tetrahedron's face (and of flat tetrahedra), which count as
+ * moved, so no centre ever lies on the surface either.
  */
 struct CentreGuard
 {
@@ -401,7 +402,8 @@ struct Reference
   bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
   {
     return Nearest(
-      TriGrid, TriBoxes, p, radius, [&](std::int32_t t) { return patch < 0 || TriPatch[t] == patch; },
+      TriGrid, TriBoxes, p, radius,
+      [&](std::int32_t t) { return patch < 0 || TriPatch[t] == patch; },
       [&](std::int32_t t)
       {
         const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
@@ -437,6 +439,10 @@ struct Remesher
   double Guard = 20;
   double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
   double OpGuard = 20;    // the guard in force
+  double Improve = 0;     // > 0 (the clean-up): an operation must raise the smallest angle
+  /// The clean-up's target: triangles below it get flips, collapses and relaxations that
+  /// raise the smallest angle around them (or reach the target) and keep every guard.
+  static constexpr double QualityTarget = 30;
   RemeshResult& Res;
   CentreGuard Centres; // off without a lattice
 
@@ -566,10 +572,131 @@ struct Remesher
     ++GuardWhy[k];
     return false;
   }
+  /// A triangle of an operation's result: its corners (NewVertex for a vertex a split inserts)
+  /// and its patch.
+  static constexpr std::int32_t NewVertex = -2;
+  struct NewTriangle
+  {
+    std::int32_t V[3];
+    std::int32_t Patch;
+  };
+  /// The smallest cosine between a triangle of w's fan and the mean normal of w's fan in that
+  /// triangle's patch, with triangles `removed` replaced by `added` and positions `pos`
+  /// (-1 for a degenerate fan).
+  template <typename Pos>
+  double FanCosine(std::int32_t w, const std::vector<std::int32_t>& removed,
+    const std::vector<NewTriangle>& added, Pos pos) const
+  {
+    std::vector<std::pair<std::int32_t, P3>>& fan = FanScratch; // (patch, normal)
+    fan.clear();
+    auto take = [&](const std::int32_t* q, std::int32_t patch)
+    { fan.emplace_back(patch, Cross(Sub(pos(q[1]), pos(q[0])), Sub(pos(q[2]), pos(q[0])))); };
+    if (w >= 0)
+      for (const std::int32_t t : VT[w])
+        if (std::find(removed.begin(), removed.end(), t) == removed.end())
+          take(Tri(t), TPatch[t]);
+    for (const NewTriangle& t : added)
+      if (t.V[0] == w || t.V[1] == w || t.V[2] == w)
+        take(t.V, t.Patch);
+    double worst = 1;
+    for (std::size_t i = 0; i < fan.size(); ++i)
+    {
+      P3 mean{ 0, 0, 0 };
+      for (const auto& f : fan)
+        if (f.first == fan[i].first)
+          mean = Add(mean, f.second);
+      const double len = Norm(mean), li = Norm(fan[i].second);
+      if (!(len > 0) || !(li > 0))
+        return -1;
+      worst = std::min(worst, Dot(mean, fan[i].second) / (len * li));
+    }
+    return worst;
+  }
+  /// Whether, after the operation, two triangles of w's fan (one of them added) cross: the
+  /// exact pair test of the final check, for the corners on junction curves and points, whose
+  /// fans span several patches.
+  template <typename Pos>
+  bool FanCrosses(std::int32_t w, const std::vector<std::int32_t>& removed,
+    const std::vector<NewTriangle>& added, Pos pos) const
+  {
+    std::vector<std::int32_t> ids;  // global ids of the local points
+    std::vector<double> pts;        // local points
+    std::vector<std::int32_t> tris; // 3 local ids each
+    std::vector<std::uint8_t> isNew;
+    auto local = [&](std::int32_t g)
+    {
+      for (std::size_t i = 0; i < ids.size(); ++i)
+        if (ids[i] == g)
+          return static_cast<std::int32_t>(i);
+      ids.push_back(g);
+      const P3 x = pos(g);
+      pts.insert(pts.end(), x.begin(), x.end());
+      return static_cast<std::int32_t>(ids.size() - 1);
+    };
+    auto take = [&](const std::int32_t* q, bool fresh)
+    {
+      for (int k = 0; k < 3; ++k)
+        tris.push_back(local(q[k]));
+      isNew.push_back(fresh);
+    };
+    if (w >= 0)
+      for (const std::int32_t t : VT[w])
+        if (std::find(removed.begin(), removed.end(), t) == removed.end())
+          take(Tri(t), false);
+    for (const NewTriangle& t : added)
+      if (t.V[0] == w || t.V[1] == w || t.V[2] == w)
+        take(t.V, true);
+    const std::size_t n = isNew.size();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if ((isNew[i] || isNew[j]) && TrianglesCross(pts, &tris[3 * i], &tris[3 * j], L))
+          return true;
+    return false;
+  }
+  /// The fold guard: after the operation (triangles `removed` replaced by `added`, vertex
+  /// positions `pos`), the fan of every corner of an added triangle, in each patch, has all
+  /// its triangles within FoldCosine of the fan's mean normal, or no worse than before; and
+  /// no two triangles of a junction corner's fan cross. Such
+  /// a fan projects onto the plane of that normal without overlap, so its triangles cannot
+  /// cross each other; without this guard the intersections the final check finds are almost
+  /// all pairs in one fan (a fold).
+  template <typename Pos>
+  bool Folds(
+    const std::vector<std::int32_t>& removed, const std::vector<NewTriangle>& added, Pos pos) const
+  {
+    std::vector<std::int32_t> corners;
+    for (const NewTriangle& t : added)
+      corners.insert(corners.end(), t.V, t.V + 3);
+    std::sort(corners.begin(), corners.end());
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    for (const std::int32_t w : corners)
+      if ((w >= 0 ? Cls[w] : NewClass) != Surface && FanCrosses(w, removed, added, pos))
+      {
+        ++FoldRefusals;
+        return true;
+      }
+    double after = 1;
+    for (const std::int32_t w : corners)
+      after = std::min(after, FanCosine(w, removed, added, pos));
+    if (after >= FoldCosine)
+      return false;
+    double before = 1;
+    for (const std::int32_t w : corners)
+      if (w >= 0)
+        before = std::min(before, FanCosine(w, {}, {}, [&](std::int32_t v) { return X(v); }));
+    if (after >= before && after > 0)
+      return false;
+    ++FoldRefusals;
+    return true;
+  }
+  mutable std::vector<std::pair<std::int32_t, P3>> FanScratch;
+  std::uint8_t NewClass = Surface; // the class of the vertex a split inserts
+  mutable std::int64_t FoldRefusals = 0;
+  static constexpr double FoldCosine = 0.2; // about 78 degrees
   /// The guards of every operation.
   bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
   {
-    const double need = std::min(guard, oldMin) - 1e-9;
+    const double need = std::min(guard, oldMin + Improve) - 1e-9;
     const double tiny = 1e-12 * L * L;
     for (const Candidate& c : cands)
     {
@@ -682,6 +809,22 @@ struct Remesher
     }
     if (!Acceptable(cands, MinAngleOf(e), OpGuard))
       return false;
+    {
+      std::vector<NewTriangle> added;
+      for (const std::int32_t t : e)
+      {
+        const std::int32_t* q = Tri(t);
+        int i = 0;
+        while (!((q[i] == a || q[i] == b) && (q[(i + 1) % 3] == a || q[(i + 1) % 3] == b)))
+          ++i;
+        const std::int32_t u = q[i], w = q[(i + 1) % 3], o = q[(i + 2) % 3];
+        added.push_back({ { u, NewVertex, o }, TPatch[t] });
+        added.push_back({ { NewVertex, w, o }, TPatch[t] });
+      }
+      NewClass = cls;
+      if (Folds(e, added, [&](std::int32_t v) { return v == NewVertex ? m : X(v); }))
+        return false;
+    }
     if (Centres.On)
     {
       std::vector<P3> tets;
@@ -725,7 +868,7 @@ struct Remesher
   }
 
   //------------------------------------------------------------------ collapse
-  std::int64_t Why[8] = { 0, 0, 0, 0, 0, 0, 0, 0 }; // collapse refusals by reason
+  std::int64_t Why[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 }; // collapse refusals by reason
   bool Reject(int why)
   {
     ++Why[why];
@@ -819,6 +962,19 @@ struct Remesher
     old.insert(old.end(), e.begin(), e.end());
     if (!Acceptable(cands, MinAngleOf(old), OpGuard))
       return Reject(5);
+    {
+      std::vector<NewTriangle> added;
+      for (const std::int32_t t : changed)
+      {
+        NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
+        for (auto& v : n.V)
+          if (v == a)
+            v = b;
+        added.push_back(n);
+      }
+      if (Folds(old, added, pos))
+        return Reject(8);
+    }
     // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
     // triangles of b but the edge's, which are flat by then).
     if (Centres.On)
@@ -891,6 +1047,14 @@ struct Remesher
       return true;
     if (Collapse(a, b, X(b)) || Collapse(b, a, X(a)))
       return true;
+    // Then a quarter of the way from either end, on the input.
+    if (projected)
+      for (const double w : { 0.25, 0.75 })
+      {
+        P3 y;
+        if (Project(Cls[a], Id[a], Add(Scale(X(a), w), Scale(X(b), 1 - w)), y) && Collapse(a, b, y))
+          return true;
+      }
     if (projected && Cls[a] == Surface && Centres.Rejected > refusals)
     {
       P3 n{ 0, 0, 0 };
@@ -955,10 +1119,13 @@ struct Remesher
       return false;
     if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, OpGuard))
       return false;
+    if (Folds({ t1, t2 }, { { { c, a, d }, TPatch[t1] }, { { d, b, c }, TPatch[t1] } },
+          [&](std::int32_t v) { return X(v); }))
+      return false;
     // The tetrahedron of the four corners: t1 = (a, b, c) and d.
     if (Centres.On &&
-      Centres.Sweeps({ xa, xb, xc, xd },
-        { R.PatchPairs[TPatch[t1]].first, R.PatchPairs[TPatch[t1]].second }))
+      Centres.Sweeps(
+        { xa, xb, xc, xd }, { R.PatchPairs[TPatch[t1]].first, R.PatchPairs[TPatch[t1]].second }))
       return false;
     // (a, b, c), (b, a, d) -> (c, a, d), (d, b, c)
     const std::int32_t q1[3] = { c, a, d }, q2[3] = { d, b, c };
@@ -1050,29 +1217,99 @@ struct Remesher
       }
       if (Dist2(x, y) < 1e-12 * L * L)
         return false;
-      std::vector<Candidate> cands;
+      if (MoveTo(v, y, oldMin))
+        return true;
+    }
+    return false;
+  }
+
+  /// Move v to y if every guard of a move holds (angles against oldMin, fold, voxel centres).
+  bool MoveTo(std::int32_t v, const P3& y, double oldMin)
+  {
+    std::vector<Candidate> cands;
+    for (const std::int32_t t : VT[v])
+    {
+      const std::int32_t* q = Tri(t);
+      auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
+      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+    }
+    if (!Acceptable(cands, oldMin, OpGuard))
+      return false;
+    {
+      std::vector<NewTriangle> added;
+      for (const std::int32_t t : VT[v])
+        added.push_back({ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] });
+      if (Folds(VT[v], added, [&](std::int32_t u) { return u == v ? y : X(u); }))
+        return false;
+    }
+    if (Centres.On)
+    {
+      std::vector<P3> tets;
+      std::vector<std::int32_t> sides;
+      for (const std::int32_t t : VT[v])
+        AddTet(tets, sides, t, y);
+      if (Centres.Sweeps(tets, sides))
+        return false;
+    }
+    SetX(v, y);
+    return true;
+  }
+
+  /// The clean-up's relaxation of a patch vertex: positions around it in its tangent plane
+  /// (8 directions, 3 step lengths) ranked by the smallest angle of its ring there, the best
+  /// few that raise it projected onto the input and tried (every guard of a move).
+  bool Optimize(std::int32_t v)
+  {
+    if (Cls[v] != Surface || Frozen[v] || VT[v].empty())
+      return false;
+    std::vector<std::int32_t> nb;
+    Neighbours(v, nb);
+    double mean = 0;
+    for (const std::int32_t u : nb)
+    {
+      if (Frozen[u])
+        return false;
+      mean += std::sqrt(Dist2(X(u), X(v)));
+    }
+    mean /= std::max<std::size_t>(1, nb.size());
+    const P3 x = X(v);
+    P3 n{ 0, 0, 0 };
+    for (const std::int32_t t : VT[v])
+      n = Add(n, TriCross(t));
+    n = Unit(n);
+    const P3 ref = std::fabs(n[0]) < 0.9 ? P3{ 1, 0, 0 } : P3{ 0, 1, 0 };
+    const P3 e1 = Unit(Cross(n, ref)), e2 = Cross(n, e1);
+    auto ringMin = [&](const P3& y)
+    {
+      double m = 180;
       for (const std::int32_t t : VT[v])
       {
         const std::int32_t* q = Tri(t);
         auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
-        cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+        m = std::min(m, MinAngle(pos(q[0]), pos(q[1]), pos(q[2])));
       }
-      if (!Acceptable(cands, oldMin, OpGuard))
-        continue;
-      bool swept = false;
-      if (Centres.On)
+      return m;
+    };
+    const double oldMin = ringMin(x);
+    std::vector<std::pair<double, P3>> ranked;
+    for (const double step : { 0.3, 0.15, 0.05 })
+      for (int k = 0; k < 8; ++k)
       {
-        std::vector<P3> tets;
-        std::vector<std::int32_t> sides;
-        for (const std::int32_t t : VT[v])
-          AddTet(tets, sides, t, y);
-        swept = Centres.Sweeps(tets, sides);
+        const double a = k * M_PI / 4;
+        const P3 y =
+          Add(x, Scale(Add(Scale(e1, std::cos(a)), Scale(e2, std::sin(a))), step * mean));
+        const double m = ringMin(y);
+        if (m > oldMin + 0.1)
+          ranked.emplace_back(-m, y);
       }
-      if (!swept)
-      {
-        SetX(v, y);
+    std::sort(ranked.begin(), ranked.end(),
+      [](const std::pair<double, P3>& p, const std::pair<double, P3>& q)
+      { return p.first < q.first; });
+    for (std::size_t i = 0; i < ranked.size() && i < 4; ++i)
+    {
+      P3 y;
+      if (Project(Surface, Id[v], ranked[i].second, y) && MoveTo(v, y, oldMin))
         return true;
-      }
     }
     return false;
   }
@@ -1086,7 +1323,9 @@ struct Remesher
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     for (int it = 0; it < n; ++it)
     {
-      OpGuard = it < n - 2 ? std::min(Guard, EarlyGuard) : Guard;
+      // No operation leaves a changed triangle below the smaller of QualityTarget and the
+      // smallest angle it replaces (MinimumAngle is the hard floor under that).
+      OpGuard = std::max(it < n - 2 ? std::min(Guard, EarlyGuard) : Guard, QualityTarget);
       auto report = [&](int phase)
       { return ReportProgress(progress, lo + (hi - lo) * (it * 4 + phase) / (4.0 * n)); };
       if (!report(0))
@@ -1141,9 +1380,10 @@ struct Remesher
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard "
-          "%lld copy %lld centre %lld\n",
+          "%lld copy %lld centre %lld fold %lld\n",
           (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3],
-          (long long)Why[4], (long long)Why[5], (long long)Why[6], (long long)Why[7]);
+          (long long)Why[4], (long long)Why[5], (long long)Why[6], (long long)Why[7],
+          (long long)Why[8]);
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle "
@@ -1171,27 +1411,36 @@ struct Remesher
             ++Res.Relaxations;
       timer.Lap(("relax, centre refusals " + std::to_string(Centres.Rejected)).c_str());
     }
-    // Clean-up: triangles still below the guard get flips, the collapse of their shortest
-    // edge and relaxations around them (each only if no triangle gets worse).
-    OpGuard = Guard;
-    for (int pass = 0; pass < 5; ++pass)
+    // Clean-up toward QualityTarget: each triangle below it gets, in turn, flips of its
+    // edges, the collapse of its shortest edge, relaxations of its corners; each accepted
+    // only if no changed triangle ends below the smaller of QualityTarget and the smallest
+    // angle it replaces plus Improve (so the worst around it rises, or all reach the target),
+    // and every guard holds (MinimumAngle, fold, voxel centres, distance).
+    OpGuard = std::max(Guard, QualityTarget);
+    Improve = 0.1;
+    for (int pass = 0; pass < 8; ++pass)
     {
-      Edges(edges);
       bool any = false;
-      for (const auto& ab : edges)
-        if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
-        {
-          ++Res.Flips;
-          any = true;
-        }
       for (std::size_t t = 0; t < TAlive.size(); ++t)
       {
         if (!TAlive[t])
           continue;
         const std::int32_t* q = &T[3 * t];
-        if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= Guard)
+        if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= QualityTarget)
           continue;
         const std::int32_t vs[3] = { q[0], q[1], q[2] };
+        bool done = false;
+        for (int k = 0; k < 3 && !done; ++k)
+          if (Flip(vs[k], vs[(k + 1) % 3]))
+          {
+            ++Res.Flips;
+            done = true;
+          }
+        if (done)
+        {
+          any = true;
+          continue;
+        }
         int shortest = 0;
         for (int k = 1; k < 3; ++k)
           if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) <
@@ -1204,16 +1453,28 @@ struct Remesher
           continue;
         }
         for (const std::int32_t v : vs)
-          if (Relax(v))
+          if (Optimize(v) || Relax(v))
           {
             ++Res.Relaxations;
             any = true;
+            break;
           }
       }
+      if (std::getenv("MM_REMESH_TIMING"))
+        std::fprintf(stderr,
+          "clean-up pass %d: flips %lld collapses %lld relax %lld; guard: deg %lld turned %lld off "
+          "%lld angle %lld; centre %lld fold %lld\n",
+          pass, (long long)Res.Flips, (long long)Res.Collapses, (long long)Res.Relaxations,
+          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
+          (long long)GuardWhy[3], (long long)Centres.Rejected, (long long)FoldRefusals);
       if (!any)
         break;
     }
-    timer.Lap(("clean-up, centre refusals " + std::to_string(Centres.Rejected)).c_str());
+    Improve = 0;
+    OpGuard = Guard;
+    timer.Lap(("clean-up, centre refusals " + std::to_string(Centres.Rejected) +
+      ", fold refusals " + std::to_string(FoldRefusals))
+                .c_str());
     return ReportProgress(progress, hi);
   }
 
@@ -1690,6 +1951,21 @@ RemeshResult RemeshComplex(
     const auto pairs = FindIntersectingTriangles(c.Points, c.Triangles, L);
     res.Intersections = static_cast<std::int64_t>(pairs.size());
     timer.Lap(("intersections (" + std::to_string(pairs.size()) + " pairs)").c_str());
+    if (std::getenv("MM_REMESH_TIMING"))
+      for (const auto& st : pairs)
+      {
+        const std::int32_t *u = &c.Triangles[3 * static_cast<std::size_t>(st.first)],
+                           *w = &c.Triangles[3 * static_cast<std::size_t>(st.second)];
+        int shared = 0;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            shared += u[i] == w[j];
+        std::fprintf(stderr,
+          "  pair: shared %d, (%d,%d) vs (%d,%d), cls %d%d%d %d%d%d at %.1f %.1f %.1f\n", shared,
+          c.Inner[st.first], c.Outer[st.first], c.Inner[st.second], c.Outer[st.second], cls[u[0]],
+          cls[u[1]], cls[u[2]], cls[w[0]], cls[w[1]], cls[w[2]], c.Points[3 * u[0]],
+          c.Points[3 * u[0] + 1], c.Points[3 * u[0] + 2]);
+      }
     // Materials whose volume the correction could not bring back (small ones at a long target
     // length): their whole input surface is kept in the next run.
     std::vector<std::uint8_t> badLabel(nl, 0);

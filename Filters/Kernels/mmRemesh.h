@@ -25,8 +25,17 @@
  * vertices projected onto the nearest input triangle of their patch, curve vertices onto the
  * nearest input segment of their curve; uniform grids).
  *
- * After the rounds, a clean-up: every triangle still below the guard gets flips, the collapse of
- * its shortest edge and relaxations of its corners (each only when no triangle gets worse).
+ * The rounds also hold a soft quality target of 30 degrees: no changed triangle below the
+ * smaller of 30 and the smallest angle it replaces (MinimumAngle stays the hard floor). The fold
+ * guard: around every corner of a changed triangle, each triangle of the fan (per patch) within
+ * ~78 degrees of the fan's mean normal, or no worse than before (such a fan cannot cross
+ * itself; the intersections found at the end were nearly all folds). With the voxel lattice
+ * (HasLattice), no operation moves a voxel centre into or out of a material (see
+ * CentreGuard in the .cxx); a patch vertex so refused tries positions offset along the normal.
+ * After the rounds, a clean-up toward 30 degrees: every triangle below it gets flips of its
+ * edges, the collapse of its shortest edge, then an optimised move of a corner (positions in
+ * the tangent plane ranked by the ring's smallest angle) or a relaxation, each only when the
+ * smallest angle around it rises (or all reach 30) and every guard holds.
  * Then: per-material volume correction (normal offsets of patch vertices, the minimum
  * norm solution of the linear volume constraints over the patches, a few rounds), then the final
  * checks. If some triangles intersect, the remesh is run again from the input with every

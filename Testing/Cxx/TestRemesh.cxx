@@ -587,6 +587,12 @@ TEST(Remesh, Brodmann)
             << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
   // The target: at most a quarter of the voxel-face mesh's 1,230,068 triangles.
   EXPECT_LE(f.TrianglesAfter, 307517);
+  // The quality target: under 1 % of the triangles below 30 degrees.
+  EXPECT_LT(c.Remesh->GetShareBelow30Degrees(), 0.01);
+  // The fold guard keeps the first run free of intersections: no re-run.
+  vtkDataArray* runs = c.Remesh->GetOutput()->GetFieldData()->GetArray("RemeshRuns");
+  ASSERT_NE(runs, nullptr);
+  EXPECT_EQ(runs->GetComponent(0, 0), 1.0) << "runs";
   // Every voxel centre in its own material (the flow's output has them all there).
   long long tested = 0;
   const long long wrong = WrongSideCentres(c.Cure->GetOutput(), c.Remesh->GetOutput(), &tested);
