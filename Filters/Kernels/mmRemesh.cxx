@@ -450,7 +450,9 @@ struct Remesher
   std::vector<std::uint8_t> Cls;
   std::vector<std::int32_t> Id;
   std::vector<std::uint8_t> VAlive, Frozen;
-  std::vector<std::int32_t> Origin; // input vertex id, -1 for new vertices
+  std::vector<std::uint8_t> Dirty;         // ring changed since the vertex was last relaxed
+  std::vector<std::uint8_t> CollapseDirty; // ring changed since the last collapse phase
+  std::vector<std::int32_t> Origin;        // input vertex id, -1 for new vertices
   std::vector<std::int32_t> T, TPatch;
   std::vector<std::uint8_t> TAlive;
   std::vector<P3> TRef;
@@ -489,6 +491,8 @@ struct Remesher
     Cls = R.Class;
     Id = R.ClassId;
     VAlive.assign(np, 1);
+    Dirty.assign(np, 1);
+    CollapseDirty.assign(np, 1);
     Frozen = frozen;
     Origin.resize(np);
     for (std::size_t v = 0; v < np; ++v)
@@ -744,6 +748,14 @@ struct Remesher
     return m;
   }
 
+  /// v's ring changed: v and its neighbours are relaxed again.
+  void Touch(std::int32_t v)
+  {
+    Dirty[v] = CollapseDirty[v] = 1;
+    for (const std::int32_t t : VT[v])
+      for (int k = 0; k < 3; ++k)
+        Dirty[Tri(t)[k]] = CollapseDirty[Tri(t)[k]] = 1;
+  }
   void RemoveFrom(std::int32_t v, std::int32_t t)
   {
     auto& l = VT[v];
@@ -839,6 +851,8 @@ struct Remesher
     Cls.push_back(cls);
     Id.push_back(id);
     VAlive.push_back(1);
+    Dirty.push_back(1);
+    CollapseDirty.push_back(1);
     Frozen.push_back(0);
     Origin.push_back(-1);
     VT.emplace_back();
@@ -864,6 +878,7 @@ struct Remesher
       VT[mv].push_back(t);
       VT[mv].push_back(nt);
     }
+    Touch(mv);
     return true;
   }
 
@@ -1026,6 +1041,7 @@ struct Remesher
     VT[a].clear();
     VAlive[a] = 0;
     SetX(b, x);
+    Touch(b);
     return true;
   }
 
@@ -1136,6 +1152,8 @@ struct Remesher
     RemoveFrom(b, t1);
     VT[c].push_back(t2);
     VT[d].push_back(t1);
+    Touch(c);
+    Touch(d);
     return true;
   }
 
@@ -1215,7 +1233,8 @@ struct Remesher
           return false;
         y = Add(projected, Scale(n, offsets[c - 2]));
       }
-      if (Dist2(x, y) < 1e-12 * L * L)
+      // A vertex whose full move is under 2 % of L is relaxed already.
+      if (Dist2(x, y) < (c == 0 ? 4e-4 : 1e-12) * L * L)
         return false;
       if (MoveTo(v, y, oldMin))
         return true;
@@ -1252,6 +1271,7 @@ struct Remesher
         return false;
     }
     SetX(v, y);
+    Touch(v);
     return true;
   }
 
@@ -1355,12 +1375,17 @@ struct Remesher
       timer.Lap(("split, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(1))
         return false;
-      // Collapse short edges, shortest first.
+      // Collapse short edges, shortest first; an edge tried before is tried again only when
+      // the ring of one of its ends changed since.
       Edges(edges);
       {
         std::vector<std::tuple<double, std::int32_t, std::int32_t>> order;
+        const std::vector<std::uint8_t> changed = CollapseDirty;
+        std::fill(CollapseDirty.begin(), CollapseDirty.end(), 0);
         for (const auto& ab : edges)
         {
+          if (!changed[ab.first] && !changed[ab.second])
+            continue;
           const double l2 = Dist2(X(ab.first), X(ab.second));
           if (l2 < Lo * Lo)
             order.emplace_back(l2, ab.first, ab.second);
@@ -1404,11 +1429,16 @@ struct Remesher
       timer.Lap(("flip, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(3))
         return false;
-      // Tangential relaxation with projection.
+      // Tangential relaxation with projection, of the vertices whose ring changed since they
+      // were last tried (all of them in the first round).
       for (int pass = 0; pass < 2; ++pass)
         for (std::size_t v = 0; v < VAlive.size(); ++v)
-          if (VAlive[v] && Relax(static_cast<std::int32_t>(v)))
-            ++Res.Relaxations;
+          if (VAlive[v] && Dirty[v])
+          {
+            Dirty[v] = 0;
+            if (Relax(static_cast<std::int32_t>(v)))
+              ++Res.Relaxations;
+          }
       timer.Lap(("relax, centre refusals " + std::to_string(Centres.Rejected)).c_str());
     }
     // Clean-up toward QualityTarget: each triangle below it gets, in turn, flips of its
