@@ -602,17 +602,29 @@ struct Remesher
     for (const NewTriangle& t : added)
       if (t.V[0] == w || t.V[1] == w || t.V[2] == w)
         take(t.V, t.Patch);
-    double worst = 1;
-    for (std::size_t i = 0; i < fan.size(); ++i)
+    // The mean normal of each patch of the fan (summed in fan order), then each triangle's.
+    std::vector<std::pair<std::int32_t, P3>>& means = MeanScratch;
+    means.clear();
+    for (const auto& f : fan)
     {
-      P3 mean{ 0, 0, 0 };
-      for (const auto& f : fan)
-        if (f.first == fan[i].first)
-          mean = Add(mean, f.second);
-      const double len = Norm(mean), li = Norm(fan[i].second);
+      auto it = std::find_if(means.begin(), means.end(),
+        [&](const std::pair<std::int32_t, P3>& m) { return m.first == f.first; });
+      if (it == means.end())
+        means.push_back(f);
+      else
+        it->second = Add(it->second, f.second);
+    }
+    double worst = 1;
+    for (const auto& f : fan)
+    {
+      const P3& mean = std::find_if(means.begin(), means.end(),
+        [&](const std::pair<std::int32_t, P3>& m) {
+          return m.first == f.first;
+        })->second;
+      const double len = Norm(mean), li = Norm(f.second);
       if (!(len > 0) || !(li > 0))
         return -1;
-      worst = std::min(worst, Dot(mean, fan[i].second) / (len * li));
+      worst = std::min(worst, Dot(mean, f.second) / (len * li));
     }
     return worst;
   }
@@ -693,7 +705,7 @@ struct Remesher
     ++FoldRefusals;
     return true;
   }
-  mutable std::vector<std::pair<std::int32_t, P3>> FanScratch;
+  mutable std::vector<std::pair<std::int32_t, P3>> FanScratch, MeanScratch;
   std::uint8_t NewClass = Surface; // the class of the vertex a split inserts
   mutable std::int64_t FoldRefusals = 0;
   static constexpr double FoldCosine = 0.2; // about 78 degrees
@@ -942,12 +954,14 @@ struct Remesher
         }
     // No patch may vanish.
     {
-      std::map<std::int32_t, int> lost;
       for (const std::int32_t t : e)
-        ++lost[TPatch[t]];
-      for (const auto& kv : lost)
-        if (PatchTriangles[kv.first] - kv.second < 2)
+      {
+        int lost = 0;
+        for (const std::int32_t u : e)
+          lost += TPatch[u] == TPatch[t];
+        if (PatchTriangles[TPatch[t]] - lost < 2)
           return Reject(3);
+      }
     }
     // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
     // link condition; no edge may grow longer than Hi.
