@@ -16,13 +16,13 @@
 
 #include "vtkCommand.h"
 #include "vtkConstrainedGeometricFlow.h"
-#include "vtkMultiMaterialMeshQuality.h"
-#include "vtkMultiMaterialRemesh.h"
 #include "vtkImageData.h"
 #include "vtkLogger.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
+#include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
+#include "vtkMultiMaterialRemesh.h"
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkOutputWindow.h"
@@ -55,6 +55,8 @@ const char* Usage =
   "  --no-smooth          stop after the partition (voxel-face meshes)\n"
   "  --edge-length L      remesh after the flow: conforming isotropic remeshing with target\n"
   "                       edge length L voxels (0.5 to 100; default: no remeshing)\n"
+  "  --adaptive           with --edge-length: local edge lengths follow curvature (L the\n"
+  "                       longest, down to 0.4 L where the radius of curvature is small)\n"
   "  --no-cure            skip the tiny-region and non-manifold cures\n"
   "  --background L       background label (default 0)\n"
   "  --format F           per-material file format for a directory OUTPUT: vtp|stl|ply|obj;\n"
@@ -123,8 +125,9 @@ public:
 struct Options
 {
   long long MinRegion = 64;
-  int Iterations = -1; // -1: the flow filter's default
+  int Iterations = -1;   // -1: the flow filter's default
   double EdgeLength = 0; // --edge-length; 0: no remeshing
+  bool Adaptive = false; // --adaptive
   bool Smooth = true, Cure = true, Quiet = false, NoLabelTables = false;
   std::vector<std::string> LabelTables; // --labels-table, in order
   long long Background = 0;
@@ -176,6 +179,8 @@ int Parse(int argc, char* argv[], Options& o)
       err = number(i, a, 1, 1LL << 40, o.MinRegion);
     else if (a == "--iterations")
       err = number(i, a, 0, 10000, v), o.Iterations = static_cast<int>(v);
+    else if (a == "--adaptive")
+      o.Adaptive = true;
     else if (a == "--edge-length")
     {
       char* end = nullptr;
@@ -220,6 +225,8 @@ int Parse(int argc, char* argv[], Options& o)
   }
   if (positional.size() != 2)
     return Fail(2, "expected INPUT and OUTPUT (see --help)");
+  if (o.Adaptive && !(o.EdgeLength > 0))
+    return Fail(2, "--adaptive needs --edge-length L");
   o.Input = positional[0];
   o.Output = positional[1];
   // One rule for every output: none may be the input.
@@ -377,6 +384,7 @@ int Run(int argc, char* argv[])
     clock.Lap("pipeline");
     remesh->SetInputData(mesh->GetOutput());
     remesh->SetTargetEdgeLength(o.EdgeLength);
+    remesh->SetAdaptive(o.Adaptive);
     remesh->SetBackgroundLabel(o.Background);
     vtkNew<mmErrorCatcher> remeshErrors;
     remeshErrors->Watch(remesh);

@@ -29,7 +29,6 @@
 
 vtkStandardNewMacro(vtkMultiMaterialRemesh);
 
-
 vtkMultiMaterialRemesh::vtkMultiMaterialRemesh() = default;
 vtkMultiMaterialRemesh::~vtkMultiMaterialRemesh() = default;
 
@@ -52,11 +51,6 @@ int vtkMultiMaterialRemesh::RequestData(
   if (!input || !output)
   {
     vtkErrorMacro("Input and output must be vtkMultiBlockDataSet.");
-    return 0;
-  }
-  if (this->Adaptive)
-  {
-    vtkErrorMacro("Adaptive remeshing is not implemented yet; turn Adaptive off.");
     return 0;
   }
   if (mmOutputPiece(request, outputVector) > 0)
@@ -96,7 +90,7 @@ int vtkMultiMaterialRemesh::RequestData(
   }
   mm::RemeshParameters p;
   p.TargetEdgeLength = this->TargetEdgeLength;
-  p.Adaptive = false;
+  p.Adaptive = this->Adaptive;
   p.Iterations = this->NumberOfIterations;
   p.MinimumAngle = this->MinimumAngle;
   p.MaximumDistance = this->MaximumDistance;

@@ -39,8 +39,7 @@
  *
  * Serial and deterministic (the same bytes for any thread count); progress and abort.
  *
- * @warning Adaptive edge length (curvature, local feature size) is not implemented: Adaptive must
- * stay off (the filter reports an error otherwise).
+ * @warning Adaptive sizing follows curvature only (no local feature size for thin sheets).
  *
  * @sa vtkConstrainedGeometricFlow vtkMultiMaterialMeshQuality
  */
@@ -65,7 +64,9 @@ public:
   ///@}
 
   ///@{
-  /// Adaptive edge length (not implemented yet; must stay off). Default off.
+  /// Adaptive edge length: TargetEdgeLength is the longest; where the input's radius of
+  /// curvature is below 4 TargetEdgeLength the local length shrinks as its square root, down
+  /// to 0.4 TargetEdgeLength. Default off.
   vtkSetMacro(Adaptive, bool);
   vtkGetMacro(Adaptive, bool);
   vtkBooleanMacro(Adaptive, bool);

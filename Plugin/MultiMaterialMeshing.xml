@@ -172,6 +172,10 @@
         <DoubleRangeDomain name="range" min="0.5" max="100.0" />
         <Documentation>Target edge length in voxels (edges above 4/3 of it are split, below 4/5 collapsed). Default 2.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Adaptive" label="Adaptive" command="SetAdaptive" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Local edge lengths follow curvature: Target Edge Length is the longest; where the radius of curvature is below 4 times it the length shrinks as its square root, down to 0.4 times it.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="5" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="100" />
         <Documentation>Rounds of split, collapse, flip and relaxation. Default 5.</Documentation>

@@ -2,6 +2,7 @@
 """Fidelity of the remesh on the smoothness benchmark's analytic phantoms (bench/smoothness.py).
 
   /usr/bin/python3 bench/remesh-fidelity.py [--quick] [EDGE_LENGTHS...]     (default: 2)
+      (an edge length ending in "a", e.g. 2a: mmmesh --edge-length 2 --adaptive)
       meshes each phantom with mmmesh (flow only, then --edge-length L) and measures, against the
       exact analytic interfaces, with smoothness.py's own measures: area-weighted triangle normal
       error (mean, p90), vertex distance to the true surface (RMS, max, voxels), triangle count
@@ -47,7 +48,8 @@ def main(argv):
         sm.write_vti(vti, ph.dims, labels)
         cured_vti = os.path.join(sm.WORK, "%s-%s-cured.vti" % (ph.name, ph.res))
         runs = [("flow", ["--write-labels", cured_vti])] + [
-            ("L=" + L, ["--edge-length", L]) for L in lengths]
+            ("L=" + L, ["--edge-length", L.rstrip("a")] + (["--adaptive"] if L.endswith("a") else []))
+            for L in lengths]
         cured = None
         for name, args in runs:
             vtm = os.path.join(sm.WORK, "%s-%s-%s.vtm" % (ph.name, ph.res, name.replace("=", "")))

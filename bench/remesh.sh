@@ -3,6 +3,7 @@
 # after), smallest angle, share below 30 degrees, worst volume error, vertex distance,
 # intersecting pairs (mmmesh's own check), and the time of the flow and of the remesh.
 #   bench/remesh.sh [THREADS] [EDGE_LENGTHS...]     (default: 2 threads; 1.5 2 3)
+# An edge length ending in "a" (e.g. 2a) runs the adaptive mode (--adaptive) at that length.
 # BENCH_DATASETS="name:path ..." overrides the inputs (default Brodmann and AAL).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +26,9 @@ for d in $DATASETS; do
   $B/mmmesh --threads "$THREADS" --quiet --stats "$W/$name-flow.json" "$path" "$W/$name-flow.vtm"
   before=$($PY -c "import json,sys; print(sum(m['Triangles'] for m in json.load(open(sys.argv[1]))['materials']))" "$W/$name-flow.json")
   for L in $LENGTHS; do
-    /usr/bin/time -f "%e %M" -o "$W/time.txt" $B/mmmesh --threads "$THREADS" --edge-length "$L" \
+    ADAPT=()
+    [ "${L%a}" != "$L" ] && ADAPT=(--adaptive)
+    /usr/bin/time -f "%e %M" -o "$W/time.txt" $B/mmmesh --threads "$THREADS" --edge-length "${L%a}" "${ADAPT[@]}" \
       --stats "$W/$name-$L.json" "$path" "$W/$name-$L.vtm" > "$W/out.txt" 2>&1 || { cat "$W/out.txt"; exit 1; }
     line=$(grep '^remesh:' "$W/out.txt")
     $PY - "$W/$name-$L.json" "$line" "$(cat "$W/time.txt")" "$name" "$L" "$before" <<'EOF'

@@ -371,7 +371,7 @@ struct Reference
   /// item within r of p overlaps a cell of the box). `closest(i)` is item i's point nearest p.
   template <typename Grid, typename Keep, typename Closest>
   bool Nearest(const Grid& grid, const std::vector<double>& boxes, const P3& p, double radius,
-    Keep keep, Closest closest, P3& out, double& d2) const
+    Keep keep, Closest closest, P3& out, double& d2, std::int32_t* item = nullptr) const
   {
     d2 = std::numeric_limits<double>::max();
     bool found = false;
@@ -390,6 +390,8 @@ struct Reference
             d2 = e;
             out = q;
             found = true;
+            if (item)
+              *item = i;
           }
         });
       if ((found && d2 <= rr * rr) || rr >= radius)
@@ -399,7 +401,8 @@ struct Reference
   }
 
   /// Nearest point of the input triangles of `patch` (-1: any) to p, up to `radius`.
-  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
+  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2,
+    std::int32_t* triangle = nullptr) const
   {
     return Nearest(
       TriGrid, TriBoxes, p, radius,
@@ -409,7 +412,20 @@ struct Reference
         const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
         return ClosestOnTriangle(p, X(tri[0]), X(tri[1]), X(tri[2]));
       },
-      out, d2);
+      out, d2, triangle);
+  }
+  /// Adaptive: the local target length per input vertex (empty: isotropic).
+  std::vector<double> Sizing;
+  /// The local target length at p: the mean of its nearest input triangle's corners'.
+  double SizeAt(const P3& p, double radius, double fallback) const
+  {
+    P3 q;
+    double d2;
+    std::int32_t t = -1;
+    if (!NearestOnPatch(p, -1, radius, q, d2, &t) || t < 0)
+      return fallback;
+    const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
+    return (Sizing[tri[0]] + Sizing[tri[1]] + Sizing[tri[2]]) / 3.0;
   }
 
   /// Nearest point of the input segments of junction curve `curve` to p, up to `radius`.
@@ -450,7 +466,18 @@ struct Remesher
   std::vector<std::uint8_t> Cls;
   std::vector<std::int32_t> Id;
   std::vector<std::uint8_t> VAlive, Frozen;
-  std::vector<std::uint8_t> Dirty;         // ring changed since the vertex was last relaxed
+  std::vector<std::uint8_t> Dirty; // ring changed since the vertex was last relaxed
+  /// Adaptive: each vertex's local target length (world units); empty: L everywhere.
+  std::vector<double> S;
+  /// Split above / collapse below these, for edge (a, b) (the mean of its ends' lengths).
+  double HiOf(std::int32_t a, std::int32_t b) const
+  {
+    return S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[a] + S[b]));
+  }
+  double LoOf(std::int32_t a, std::int32_t b) const
+  {
+    return S.empty() ? Lo : 0.8 * (0.5 * (S[a] + S[b]));
+  }
   std::vector<std::uint8_t> CollapseDirty; // ring changed since the last collapse phase
   std::vector<std::int32_t> Origin;        // input vertex id, -1 for new vertices
   std::vector<std::int32_t> T, TPatch;
@@ -863,6 +890,8 @@ struct Remesher
     Cls.push_back(cls);
     Id.push_back(id);
     VAlive.push_back(1);
+    if (!S.empty())
+      S.push_back(R.SizeAt(m, 2 * L + H, 0.5 * (S[a] + S[b])));
     Dirty.push_back(1);
     CollapseDirty.push_back(1);
     Frozen.push_back(0);
@@ -964,13 +993,20 @@ struct Remesher
       }
     }
     // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
-    // link condition; no edge may grow longer than Hi.
+    // link condition; no edge may grow longer than Hi (adaptive: of the mean of the kept
+    // vertex's length, b's or, moved, the mean of both, and the neighbour's).
+    const double kept = S.empty() ? 0 : moveB ? 0.5 * (S[a] + S[b]) : S[b];
+    auto tooLong = [&](std::int32_t v)
+    {
+      const double hi = S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[v] + kept));
+      return Dist2(X(v), x) > hi * hi;
+    };
     for (const std::int32_t v : na)
-      if (v != b && Dist2(X(v), x) > Hi * Hi)
+      if (v != b && tooLong(v))
         return Reject(4);
     if (moveB)
       for (const std::int32_t v : nb)
-        if (v != a && Dist2(X(v), x) > Hi * Hi)
+        if (v != a && tooLong(v))
           return Reject(4);
     std::vector<Candidate> cands;
     std::vector<std::int32_t> changed;
@@ -1054,6 +1090,8 @@ struct Remesher
     }
     VT[a].clear();
     VAlive[a] = 0;
+    if (!S.empty())
+      S[b] = R.SizeAt(x, 2 * L + H, kept);
     SetX(b, x);
     Touch(b);
     return true;
@@ -1285,6 +1323,8 @@ struct Remesher
         return false;
     }
     SetX(v, y);
+    if (!S.empty())
+      S[v] = R.SizeAt(y, 2 * L + H, S[v]);
     Touch(v);
     return true;
   }
@@ -1371,14 +1411,15 @@ struct Remesher
         for (const auto& ab : edges)
         {
           const double l2 = Dist2(X(ab.first), X(ab.second));
-          if (l2 > Hi * Hi)
-            order.emplace_back(-l2, ab.first, ab.second);
+          const double hi = HiOf(ab.first, ab.second);
+          if (l2 > hi * hi)
+            order.emplace_back(S.empty() ? -l2 : -l2 / (hi * hi), ab.first, ab.second);
         }
         std::sort(order.begin(), order.end());
         for (const auto& o : order)
         {
           const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
-          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) <= Hi * Hi)
+          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) <= HiOf(a, b) * HiOf(a, b))
             continue;
           if (Split(a, b))
             ++Res.Splits;
@@ -1401,14 +1442,15 @@ struct Remesher
           if (!changed[ab.first] && !changed[ab.second])
             continue;
           const double l2 = Dist2(X(ab.first), X(ab.second));
-          if (l2 < Lo * Lo)
-            order.emplace_back(l2, ab.first, ab.second);
+          const double lo = LoOf(ab.first, ab.second);
+          if (l2 < lo * lo)
+            order.emplace_back(S.empty() ? l2 : l2 / (lo * lo), ab.first, ab.second);
         }
         std::sort(order.begin(), order.end());
         for (const auto& o : order)
         {
           const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
-          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) >= Lo * Lo)
+          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) >= LoOf(a, b) * LoOf(a, b))
             continue;
           if (TryCollapse(a, b))
             ++Res.Collapses;
@@ -1873,6 +1915,85 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
   }
 }
 
+/**
+ * Adaptive local target lengths, one per input vertex (world units): the chord of length l on
+ * a surface of curvature k sags l^2 k / 8; lengths are L where the radius of curvature is 4 L
+ * or more and shrink as sqrt(radius) below that (the sag held at L / 32), down to 0.4 L. The
+ * curvature of an in-patch edge is the angle between its two triangles' normals over the
+ * distance of their centroids; a vertex takes the length-weighted mean of its in-patch edges,
+ * averaged over its ring three times (the flow's surface is smooth only at a scale of a few
+ * voxels); vertices without in-patch edges take L.
+ */
+std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, double L)
+{
+  const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
+  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
+  e.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
+      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
+    }
+  std::sort(e.begin(), e.end());
+  std::vector<double> sum(np, 0.0), weight(np, 0.0);
+  std::vector<std::vector<std::int32_t>> nb(np);
+  auto centroid = [&](std::int32_t t)
+  {
+    const std::int32_t* q = &in.Triangles[3 * static_cast<std::size_t>(t)];
+    return Scale(Add(Add(R.X(q[0]), R.X(q[1])), R.X(q[2])), 1.0 / 3.0);
+  };
+  for (std::size_t i = 0; i < e.size();)
+  {
+    std::size_t j = i;
+    while (j < e.size() && std::get<0>(e[j]) == std::get<0>(e[i]) &&
+      std::get<1>(e[j]) == std::get<1>(e[i]))
+      ++j;
+    const std::int32_t a = std::get<0>(e[i]), b = std::get<1>(e[i]);
+    nb[a].push_back(b);
+    nb[b].push_back(a);
+    if (j - i == 2)
+    {
+      const std::int32_t s = std::get<2>(e[i]), t = std::get<2>(e[i + 1]);
+      if (R.TriPatch[s] == R.TriPatch[t])
+      {
+        const double c = std::max(-1.0, std::min(1.0, Dot(R.TriNormal[s], R.TriNormal[t])));
+        const double d = std::sqrt(Dist2(centroid(s), centroid(t)));
+        if (d > 0)
+        {
+          const double k = std::acos(c) / d, w = std::sqrt(Dist2(R.X(a), R.X(b)));
+          for (const std::int32_t v : { a, b })
+          {
+            sum[v] += w * k;
+            weight[v] += w;
+          }
+        }
+      }
+    }
+    i = j;
+  }
+  std::vector<double> k(np, 0.0);
+  for (std::size_t v = 0; v < np; ++v)
+    k[v] = weight[v] > 0 ? sum[v] / weight[v] : 0.0;
+  for (int pass = 0; pass < 3; ++pass)
+  {
+    std::vector<double> next(np, 0.0);
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      double s = k[v];
+      for (const std::int32_t u : nb[v])
+        s += k[u];
+      next[v] = s / static_cast<double>(1 + nb[v].size());
+    }
+    k.swap(next);
+  }
+  std::vector<double> out(np, L);
+  for (std::size_t v = 0; v < np; ++v)
+    if (k[v] > 0)
+      out[v] = std::max(0.4 * L, L * std::min(1.0, std::sqrt(1.0 / (4.0 * L * k[v]))));
+  return out;
+}
+
 } // namespace
 
 RemeshResult RemeshComplex(
@@ -1948,6 +2069,9 @@ RemeshResult RemeshComplex(
   const std::vector<MaterialShape> shape0 = Shapes(input);
 
   std::vector<std::uint8_t> frozen(input.NumberOfPoints(), 0);
+  if (p.Adaptive)
+    R.Sizing = SizingField(input, R, L);
+  const std::vector<double>& sizing = R.Sizing;
   const int runs = 1 + std::max(0, p.IntersectionRetries);
   for (int run = 0; run < runs; ++run)
   {
@@ -1961,6 +2085,8 @@ RemeshResult RemeshComplex(
     m.Guard = p.MinimumAngle;
     m.EarlyGuard = p.MinimumAngle;
     m.Init(frozen);
+    if (p.Adaptive)
+      m.S = sizing;
     if (p.HasLattice)
       m.Centres.Init(p.Lattice);
     const double span = 0.9 / runs;

@@ -61,7 +61,9 @@ struct RemeshParameters
 {
   /// Target edge length L, in voxels. Range [0.5, 100].
   double TargetEdgeLength = 2.0;
-  /// Adaptive edge length (not implemented yet: must be false).
+  /// Adaptive edge length: TargetEdgeLength is the longest; where the input's radius of
+  /// curvature is below 4 L the local length shrinks as its square root, down to 0.4 L (see
+  /// SizingField in the .cxx). Curvature only: no local feature size (thin sheets).
   bool Adaptive = false;
   /// Rounds of split / collapse / flip / relax. Range [1, 100].
   int Iterations = 5;

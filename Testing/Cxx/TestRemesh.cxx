@@ -415,6 +415,73 @@ TEST(Remesh, EdgeLengthsAndDeterminism)
   EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
 }
 
+// Adaptive: where the surface is curved the edges get shorter. A cube of 16 voxels (flat faces,
+// edges rounded by the flow) and a ball of radius 3.5 (radius of curvature under 4 L): at L = 3
+// the ball gets at least 20 % more triangles than the isotropic remesh gives it, the middle of a
+// cube face keeps its edge length, and every guarantee holds for both.
+TEST(Remesh, AdaptiveRefinesWhereCurved)
+{
+  mmdata::LabelVolume v = Box(32);
+  Fill(v, 2, 18, 2, 18, 2, 18, 1);
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+        if ((i - 25.3) * (i - 25.3) + (j - 24.8) * (j - 24.8) + (k - 25.1) * (k - 25.1) <=
+          3.5 * 3.5)
+          v.Labels[v.Index(i, j, k)] = 2;
+  auto img = ToImage(v);
+  std::map<double, std::int64_t> counts[2];
+  double faceEdge[2] = { 0, 0 }; // mean edge length in the middle of the cube's face z = 1.5
+  for (int adaptive = 0; adaptive < 2; ++adaptive)
+  {
+    SCOPED_TRACE(adaptive ? "adaptive" : "isotropic");
+    Chain c(img, 3.0);
+    c.Remesh->SetAdaptive(adaptive != 0);
+    vtkNew<mmtest::ErrorObserver> errors;
+    mmtest::Watch(c.Remesh, errors);
+    c.Remesh->Update();
+    EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+    ASSERT_TRUE(c.Remesh->GetValid());
+    CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0);
+    vtkMultiBlockDataSet* out = c.Remesh->GetOutput();
+    const std::vector<Mesh> meshes = Meshes(out);
+    for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+    {
+      counts[adaptive][BlockLabel(out, b)] =
+        vtkPolyData::SafeDownCast(out->GetBlock(b))->GetNumberOfCells();
+      if (BlockLabel(out, b) != 1)
+        continue;
+      const Mesh& m = meshes[b];
+      double sum = 0;
+      int n = 0;
+      for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+      {
+        P3 c{ 0, 0, 0 };
+        for (int k = 0; k < 3; ++k)
+          for (int i = 0; i < 3; ++i)
+            c[i] += At(m, m.Triangles[3 * t + k])[i] / 3;
+        if (c[2] > 2.0 || std::fabs(c[0] - 9.5) > 2.5 || std::fabs(c[1] - 9.5) > 2.5)
+          continue;
+        for (int k = 0; k < 3; ++k)
+        {
+          const P3 p = At(m, m.Triangles[3 * t + k]), q = At(m, m.Triangles[3 * t + (k + 1) % 3]);
+          sum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+            (p[2] - q[2]) * (p[2] - q[2]));
+          ++n;
+        }
+      }
+      faceEdge[adaptive] = n ? sum / n : 0;
+    }
+  }
+  std::cout << "  ball " << counts[0][2] << " -> " << counts[1][2] << " triangles, cube "
+            << counts[0][1] << " -> " << counts[1][1] << "\n";
+  EXPECT_GT(counts[1][2], counts[0][2] * 6 / 5) << "the ball: at least 20 % more triangles";
+  std::cout << "  mean edge in the middle of a cube face: " << faceEdge[0] << " -> " << faceEdge[1]
+            << "\n";
+  // Where the surface is flat the adaptive length is L, as the isotropic one.
+  EXPECT_GT(faceEdge[1], 0.9 * faceEdge[0]);
+}
+
 /// Winding number of closed mesh m around q (solid angles of its triangles, Van Oosterom and
 /// Strackee's formula): 1 inside, 0 outside.
 double Winding(const Mesh& m, const double* q)
@@ -528,17 +595,6 @@ TEST(Remesh, EmptyAndBadInput)
     r->Update();
     EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
     EXPECT_EQ(r->GetOutput()->GetNumberOfBlocks(), 0u);
-  }
-  {
-    // Adaptive is not implemented: an error, not a silent isotropic result.
-    vtkNew<vtkMultiBlockDataSet> empty;
-    vtkNew<vtkMultiMaterialRemesh> r;
-    vtkNew<mmtest::ErrorObserver> errors;
-    mmtest::Watch(r, errors);
-    r->SetInputData(empty);
-    r->AdaptiveOn();
-    r->Update();
-    EXPECT_GT(errors->Errors, 0);
   }
   {
     // A block with a quad: refused.
