@@ -84,6 +84,13 @@ def main(flow_path, remesh_path, png):
     w.SetFileName(png)
     w.SetInputConnection(grab.GetOutputPort())
     w.Write()
+    try:  # 128 colours: a quarter of the file, the same picture
+        from PIL import Image
+        Image.open(png).convert("RGB").quantize(
+            colors=128, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE).save(
+                png, optimize=True)
+    except ImportError:
+        pass
 
 
 if __name__ == "__main__":
