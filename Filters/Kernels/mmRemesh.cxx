@@ -191,6 +191,138 @@ struct UniformGrid
   }
 };
 
+/**
+ * The voxel centres of the lattice (lattice coordinates (i + 1/2, j + 1/2, k + 1/2)) that a
+ * change of the mesh moves to the other side of it. Every operation is a sequence of
+ * one-vertex moves and insertions: a corner moving from p to y sweeps the tetrahedron of its
+ * old triangle and y (relaxation, collapse, volume offset), a split sweeps the tetrahedra of
+ * the old triangles and the new vertex, a flip the tetrahedron of its four corners. A centre's
+ * winding number in the closed surface (old triangles, new ones reversed) is the sum of the
+ * orientations of the tetrahedra that contain it, counted per material (a triangle is on the
+ * surface of its Inner material as it is oriented, of its Outer one reversed); the change
+ * moves the centre into or out of a material iff that material's sum is not 0. Exact but for the
+ * centres within ~1e-9 voxel of a tetrahedron's face (and of flat tetrahedra), which count as
+ * moved, so no centre ever lies on the surface either.
+ */
+struct CentreGuard
+{
+  bool On = false;
+  double Ainv[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  double T[3] = { 0, 0, 0 };
+  mutable std::int64_t Rejected = 0;
+  mutable std::vector<std::pair<std::array<long, 4>, int>> Sums; // scratch
+
+  void Init(const LatticeToWorld& l)
+  {
+    const double det = l.Determinant();
+    On = std::fabs(det) > 0 && std::isfinite(det);
+    if (!On)
+      return;
+    for (int r = 0; r < 3; ++r)
+    {
+      T[r] = l.M[r][3];
+      for (int c = 0; c < 3; ++c)
+      {
+        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        Ainv[r][c] = (l.M[r1][c1] * l.M[r2][c2] - l.M[r1][c2] * l.M[r2][c1]) / det;
+      }
+    }
+  }
+  P3 ToLattice(const P3& x) const
+  {
+    const double d[3] = { x[0] - T[0], x[1] - T[1], x[2] - T[2] };
+    P3 u;
+    for (int r = 0; r < 3; ++r)
+      u[r] = Ainv[r][0] * d[0] + Ainv[r][1] * d[1] + Ainv[r][2] * d[2];
+    return u;
+  }
+  /// 6 x the signed volume of (a, b, c, d).
+  static double Orient(const P3& a, const P3& b, const P3& c, const P3& d)
+  {
+    return Dot(Sub(b, a), Cross(Sub(c, a), Sub(d, a)));
+  }
+  /// Whether the swept tetrahedra `tets` (4 world points each: the old triangle, oriented,
+  /// and the new point) move a centre into or out of a material (or onto the surface);
+  /// `sides` holds the Inner and Outer labels of each tetrahedron's triangle.
+  bool Sweeps(const std::vector<P3>& tets, const std::vector<std::int32_t>& sides) const
+  {
+    if (!On)
+      return false;
+    Sums.clear();
+    constexpr double m = 1e-9, eps = 1e-9;
+    for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
+    {
+      const P3 q[4] = { ToLattice(tets[t]), ToLattice(tets[t + 1]), ToLattice(tets[t + 2]),
+        ToLattice(tets[t + 3]) };
+      long lo[3], hi[3];
+      bool empty = false;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double l = std::min({ q[0][k], q[1][k], q[2][k], q[3][k] });
+        const double h = std::max({ q[0][k], q[1][k], q[2][k], q[3][k] });
+        lo[k] = static_cast<long>(std::ceil(l - 0.5 - m));
+        hi[k] = static_cast<long>(std::floor(h - 0.5 + m));
+        empty = empty || hi[k] < lo[k];
+      }
+      if (empty)
+        continue;
+      const double o = Orient(q[0], q[1], q[2], q[3]);
+      const bool flat = std::fabs(o) <= eps;
+      const double s = o < 0 ? -1.0 : 1.0;
+      for (long k = lo[2]; k <= hi[2]; ++k)
+        for (long j = lo[1]; j <= hi[1]; ++j)
+          for (long i = lo[0]; i <= hi[0]; ++i)
+          {
+            const P3 p{ i + 0.5, j + 0.5, k + 0.5 };
+            const double v[4] = { Orient(p, q[1], q[2], q[3]), Orient(q[0], p, q[2], q[3]),
+              Orient(q[0], q[1], p, q[3]), Orient(q[0], q[1], q[2], p) };
+            if (flat)
+            {
+              bool pos = true, neg = true;
+              for (const double x : v)
+              {
+                pos = pos && x >= -eps;
+                neg = neg && x <= eps;
+              }
+              if (pos || neg)
+                return Reject(); // a centre on a flat tetrahedron: on the surface
+              continue;
+            }
+            bool outside = false, onFace = false;
+            for (const double x : v)
+            {
+              outside = outside || s * x < -eps;
+              onFace = onFace || s * x <= eps;
+            }
+            if (outside)
+              continue;
+            if (onFace)
+              return Reject();
+            for (int side = 0; side < 2; ++side)
+            {
+              const std::array<long, 4> key{ i, j, k, sides[t / 2 + side] };
+              const int w = (o < 0) == (side == 0) ? -1 : 1;
+              auto it = std::find_if(Sums.begin(), Sums.end(),
+                [&](const std::pair<std::array<long, 4>, int>& e) { return e.first == key; });
+              if (it == Sums.end())
+                Sums.emplace_back(key, w);
+              else
+                it->second += w;
+            }
+          }
+    }
+    for (const auto& e : Sums)
+      if (e.second != 0)
+        return Reject();
+    return false;
+  }
+  bool Reject() const
+  {
+    ++Rejected;
+    return true;
+  }
+};
+
 enum VertexClass : std::uint8_t
 {
   Surface = 0,
@@ -239,7 +371,7 @@ struct Reference
   /// item within r of p overlaps a cell of the box). `closest(i)` is item i's point nearest p.
   template <typename Grid, typename Keep, typename Closest>
   bool Nearest(const Grid& grid, const std::vector<double>& boxes, const P3& p, double radius,
-    Keep keep, Closest closest, P3& out, double& d2) const
+    Keep keep, Closest closest, P3& out, double& d2, std::int32_t* item = nullptr) const
   {
     d2 = std::numeric_limits<double>::max();
     bool found = false;
@@ -258,6 +390,8 @@ struct Reference
             d2 = e;
             out = q;
             found = true;
+            if (item)
+              *item = i;
           }
         });
       if ((found && d2 <= rr * rr) || rr >= radius)
@@ -267,16 +401,31 @@ struct Reference
   }
 
   /// Nearest point of the input triangles of `patch` (-1: any) to p, up to `radius`.
-  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2) const
+  bool NearestOnPatch(const P3& p, std::int32_t patch, double radius, P3& out, double& d2,
+    std::int32_t* triangle = nullptr) const
   {
     return Nearest(
-      TriGrid, TriBoxes, p, radius, [&](std::int32_t t) { return patch < 0 || TriPatch[t] == patch; },
+      TriGrid, TriBoxes, p, radius,
+      [&](std::int32_t t) { return patch < 0 || TriPatch[t] == patch; },
       [&](std::int32_t t)
       {
         const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
         return ClosestOnTriangle(p, X(tri[0]), X(tri[1]), X(tri[2]));
       },
-      out, d2);
+      out, d2, triangle);
+  }
+  /// Adaptive: the local target length per input vertex (empty: isotropic).
+  std::vector<double> Sizing;
+  /// The local target length at p: the mean of its nearest input triangle's corners'.
+  double SizeAt(const P3& p, double radius, double fallback) const
+  {
+    P3 q;
+    double d2;
+    std::int32_t t = -1;
+    if (!NearestOnPatch(p, -1, radius, q, d2, &t) || t < 0)
+      return fallback;
+    const std::int32_t* tri = &In->Triangles[3 * static_cast<std::size_t>(t)];
+    return (Sizing[tri[0]] + Sizing[tri[1]] + Sizing[tri[2]]) / 3.0;
   }
 
   /// Nearest point of the input segments of junction curve `curve` to p, up to `radius`.
@@ -306,13 +455,31 @@ struct Remesher
   double Guard = 20;
   double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
   double OpGuard = 20;    // the guard in force
+  double Improve = 0;     // > 0 (the clean-up): an operation must raise the smallest angle
+  /// The clean-up's target: triangles below it get flips, collapses and relaxations that
+  /// raise the smallest angle around them (or reach the target) and keep every guard.
+  static constexpr double QualityTarget = 30;
   RemeshResult& Res;
+  CentreGuard Centres; // off without a lattice
 
   std::vector<double> P;
   std::vector<std::uint8_t> Cls;
   std::vector<std::int32_t> Id;
   std::vector<std::uint8_t> VAlive, Frozen;
-  std::vector<std::int32_t> Origin; // input vertex id, -1 for new vertices
+  std::vector<std::uint8_t> Dirty; // ring changed since the vertex was last relaxed
+  /// Adaptive: each vertex's local target length (world units); empty: L everywhere.
+  std::vector<double> S;
+  /// Split above / collapse below these, for edge (a, b) (the mean of its ends' lengths).
+  double HiOf(std::int32_t a, std::int32_t b) const
+  {
+    return S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[a] + S[b]));
+  }
+  double LoOf(std::int32_t a, std::int32_t b) const
+  {
+    return S.empty() ? Lo : 0.8 * (0.5 * (S[a] + S[b]));
+  }
+  std::vector<std::uint8_t> CollapseDirty; // ring changed since the last collapse phase
+  std::vector<std::int32_t> Origin;        // input vertex id, -1 for new vertices
   std::vector<std::int32_t> T, TPatch;
   std::vector<std::uint8_t> TAlive;
   std::vector<P3> TRef;
@@ -351,6 +518,8 @@ struct Remesher
     Cls = R.Class;
     Id = R.ClassId;
     VAlive.assign(np, 1);
+    Dirty.assign(np, 1);
+    CollapseDirty.assign(np, 1);
     Frozen = frozen;
     Origin.resize(np);
     for (std::size_t v = 0; v < np; ++v)
@@ -434,10 +603,143 @@ struct Remesher
     ++GuardWhy[k];
     return false;
   }
+  /// A triangle of an operation's result: its corners (NewVertex for a vertex a split inserts)
+  /// and its patch.
+  static constexpr std::int32_t NewVertex = -2;
+  struct NewTriangle
+  {
+    std::int32_t V[3];
+    std::int32_t Patch;
+  };
+  /// The smallest cosine between a triangle of w's fan and the mean normal of w's fan in that
+  /// triangle's patch, with triangles `removed` replaced by `added` and positions `pos`
+  /// (-1 for a degenerate fan).
+  template <typename Pos>
+  double FanCosine(std::int32_t w, const std::vector<std::int32_t>& removed,
+    const std::vector<NewTriangle>& added, Pos pos) const
+  {
+    std::vector<std::pair<std::int32_t, P3>>& fan = FanScratch; // (patch, normal)
+    fan.clear();
+    auto take = [&](const std::int32_t* q, std::int32_t patch)
+    { fan.emplace_back(patch, Cross(Sub(pos(q[1]), pos(q[0])), Sub(pos(q[2]), pos(q[0])))); };
+    if (w >= 0)
+      for (const std::int32_t t : VT[w])
+        if (std::find(removed.begin(), removed.end(), t) == removed.end())
+          take(Tri(t), TPatch[t]);
+    for (const NewTriangle& t : added)
+      if (t.V[0] == w || t.V[1] == w || t.V[2] == w)
+        take(t.V, t.Patch);
+    // The mean normal of each patch of the fan (summed in fan order), then each triangle's.
+    std::vector<std::pair<std::int32_t, P3>>& means = MeanScratch;
+    means.clear();
+    for (const auto& f : fan)
+    {
+      auto it = std::find_if(means.begin(), means.end(),
+        [&](const std::pair<std::int32_t, P3>& m) { return m.first == f.first; });
+      if (it == means.end())
+        means.push_back(f);
+      else
+        it->second = Add(it->second, f.second);
+    }
+    double worst = 1;
+    for (const auto& f : fan)
+    {
+      const P3& mean = std::find_if(means.begin(), means.end(),
+        [&](const std::pair<std::int32_t, P3>& m) {
+          return m.first == f.first;
+        })->second;
+      const double len = Norm(mean), li = Norm(f.second);
+      if (!(len > 0) || !(li > 0))
+        return -1;
+      worst = std::min(worst, Dot(mean, f.second) / (len * li));
+    }
+    return worst;
+  }
+  /// Whether, after the operation, two triangles of w's fan (one of them added) cross: the
+  /// exact pair test of the final check, for the corners on junction curves and points, whose
+  /// fans span several patches.
+  template <typename Pos>
+  bool FanCrosses(std::int32_t w, const std::vector<std::int32_t>& removed,
+    const std::vector<NewTriangle>& added, Pos pos) const
+  {
+    std::vector<std::int32_t> ids;  // global ids of the local points
+    std::vector<double> pts;        // local points
+    std::vector<std::int32_t> tris; // 3 local ids each
+    std::vector<std::uint8_t> isNew;
+    auto local = [&](std::int32_t g)
+    {
+      for (std::size_t i = 0; i < ids.size(); ++i)
+        if (ids[i] == g)
+          return static_cast<std::int32_t>(i);
+      ids.push_back(g);
+      const P3 x = pos(g);
+      pts.insert(pts.end(), x.begin(), x.end());
+      return static_cast<std::int32_t>(ids.size() - 1);
+    };
+    auto take = [&](const std::int32_t* q, bool fresh)
+    {
+      for (int k = 0; k < 3; ++k)
+        tris.push_back(local(q[k]));
+      isNew.push_back(fresh);
+    };
+    if (w >= 0)
+      for (const std::int32_t t : VT[w])
+        if (std::find(removed.begin(), removed.end(), t) == removed.end())
+          take(Tri(t), false);
+    for (const NewTriangle& t : added)
+      if (t.V[0] == w || t.V[1] == w || t.V[2] == w)
+        take(t.V, true);
+    const std::size_t n = isNew.size();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if ((isNew[i] || isNew[j]) && TrianglesCross(pts, &tris[3 * i], &tris[3 * j], L))
+          return true;
+    return false;
+  }
+  /// The fold guard: after the operation (triangles `removed` replaced by `added`, vertex
+  /// positions `pos`), the fan of every corner of an added triangle, in each patch, has all
+  /// its triangles within FoldCosine of the fan's mean normal, or no worse than before; and
+  /// no two triangles of a junction corner's fan cross. Such
+  /// a fan projects onto the plane of that normal without overlap, so its triangles cannot
+  /// cross each other; without this guard the intersections the final check finds are almost
+  /// all pairs in one fan (a fold).
+  template <typename Pos>
+  bool Folds(
+    const std::vector<std::int32_t>& removed, const std::vector<NewTriangle>& added, Pos pos) const
+  {
+    std::vector<std::int32_t> corners;
+    for (const NewTriangle& t : added)
+      corners.insert(corners.end(), t.V, t.V + 3);
+    std::sort(corners.begin(), corners.end());
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    for (const std::int32_t w : corners)
+      if ((w >= 0 ? Cls[w] : NewClass) != Surface && FanCrosses(w, removed, added, pos))
+      {
+        ++FoldRefusals;
+        return true;
+      }
+    double after = 1;
+    for (const std::int32_t w : corners)
+      after = std::min(after, FanCosine(w, removed, added, pos));
+    if (after >= FoldCosine)
+      return false;
+    double before = 1;
+    for (const std::int32_t w : corners)
+      if (w >= 0)
+        before = std::min(before, FanCosine(w, {}, {}, [&](std::int32_t v) { return X(v); }));
+    if (after >= before && after > 0)
+      return false;
+    ++FoldRefusals;
+    return true;
+  }
+  mutable std::vector<std::pair<std::int32_t, P3>> FanScratch, MeanScratch;
+  std::uint8_t NewClass = Surface; // the class of the vertex a split inserts
+  mutable std::int64_t FoldRefusals = 0;
+  static constexpr double FoldCosine = 0.2; // about 78 degrees
   /// The guards of every operation.
   bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
   {
-    const double need = std::min(guard, oldMin) - 1e-9;
+    const double need = std::min(guard, oldMin + Improve) - 1e-9;
     const double tiny = 1e-12 * L * L;
     for (const Candidate& c : cands)
     {
@@ -455,6 +757,25 @@ struct Remesher
     }
     return true;
   }
+  /// The tetrahedron triangle t sweeps when one of its corners moves to (or a new vertex
+  /// appears at) y.
+  void AddTet(
+    std::vector<P3>& tets, std::vector<std::int32_t>& sides, std::int32_t t, const P3& y) const
+  {
+    const std::int32_t* q = Tri(t);
+    tets.push_back(X(q[0]));
+    tets.push_back(X(q[1]));
+    tets.push_back(X(q[2]));
+    tets.push_back(y);
+    sides.push_back(R.PatchPairs[TPatch[t]].first);
+    sides.push_back(R.PatchPairs[TPatch[t]].second);
+  }
+  /// Normal offsets tried when the voxel-centre guard refuses a patch vertex's position.
+  std::vector<double> Offsets() const
+  {
+    const double d = Par.MaximumDistance * H;
+    return { 0.3 * d, -0.3 * d, 0.6 * d, -0.6 * d };
+  }
   double MinAngleOf(const std::vector<std::int32_t>& tris) const
   {
     double m = 180;
@@ -466,6 +787,14 @@ struct Remesher
     return m;
   }
 
+  /// v's ring changed: v and its neighbours are relaxed again.
+  void Touch(std::int32_t v)
+  {
+    Dirty[v] = CollapseDirty[v] = 1;
+    for (const std::int32_t t : VT[v])
+      for (int k = 0; k < 3; ++k)
+        Dirty[Tri(t)[k]] = CollapseDirty[Tri(t)[k]] = 1;
+  }
   void RemoveFrom(std::int32_t v, std::int32_t t)
   {
     auto& l = VT[v];
@@ -531,11 +860,40 @@ struct Remesher
     }
     if (!Acceptable(cands, MinAngleOf(e), OpGuard))
       return false;
+    {
+      std::vector<NewTriangle> added;
+      for (const std::int32_t t : e)
+      {
+        const std::int32_t* q = Tri(t);
+        int i = 0;
+        while (!((q[i] == a || q[i] == b) && (q[(i + 1) % 3] == a || q[(i + 1) % 3] == b)))
+          ++i;
+        const std::int32_t u = q[i], w = q[(i + 1) % 3], o = q[(i + 2) % 3];
+        added.push_back({ { u, NewVertex, o }, TPatch[t] });
+        added.push_back({ { NewVertex, w, o }, TPatch[t] });
+      }
+      NewClass = cls;
+      if (Folds(e, added, [&](std::int32_t v) { return v == NewVertex ? m : X(v); }))
+        return false;
+    }
+    if (Centres.On)
+    {
+      std::vector<P3> tets;
+      std::vector<std::int32_t> sides;
+      for (const std::int32_t t : e)
+        AddTet(tets, sides, t, m);
+      if (Centres.Sweeps(tets, sides))
+        return false;
+    }
     const std::int32_t mv = static_cast<std::int32_t>(VAlive.size());
     P.insert(P.end(), m.begin(), m.end());
     Cls.push_back(cls);
     Id.push_back(id);
     VAlive.push_back(1);
+    if (!S.empty())
+      S.push_back(R.SizeAt(m, 2 * L + H, 0.5 * (S[a] + S[b])));
+    Dirty.push_back(1);
+    CollapseDirty.push_back(1);
     Frozen.push_back(0);
     Origin.push_back(-1);
     VT.emplace_back();
@@ -561,11 +919,12 @@ struct Remesher
       VT[mv].push_back(t);
       VT[mv].push_back(nt);
     }
+    Touch(mv);
     return true;
   }
 
   //------------------------------------------------------------------ collapse
-  std::int64_t Why[8] = { 0, 0, 0, 0, 0, 0, 0, 0 }; // collapse refusals by reason
+  std::int64_t Why[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 }; // collapse refusals by reason
   bool Reject(int why)
   {
     ++Why[why];
@@ -624,21 +983,30 @@ struct Remesher
         }
     // No patch may vanish.
     {
-      std::map<std::int32_t, int> lost;
       for (const std::int32_t t : e)
-        ++lost[TPatch[t]];
-      for (const auto& kv : lost)
-        if (PatchTriangles[kv.first] - kv.second < 2)
+      {
+        int lost = 0;
+        for (const std::int32_t u : e)
+          lost += TPatch[u] == TPatch[t];
+        if (PatchTriangles[TPatch[t]] - lost < 2)
           return Reject(3);
+      }
     }
     // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
-    // link condition; no edge may grow longer than Hi.
+    // link condition; no edge may grow longer than Hi (adaptive: of the mean of the kept
+    // vertex's length, b's or, moved, the mean of both, and the neighbour's).
+    const double kept = S.empty() ? 0 : moveB ? 0.5 * (S[a] + S[b]) : S[b];
+    auto tooLong = [&](std::int32_t v)
+    {
+      const double hi = S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[v] + kept));
+      return Dist2(X(v), x) > hi * hi;
+    };
     for (const std::int32_t v : na)
-      if (v != b && Dist2(X(v), x) > Hi * Hi)
+      if (v != b && tooLong(v))
         return Reject(4);
     if (moveB)
       for (const std::int32_t v : nb)
-        if (v != a && Dist2(X(v), x) > Hi * Hi)
+        if (v != a && tooLong(v))
           return Reject(4);
     std::vector<Candidate> cands;
     std::vector<std::int32_t> changed;
@@ -659,6 +1027,34 @@ struct Remesher
     old.insert(old.end(), e.begin(), e.end());
     if (!Acceptable(cands, MinAngleOf(old), OpGuard))
       return Reject(5);
+    {
+      std::vector<NewTriangle> added;
+      for (const std::int32_t t : changed)
+      {
+        NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
+        for (auto& v : n.V)
+          if (v == a)
+            v = b;
+        added.push_back(n);
+      }
+      if (Folds(old, added, pos))
+        return Reject(8);
+    }
+    // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
+    // triangles of b but the edge's, which are flat by then).
+    if (Centres.On)
+    {
+      std::vector<P3> tets;
+      std::vector<std::int32_t> sides;
+      for (const std::int32_t t : VT[a])
+        AddTet(tets, sides, t, x);
+      if (moveB)
+        for (const std::int32_t t : VT[b])
+          if (std::find(e.begin(), e.end(), t) == e.end())
+            AddTet(tets, sides, t, x);
+      if (Centres.Sweeps(tets, sides))
+        return Reject(7);
+    }
     // No triangle may become a copy of another.
     for (const std::int32_t t : VT[a])
     {
@@ -694,7 +1090,10 @@ struct Remesher
     }
     VT[a].clear();
     VAlive[a] = 0;
+    if (!S.empty())
+      S[b] = R.SizeAt(x, 2 * L + H, kept);
     SetX(b, x);
+    Touch(b);
     return true;
   }
 
@@ -706,11 +1105,36 @@ struct Remesher
       return false;
     if (Cls[a] < Cls[b])
       return Collapse(a, b, X(b));
-    // Same class: the midpoint on the input, else either end.
+    // Same class: the midpoint on the input, else either end; for patch vertices refused by
+    // the voxel-centre guard, the midpoint offset along the normal (a vertex may sit up to
+    // MaximumDistance off the input: the chord then wraps the centre instead of cutting it).
     P3 m;
-    if (Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m) && Collapse(a, b, m))
+    const bool projected = Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m);
+    const std::int64_t refusals = Centres.Rejected;
+    if (projected && Collapse(a, b, m))
       return true;
-    return Collapse(a, b, X(b)) || Collapse(b, a, X(a));
+    if (Collapse(a, b, X(b)) || Collapse(b, a, X(a)))
+      return true;
+    // Then a quarter of the way from either end, on the input.
+    if (projected)
+      for (const double w : { 0.25, 0.75 })
+      {
+        P3 y;
+        if (Project(Cls[a], Id[a], Add(Scale(X(a), w), Scale(X(b), 1 - w)), y) && Collapse(a, b, y))
+          return true;
+      }
+    if (projected && Cls[a] == Surface && Centres.Rejected > refusals)
+    {
+      P3 n{ 0, 0, 0 };
+      for (const std::int32_t v : { a, b })
+        for (const std::int32_t t : VT[v])
+          n = Add(n, TriCross(t));
+      n = Unit(n);
+      for (const double d : Offsets())
+        if (Collapse(a, b, Add(m, Scale(n, d))))
+          return true;
+    }
+    return false;
   }
 
   //------------------------------------------------------------------ flip
@@ -763,6 +1187,14 @@ struct Remesher
       return false;
     if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, OpGuard))
       return false;
+    if (Folds({ t1, t2 }, { { { c, a, d }, TPatch[t1] }, { { d, b, c }, TPatch[t1] } },
+          [&](std::int32_t v) { return X(v); }))
+      return false;
+    // The tetrahedron of the four corners: t1 = (a, b, c) and d.
+    if (Centres.On &&
+      Centres.Sweeps(
+        { xa, xb, xc, xd }, { R.PatchPairs[TPatch[t1]].first, R.PatchPairs[TPatch[t1]].second }))
+      return false;
     // (a, b, c), (b, a, d) -> (c, a, d), (d, b, c)
     const std::int32_t q1[3] = { c, a, d }, q2[3] = { d, b, c };
     std::copy(q1, q1 + 3, &T[3 * static_cast<std::size_t>(t1)]);
@@ -772,6 +1204,8 @@ struct Remesher
     RemoveFrom(b, t1);
     VT[c].push_back(t2);
     VT[d].push_back(t1);
+    Touch(c);
+    Touch(d);
     return true;
   }
 
@@ -786,6 +1220,7 @@ struct Remesher
       if (Frozen[u])
         return false;
     const P3 x = X(v);
+    const std::int64_t refusalsBefore = Centres.Rejected;
     P3 target;
     if (Cls[v] == Surface)
     {
@@ -822,25 +1257,133 @@ struct Remesher
       target = Add(x, Scale(Sub(Scale(Add(X(curveNb[0]), X(curveNb[1])), 0.5), x), 0.5));
     }
     const double oldMin = MinAngleOf(VT[v]);
-    for (double lambda : { 1.0, 0.5 })
+    P3 n{ 0, 0, 0 };
+    for (const std::int32_t t : VT[v])
+      n = Add(n, TriCross(t));
+    n = Unit(n);
+    // The target, then half way, each projected onto the input; then (a patch vertex the
+    // voxel-centre guard refused) the projected target offset along the normal.
+    const std::vector<double> offsets = Offsets();
+    P3 projected{ 0, 0, 0 };
+    bool hasProjected = false;
+    for (std::size_t c = 0; c < 2 + offsets.size(); ++c)
     {
       P3 y;
-      if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), lambda)), y))
-        continue;
-      if (Dist2(x, y) < 1e-12 * L * L)
+      if (c < 2)
+      {
+        if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), c == 0 ? 1.0 : 0.5)), y))
+          continue;
+        if (c == 0)
+        {
+          projected = y;
+          hasProjected = true;
+        }
+      }
+      else
+      {
+        if (!hasProjected || Cls[v] != Surface || Centres.Rejected == refusalsBefore)
+          return false;
+        y = Add(projected, Scale(n, offsets[c - 2]));
+      }
+      // A vertex whose full move is under 2 % of L is relaxed already.
+      if (Dist2(x, y) < (c == 0 ? 4e-4 : 1e-12) * L * L)
         return false;
-      std::vector<Candidate> cands;
+      if (MoveTo(v, y, oldMin))
+        return true;
+    }
+    return false;
+  }
+
+  /// Move v to y if every guard of a move holds (angles against oldMin, fold, voxel centres).
+  bool MoveTo(std::int32_t v, const P3& y, double oldMin)
+  {
+    std::vector<Candidate> cands;
+    for (const std::int32_t t : VT[v])
+    {
+      const std::int32_t* q = Tri(t);
+      auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
+      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+    }
+    if (!Acceptable(cands, oldMin, OpGuard))
+      return false;
+    {
+      std::vector<NewTriangle> added;
+      for (const std::int32_t t : VT[v])
+        added.push_back({ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] });
+      if (Folds(VT[v], added, [&](std::int32_t u) { return u == v ? y : X(u); }))
+        return false;
+    }
+    if (Centres.On)
+    {
+      std::vector<P3> tets;
+      std::vector<std::int32_t> sides;
+      for (const std::int32_t t : VT[v])
+        AddTet(tets, sides, t, y);
+      if (Centres.Sweeps(tets, sides))
+        return false;
+    }
+    SetX(v, y);
+    if (!S.empty())
+      S[v] = R.SizeAt(y, 2 * L + H, S[v]);
+    Touch(v);
+    return true;
+  }
+
+  /// The clean-up's relaxation of a patch vertex: positions around it in its tangent plane
+  /// (8 directions, 3 step lengths) ranked by the smallest angle of its ring there, the best
+  /// few that raise it projected onto the input and tried (every guard of a move).
+  bool Optimize(std::int32_t v)
+  {
+    if (Cls[v] != Surface || Frozen[v] || VT[v].empty())
+      return false;
+    std::vector<std::int32_t> nb;
+    Neighbours(v, nb);
+    double mean = 0;
+    for (const std::int32_t u : nb)
+    {
+      if (Frozen[u])
+        return false;
+      mean += std::sqrt(Dist2(X(u), X(v)));
+    }
+    mean /= std::max<std::size_t>(1, nb.size());
+    const P3 x = X(v);
+    P3 n{ 0, 0, 0 };
+    for (const std::int32_t t : VT[v])
+      n = Add(n, TriCross(t));
+    n = Unit(n);
+    const P3 ref = std::fabs(n[0]) < 0.9 ? P3{ 1, 0, 0 } : P3{ 0, 1, 0 };
+    const P3 e1 = Unit(Cross(n, ref)), e2 = Cross(n, e1);
+    auto ringMin = [&](const P3& y)
+    {
+      double m = 180;
       for (const std::int32_t t : VT[v])
       {
         const std::int32_t* q = Tri(t);
         auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
-        cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+        m = std::min(m, MinAngle(pos(q[0]), pos(q[1]), pos(q[2])));
       }
-      if (Acceptable(cands, oldMin, OpGuard))
+      return m;
+    };
+    const double oldMin = ringMin(x);
+    std::vector<std::pair<double, P3>> ranked;
+    for (const double step : { 0.3, 0.15, 0.05 })
+      for (int k = 0; k < 8; ++k)
       {
-        SetX(v, y);
-        return true;
+        const double a = k * M_PI / 4;
+        const P3 y =
+          Add(x, Scale(Add(Scale(e1, std::cos(a)), Scale(e2, std::sin(a))), step * mean));
+        const double m = ringMin(y);
+        if (m > oldMin + 0.1)
+          ranked.emplace_back(-m, y);
       }
+    std::sort(ranked.begin(), ranked.end(),
+      [](const std::pair<double, P3>& p, const std::pair<double, P3>& q)
+      { return p.first < q.first; });
+    for (std::size_t i = 0; i < ranked.size() && i < 4; ++i)
+    {
+      P3 y;
+      if (Project(Surface, Id[v], ranked[i].second, y) && MoveTo(v, y, oldMin))
+        return true;
     }
     return false;
   }
@@ -854,7 +1397,9 @@ struct Remesher
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     for (int it = 0; it < n; ++it)
     {
-      OpGuard = it < n - 2 ? std::min(Guard, EarlyGuard) : Guard;
+      // No operation leaves a changed triangle below the smaller of QualityTarget and the
+      // smallest angle it replaces (MinimumAngle is the hard floor under that).
+      OpGuard = std::max(it < n - 2 ? std::min(Guard, EarlyGuard) : Guard, QualityTarget);
       auto report = [&](int phase)
       { return ReportProgress(progress, lo + (hi - lo) * (it * 4 + phase) / (4.0 * n)); };
       if (!report(0))
@@ -866,14 +1411,15 @@ struct Remesher
         for (const auto& ab : edges)
         {
           const double l2 = Dist2(X(ab.first), X(ab.second));
-          if (l2 > Hi * Hi)
-            order.emplace_back(-l2, ab.first, ab.second);
+          const double hi = HiOf(ab.first, ab.second);
+          if (l2 > hi * hi)
+            order.emplace_back(S.empty() ? -l2 : -l2 / (hi * hi), ab.first, ab.second);
         }
         std::sort(order.begin(), order.end());
         for (const auto& o : order)
         {
           const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
-          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) <= Hi * Hi)
+          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) <= HiOf(a, b) * HiOf(a, b))
             continue;
           if (Split(a, b))
             ++Res.Splits;
@@ -881,24 +1427,30 @@ struct Remesher
             ++Res.RejectedOperations;
         }
       }
-      timer.Lap("split");
+      timer.Lap(("split, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(1))
         return false;
-      // Collapse short edges, shortest first.
+      // Collapse short edges, shortest first; an edge tried before is tried again only when
+      // the ring of one of its ends changed since.
       Edges(edges);
       {
         std::vector<std::tuple<double, std::int32_t, std::int32_t>> order;
+        const std::vector<std::uint8_t> changed = CollapseDirty;
+        std::fill(CollapseDirty.begin(), CollapseDirty.end(), 0);
         for (const auto& ab : edges)
         {
+          if (!changed[ab.first] && !changed[ab.second])
+            continue;
           const double l2 = Dist2(X(ab.first), X(ab.second));
-          if (l2 < Lo * Lo)
-            order.emplace_back(l2, ab.first, ab.second);
+          const double lo = LoOf(ab.first, ab.second);
+          if (l2 < lo * lo)
+            order.emplace_back(S.empty() ? l2 : l2 / (lo * lo), ab.first, ab.second);
         }
         std::sort(order.begin(), order.end());
         for (const auto& o : order)
         {
           const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
-          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) >= Lo * Lo)
+          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) >= LoOf(a, b) * LoOf(a, b))
             continue;
           if (TryCollapse(a, b))
             ++Res.Collapses;
@@ -909,16 +1461,17 @@ struct Remesher
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard "
-          "%lld copy %lld\n",
+          "%lld copy %lld centre %lld fold %lld\n",
           (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3],
-          (long long)Why[4], (long long)Why[5], (long long)Why[6]);
+          (long long)Why[4], (long long)Why[5], (long long)Why[6], (long long)Why[7],
+          (long long)Why[8]);
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle "
           "%lld\n",
           (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
           (long long)GuardWhy[3]);
-      timer.Lap("collapse");
+      timer.Lap(("collapse, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(2))
         return false;
       // Flips that raise the smallest angle.
@@ -929,37 +1482,51 @@ struct Remesher
           if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
             ++Res.Flips;
       }
-      timer.Lap("flip");
+      timer.Lap(("flip, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(3))
         return false;
-      // Tangential relaxation with projection.
+      // Tangential relaxation with projection, of the vertices whose ring changed since they
+      // were last tried (all of them in the first round).
       for (int pass = 0; pass < 2; ++pass)
         for (std::size_t v = 0; v < VAlive.size(); ++v)
-          if (VAlive[v] && Relax(static_cast<std::int32_t>(v)))
-            ++Res.Relaxations;
-      timer.Lap("relax");
+          if (VAlive[v] && Dirty[v])
+          {
+            Dirty[v] = 0;
+            if (Relax(static_cast<std::int32_t>(v)))
+              ++Res.Relaxations;
+          }
+      timer.Lap(("relax, centre refusals " + std::to_string(Centres.Rejected)).c_str());
     }
-    // Clean-up: triangles still below the guard get flips, the collapse of their shortest
-    // edge and relaxations around them (each only if no triangle gets worse).
-    OpGuard = Guard;
-    for (int pass = 0; pass < 5; ++pass)
+    // Clean-up toward QualityTarget: each triangle below it gets, in turn, flips of its
+    // edges, the collapse of its shortest edge, relaxations of its corners; each accepted
+    // only if no changed triangle ends below the smaller of QualityTarget and the smallest
+    // angle it replaces plus Improve (so the worst around it rises, or all reach the target),
+    // and every guard holds (MinimumAngle, fold, voxel centres, distance).
+    OpGuard = std::max(Guard, QualityTarget);
+    Improve = 0.1;
+    for (int pass = 0; pass < 8; ++pass)
     {
-      Edges(edges);
       bool any = false;
-      for (const auto& ab : edges)
-        if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
-        {
-          ++Res.Flips;
-          any = true;
-        }
       for (std::size_t t = 0; t < TAlive.size(); ++t)
       {
         if (!TAlive[t])
           continue;
         const std::int32_t* q = &T[3 * t];
-        if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= Guard)
+        if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= QualityTarget)
           continue;
         const std::int32_t vs[3] = { q[0], q[1], q[2] };
+        bool done = false;
+        for (int k = 0; k < 3 && !done; ++k)
+          if (Flip(vs[k], vs[(k + 1) % 3]))
+          {
+            ++Res.Flips;
+            done = true;
+          }
+        if (done)
+        {
+          any = true;
+          continue;
+        }
         int shortest = 0;
         for (int k = 1; k < 3; ++k)
           if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) <
@@ -972,16 +1539,28 @@ struct Remesher
           continue;
         }
         for (const std::int32_t v : vs)
-          if (Relax(v))
+          if (Optimize(v) || Relax(v))
           {
             ++Res.Relaxations;
             any = true;
+            break;
           }
       }
+      if (std::getenv("MM_REMESH_TIMING"))
+        std::fprintf(stderr,
+          "clean-up pass %d: flips %lld collapses %lld relax %lld; guard: deg %lld turned %lld off "
+          "%lld angle %lld; centre %lld fold %lld\n",
+          pass, (long long)Res.Flips, (long long)Res.Collapses, (long long)Res.Relaxations,
+          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
+          (long long)GuardWhy[3], (long long)Centres.Rejected, (long long)FoldRefusals);
       if (!any)
         break;
     }
-    timer.Lap("clean-up");
+    Improve = 0;
+    OpGuard = Guard;
+    timer.Lap(("clean-up, centre refusals " + std::to_string(Centres.Rejected) +
+      ", fold refusals " + std::to_string(FoldRefusals))
+                .c_str());
     return ReportProgress(progress, hi);
   }
 
@@ -1152,10 +1731,11 @@ std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
 
 /// Minimum-norm normal offsets of the patch vertices that bring the kept volumes back.
 /// A vertex whose move would take a triangle below `guard`, or whose total offset would pass
-/// `maxOffset` (it starts on the input), stays where it is and no longer moves.
+/// `maxOffset[v]` (the distance it may still go from the input), or that would move a voxel
+/// centre to the other side, stays where it is and no longer moves.
 void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
   const std::vector<std::uint8_t>& keep, const std::vector<double>& target, double guard,
-  double maxOffset)
+  const std::vector<double>& maxOffset, const CentreGuard& centres)
 {
   std::vector<double> moved(c.NumberOfPoints(), 0.0); // total offset so far
   VertexTriangles vt;
@@ -1297,7 +1877,7 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
     {
       if (!movable[v] || vp[v] < 0)
         continue;
-      if (std::fabs(moved[v] + sp[vp[v]]) > maxOffset)
+      if (std::fabs(moved[v] + sp[vp[v]]) > maxOffset[v])
       {
         movable[v] = 0;
         continue;
@@ -1307,7 +1887,24 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
       const P3 n = Unit(g[v]);
       for (int q = 0; q < 3; ++q)
         c.Points[3 * v + q] += sp[vp[v]] * n[q];
-      if (ringMin(v) < std::min(guard, before))
+      const P3 now = X(static_cast<std::int32_t>(v));
+      bool swept = false;
+      if (centres.On)
+      {
+        std::vector<P3> tets;
+        std::vector<std::int32_t> sides;
+        for (std::int64_t q = vt.Offsets[v]; q < vt.Offsets[v + 1]; ++q)
+        {
+          const std::int32_t* t = &c.Triangles[3 * static_cast<std::size_t>(vt.Triangles[q])];
+          for (int k = 0; k < 3; ++k)
+            tets.push_back(t[k] == static_cast<std::int32_t>(v) ? old : X(t[k]));
+          tets.push_back(now);
+          sides.push_back(c.Inner[static_cast<std::size_t>(vt.Triangles[q])]);
+          sides.push_back(c.Outer[static_cast<std::size_t>(vt.Triangles[q])]);
+        }
+        swept = centres.Sweeps(tets, sides);
+      }
+      if (swept || ringMin(v) < std::min(guard, before))
       {
         std::copy(old.begin(), old.end(), &c.Points[3 * v]);
         movable[v] = 0;
@@ -1316,6 +1913,85 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
         moved[v] += sp[vp[v]];
     }
   }
+}
+
+/**
+ * Adaptive local target lengths, one per input vertex (world units): the chord of length l on
+ * a surface of curvature k sags l^2 k / 8; lengths are L where the radius of curvature is 4 L
+ * or more and shrink as sqrt(radius) below that (the sag held at L / 32), down to 0.4 L. The
+ * curvature of an in-patch edge is the angle between its two triangles' normals over the
+ * distance of their centroids; a vertex takes the length-weighted mean of its in-patch edges,
+ * averaged over its ring three times (the flow's surface is smooth only at a scale of a few
+ * voxels); vertices without in-patch edges take L.
+ */
+std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, double L)
+{
+  const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
+  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
+  e.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
+      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
+    }
+  std::sort(e.begin(), e.end());
+  std::vector<double> sum(np, 0.0), weight(np, 0.0);
+  std::vector<std::vector<std::int32_t>> nb(np);
+  auto centroid = [&](std::int32_t t)
+  {
+    const std::int32_t* q = &in.Triangles[3 * static_cast<std::size_t>(t)];
+    return Scale(Add(Add(R.X(q[0]), R.X(q[1])), R.X(q[2])), 1.0 / 3.0);
+  };
+  for (std::size_t i = 0; i < e.size();)
+  {
+    std::size_t j = i;
+    while (j < e.size() && std::get<0>(e[j]) == std::get<0>(e[i]) &&
+      std::get<1>(e[j]) == std::get<1>(e[i]))
+      ++j;
+    const std::int32_t a = std::get<0>(e[i]), b = std::get<1>(e[i]);
+    nb[a].push_back(b);
+    nb[b].push_back(a);
+    if (j - i == 2)
+    {
+      const std::int32_t s = std::get<2>(e[i]), t = std::get<2>(e[i + 1]);
+      if (R.TriPatch[s] == R.TriPatch[t])
+      {
+        const double c = std::max(-1.0, std::min(1.0, Dot(R.TriNormal[s], R.TriNormal[t])));
+        const double d = std::sqrt(Dist2(centroid(s), centroid(t)));
+        if (d > 0)
+        {
+          const double k = std::acos(c) / d, w = std::sqrt(Dist2(R.X(a), R.X(b)));
+          for (const std::int32_t v : { a, b })
+          {
+            sum[v] += w * k;
+            weight[v] += w;
+          }
+        }
+      }
+    }
+    i = j;
+  }
+  std::vector<double> k(np, 0.0);
+  for (std::size_t v = 0; v < np; ++v)
+    k[v] = weight[v] > 0 ? sum[v] / weight[v] : 0.0;
+  for (int pass = 0; pass < 3; ++pass)
+  {
+    std::vector<double> next(np, 0.0);
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      double s = k[v];
+      for (const std::int32_t u : nb[v])
+        s += k[u];
+      next[v] = s / static_cast<double>(1 + nb[v].size());
+    }
+    k.swap(next);
+  }
+  std::vector<double> out(np, L);
+  for (std::size_t v = 0; v < np; ++v)
+    if (k[v] > 0)
+      out[v] = std::max(0.4 * L, L * std::min(1.0, std::sqrt(1.0 / (4.0 * L * k[v]))));
+  return out;
 }
 
 } // namespace
@@ -1393,6 +2069,9 @@ RemeshResult RemeshComplex(
   const std::vector<MaterialShape> shape0 = Shapes(input);
 
   std::vector<std::uint8_t> frozen(input.NumberOfPoints(), 0);
+  if (p.Adaptive)
+    R.Sizing = SizingField(input, R, L);
+  const std::vector<double>& sizing = R.Sizing;
   const int runs = 1 + std::max(0, p.IntersectionRetries);
   for (int run = 0; run < runs; ++run)
   {
@@ -1406,6 +2085,10 @@ RemeshResult RemeshComplex(
     m.Guard = p.MinimumAngle;
     m.EarlyGuard = p.MinimumAngle;
     m.Init(frozen);
+    if (p.Adaptive)
+      m.S = sizing;
+    if (p.HasLattice)
+      m.Centres.Init(p.Lattice);
     const double span = 0.9 / runs;
     if (!m.Run(progress, run * span, (run + 0.8) * span))
     {
@@ -1417,7 +2100,20 @@ RemeshResult RemeshComplex(
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     m.Extract(c, origin, cls);
     if (p.PreserveVolume)
-      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, 0.9 * p.MaximumDistance * h);
+    {
+      // Each vertex's offset budget: 0.9 MaximumDistance less its distance to the input.
+      std::vector<double> budget(c.NumberOfPoints(), 0.0);
+      for (std::size_t v = 0; v < c.NumberOfPoints(); ++v)
+      {
+        const P3 x{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
+        P3 y;
+        double d2;
+        if (R.NearestOnPatch(x, -1, 4 * h, y, d2))
+          budget[v] = std::max(0.0, 0.9 * p.MaximumDistance * h - std::sqrt(d2));
+      }
+      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres);
+    }
+    res.CentreRejections = m.Centres.Rejected;
     timer.Lap("extract and volume correction");
     // Final checks.
     res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
@@ -1425,6 +2121,21 @@ RemeshResult RemeshComplex(
     const auto pairs = FindIntersectingTriangles(c.Points, c.Triangles, L);
     res.Intersections = static_cast<std::int64_t>(pairs.size());
     timer.Lap(("intersections (" + std::to_string(pairs.size()) + " pairs)").c_str());
+    if (std::getenv("MM_REMESH_TIMING"))
+      for (const auto& st : pairs)
+      {
+        const std::int32_t *u = &c.Triangles[3 * static_cast<std::size_t>(st.first)],
+                           *w = &c.Triangles[3 * static_cast<std::size_t>(st.second)];
+        int shared = 0;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            shared += u[i] == w[j];
+        std::fprintf(stderr,
+          "  pair: shared %d, (%d,%d) vs (%d,%d), cls %d%d%d %d%d%d at %.1f %.1f %.1f\n", shared,
+          c.Inner[st.first], c.Outer[st.first], c.Inner[st.second], c.Outer[st.second], cls[u[0]],
+          cls[u[1]], cls[u[2]], cls[w[0]], cls[w[1]], cls[w[2]], c.Points[3 * u[0]],
+          c.Points[3 * u[0] + 1], c.Points[3 * u[0] + 2]);
+      }
     // Materials whose volume the correction could not bring back (small ones at a long target
     // length): their whole input surface is kept in the next run.
     std::vector<std::uint8_t> badLabel(nl, 0);

@@ -25,8 +25,17 @@
  * vertices projected onto the nearest input triangle of their patch, curve vertices onto the
  * nearest input segment of their curve; uniform grids).
  *
- * After the rounds, a clean-up: every triangle still below the guard gets flips, the collapse of
- * its shortest edge and relaxations of its corners (each only when no triangle gets worse).
+ * The rounds also hold a soft quality target of 30 degrees: no changed triangle below the
+ * smaller of 30 and the smallest angle it replaces (MinimumAngle stays the hard floor). The fold
+ * guard: around every corner of a changed triangle, each triangle of the fan (per patch) within
+ * ~78 degrees of the fan's mean normal, or no worse than before (such a fan cannot cross
+ * itself; the intersections found at the end were nearly all folds). With the voxel lattice
+ * (HasLattice), no operation moves a voxel centre into or out of a material (see
+ * CentreGuard in the .cxx); a patch vertex so refused tries positions offset along the normal.
+ * After the rounds, a clean-up toward 30 degrees: every triangle below it gets flips of its
+ * edges, the collapse of its shortest edge, then an optimised move of a corner (positions in
+ * the tangent plane ranked by the ring's smallest angle) or a relaxation, each only when the
+ * smallest angle around it rises (or all reach 30) and every guard holds.
  * Then: per-material volume correction (normal offsets of patch vertices, the minimum
  * norm solution of the linear volume constraints over the patches, a few rounds), then the final
  * checks. If some triangles intersect, the remesh is run again from the input with every
@@ -38,7 +47,7 @@
 #ifndef mmRemesh_h
 #define mmRemesh_h
 
-#include "mmGrid.h"             // For ProgressFunction
+#include "mmGrid.h"             // For ProgressFunction, LatticeToWorld
 #include "mmInterfaceComplex.h" // For InterfaceComplex
 
 #include <cstdint> // For int64_t
@@ -52,7 +61,9 @@ struct RemeshParameters
 {
   /// Target edge length L, in voxels. Range [0.5, 100].
   double TargetEdgeLength = 2.0;
-  /// Adaptive edge length (not implemented yet: must be false).
+  /// Adaptive edge length: TargetEdgeLength is the longest; where the input's radius of
+  /// curvature is below 4 L the local length shrinks as its square root, down to 0.4 L (see
+  /// SizingField in the .cxx). Curvature only: no local feature size (thin sheets).
   bool Adaptive = false;
   /// Rounds of split / collapse / flip / relax. Range [1, 100].
   int Iterations = 5;
@@ -71,6 +82,12 @@ struct RemeshParameters
   std::vector<std::int32_t> FreeVolumeLabels;
   /// Re-runs with the neighbourhood of intersecting triangles frozen. Range [0, 10].
   int IntersectionRetries = 3;
+  /// The voxel lattice of the labels the input was meshed from (voxel corner (i, j, k) ->
+  /// world; the centres at (i + 1/2, j + 1/2, k + 1/2)). With it, no operation (nor the volume
+  /// correction) sweeps a triangle across a voxel centre: every centre stays in the material
+  /// the input put it in (the flow's output has every centre in its own material).
+  bool HasLattice = false;
+  LatticeToWorld Lattice;
 };
 
 struct RemeshResult
@@ -82,6 +99,7 @@ struct RemeshResult
   std::int64_t FixedVertices = 0, CurveVertices = 0;
   int Runs = 0;                          ///< 1 + re-runs with frozen neighbourhoods.
   std::int64_t FrozenVertices = 0;       ///< Input vertices kept as they were in the last run.
+  std::int64_t CentreRejections = 0;     ///< Operations refused: they swept a voxel centre.
   double MinimumAngle = 0;               ///< Smallest angle of the output, degrees.
   double ShareBelow30Degrees = 0;        ///< Fraction of output triangles with an angle below 30.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, against the input complex.

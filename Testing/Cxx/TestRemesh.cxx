@@ -10,6 +10,7 @@
 #include "mmMeshChecker.h"
 #include "mmPhantoms.h"
 #include "mmTestHelpers.h"
+#include "mmVoxelSides.h"
 
 #include "Kernels/mmMeshChecks.h"
 #include "Kernels/mmParallel.h"
@@ -18,6 +19,7 @@
 #include "vtkConstrainedGeometricFlow.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialPartition.h"
@@ -87,6 +89,36 @@ double BlockLabel(vtkMultiBlockDataSet* mb, unsigned b)
 P3 At(const Mesh& m, std::int64_t v)
 {
   return { m.Points[3 * v], m.Points[3 * v + 1], m.Points[3 * v + 2] };
+}
+
+/// Voxel centres of `labels` (axis-aligned, point data) not inside their own material's mesh
+/// alone, by ray parity (mmVoxelSides.h); -1 when the image does not suit the check.
+long long WrongSideCentres(vtkImageData* labels, vtkMultiBlockDataSet* out, long long* tested)
+{
+  const double* dir = labels->GetDirectionMatrix()->GetData();
+  for (int r = 0; r < 9; ++r)
+    if (dir[r] != (r % 4 == 0 ? 1.0 : 0.0))
+      return -1;
+  int dims[3];
+  double origin[3], spacing[3];
+  labels->GetDimensions(dims);
+  labels->GetOrigin(origin);
+  labels->GetSpacing(spacing);
+  vtkDataArray* arr = labels->GetPointData()->GetScalars();
+  if (!arr)
+    return -1;
+  std::vector<long long> values(static_cast<std::size_t>(arr->GetNumberOfTuples()));
+  for (vtkIdType p = 0; p < arr->GetNumberOfTuples(); ++p)
+    values[static_cast<std::size_t>(p)] = static_cast<long long>(arr->GetComponent(p, 0));
+  std::vector<Mesh> meshes = Meshes(out);
+  std::vector<long long> labelOfMesh;
+  for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+    labelOfMesh.push_back(static_cast<long long>(BlockLabel(out, b)));
+  const mmcheck::VoxelSides r =
+    mmcheck::CheckVoxelCentreSides(meshes, labelOfMesh, values, dims, origin, spacing);
+  if (tested)
+    *tested = r.Tested;
+  return r.Wrong;
 }
 
 /// A triangle as its three corners, rotated so the smallest comes first (orientation kept).
@@ -383,6 +415,73 @@ TEST(Remesh, EdgeLengthsAndDeterminism)
   EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
 }
 
+// Adaptive: where the surface is curved the edges get shorter. A cube of 16 voxels (flat faces,
+// edges rounded by the flow) and a ball of radius 3.5 (radius of curvature under 4 L): at L = 3
+// the ball gets at least 20 % more triangles than the isotropic remesh gives it, the middle of a
+// cube face keeps its edge length, and every guarantee holds for both.
+TEST(Remesh, AdaptiveRefinesWhereCurved)
+{
+  mmdata::LabelVolume v = Box(32);
+  Fill(v, 2, 18, 2, 18, 2, 18, 1);
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+        if ((i - 25.3) * (i - 25.3) + (j - 24.8) * (j - 24.8) + (k - 25.1) * (k - 25.1) <=
+          3.5 * 3.5)
+          v.Labels[v.Index(i, j, k)] = 2;
+  auto img = ToImage(v);
+  std::map<double, std::int64_t> counts[2];
+  double faceEdge[2] = { 0, 0 }; // mean edge length in the middle of the cube's face z = 1.5
+  for (int adaptive = 0; adaptive < 2; ++adaptive)
+  {
+    SCOPED_TRACE(adaptive ? "adaptive" : "isotropic");
+    Chain c(img, 3.0);
+    c.Remesh->SetAdaptive(adaptive != 0);
+    vtkNew<mmtest::ErrorObserver> errors;
+    mmtest::Watch(c.Remesh, errors);
+    c.Remesh->Update();
+    EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+    ASSERT_TRUE(c.Remesh->GetValid());
+    CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0);
+    vtkMultiBlockDataSet* out = c.Remesh->GetOutput();
+    const std::vector<Mesh> meshes = Meshes(out);
+    for (unsigned b = 0; b < out->GetNumberOfBlocks(); ++b)
+    {
+      counts[adaptive][BlockLabel(out, b)] =
+        vtkPolyData::SafeDownCast(out->GetBlock(b))->GetNumberOfCells();
+      if (BlockLabel(out, b) != 1)
+        continue;
+      const Mesh& m = meshes[b];
+      double sum = 0;
+      int n = 0;
+      for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+      {
+        P3 c{ 0, 0, 0 };
+        for (int k = 0; k < 3; ++k)
+          for (int i = 0; i < 3; ++i)
+            c[i] += At(m, m.Triangles[3 * t + k])[i] / 3;
+        if (c[2] > 2.0 || std::fabs(c[0] - 9.5) > 2.5 || std::fabs(c[1] - 9.5) > 2.5)
+          continue;
+        for (int k = 0; k < 3; ++k)
+        {
+          const P3 p = At(m, m.Triangles[3 * t + k]), q = At(m, m.Triangles[3 * t + (k + 1) % 3]);
+          sum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+            (p[2] - q[2]) * (p[2] - q[2]));
+          ++n;
+        }
+      }
+      faceEdge[adaptive] = n ? sum / n : 0;
+    }
+  }
+  std::cout << "  ball " << counts[0][2] << " -> " << counts[1][2] << " triangles, cube "
+            << counts[0][1] << " -> " << counts[1][1] << "\n";
+  EXPECT_GT(counts[1][2], counts[0][2] * 6 / 5) << "the ball: at least 20 % more triangles";
+  std::cout << "  mean edge in the middle of a cube face: " << faceEdge[0] << " -> " << faceEdge[1]
+            << "\n";
+  // Where the surface is flat the adaptive length is L, as the isotropic one.
+  EXPECT_GT(faceEdge[1], 0.9 * faceEdge[0]);
+}
+
 /// Winding number of closed mesh m around q (solid angles of its triangles, Van Oosterom and
 /// Strackee's formula): 1 inside, 0 outside.
 double Winding(const Mesh& m, const double* q)
@@ -410,8 +509,8 @@ double Winding(const Mesh& m, const double* q)
 }
 
 // Issue 15: fewer than 0.1 % of the voxel centres on the wrong side of the remeshed surfaces
-// (a centre is wrong when it is not inside its own material's mesh alone), on a sphere (met)
-// and on random blobs with junction curves and points (not met: see below).
+// (a centre is wrong when it is not inside its own material's mesh alone), on a sphere and on
+// random blobs with junction curves and points: none, by construction.
 TEST(Remesh, VoxelCentresOnTheRightSide)
 {
   for (int which = 0; which < 2; ++which)
@@ -446,15 +545,11 @@ TEST(Remesh, VoxelCentresOnTheRightSide)
                 << " voxel centres on the wrong side (" << 100.0 * wrong / tested << " %)\n";
       if (stage == 0)
         EXPECT_EQ(wrong, 0) << "the flow's guarantee (checks the checker)";
-      else if (which == 0)
-        EXPECT_LT(static_cast<double>(wrong), 0.001 * tested);
       else
-        // Known gap, said in the README: on blobs of 3-6 voxels the remeshed chords (L = 2) and
-        // the volume offsets cross voxel centres the flow left as close as 0.01 voxel to its
-        // surface; the issue's 0.1 % is not met here (0.9 % measured on the flow of a22387f,
-        // 2.8 % on the flow of 3618f0c: it depends on where the flow leaves its surface). Needs
-        // the adaptive length. A regression bound only.
-        EXPECT_LT(static_cast<double>(wrong), 0.06 * tested);
+        // The remesh refuses every operation that would move a voxel centre to another
+        // material (the input has none on the wrong side): none may be wrong, on the sphere
+        // and on blobs of 3-6 voxels alike (2.8 % were before that guard).
+        EXPECT_EQ(wrong, 0);
     }
   }
 }
@@ -500,17 +595,6 @@ TEST(Remesh, EmptyAndBadInput)
     r->Update();
     EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
     EXPECT_EQ(r->GetOutput()->GetNumberOfBlocks(), 0u);
-  }
-  {
-    // Adaptive is not implemented: an error, not a silent isotropic result.
-    vtkNew<vtkMultiBlockDataSet> empty;
-    vtkNew<vtkMultiMaterialRemesh> r;
-    vtkNew<mmtest::ErrorObserver> errors;
-    mmtest::Watch(r, errors);
-    r->SetInputData(empty);
-    r->AdaptiveOn();
-    r->Update();
-    EXPECT_GT(errors->Errors, 0);
   }
   {
     // A block with a quad: refused.
@@ -559,5 +643,17 @@ TEST(Remesh, Brodmann)
             << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
   // The issue's target: at most a quarter of the voxel-face mesh's 1,230,068 triangles.
   EXPECT_LE(f.TrianglesAfter, 307517);
+  // The issue's quality target: under 1 % of the triangles below 30 degrees.
+  EXPECT_LT(c.Remesh->GetShareBelow30Degrees(), 0.01);
+  // The fold guard keeps the first run free of intersections: no re-run.
+  vtkDataArray* runs = c.Remesh->GetOutput()->GetFieldData()->GetArray("RemeshRuns");
+  ASSERT_NE(runs, nullptr);
+  EXPECT_EQ(runs->GetComponent(0, 0), 1.0) << "runs";
+  // Every voxel centre in its own material (the flow's output has them all there).
+  long long tested = 0;
+  const long long wrong = WrongSideCentres(c.Cure->GetOutput(), c.Remesh->GetOutput(), &tested);
+  std::cout << "  voxel centres on the wrong side: " << wrong << " of " << tested
+            << " (voxel centre, material) pairs\n";
+  EXPECT_EQ(wrong, 0);
 }
 } // namespace
