@@ -1597,6 +1597,24 @@ struct Remesher
 };
 
 /// Vertex classes and the curves of the input.
+// Every triangle edge as (smaller end, larger end, triangle), sorted: each edge's triangles
+// next to each other, in triangle order.
+std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> EdgeTriangles(
+  const InterfaceComplex& in)
+{
+  const std::size_t nt = in.NumberOfTriangles();
+  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
+  e.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
+      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
+    }
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
 void Classify(const InterfaceComplex& in, Reference& R)
 {
   const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
@@ -1617,15 +1635,7 @@ void Classify(const InterfaceComplex& in, Reference& R)
     R.TriNormal[t] = Unit(Cross(Sub(R.X(q[1]), R.X(q[0])), Sub(R.X(q[2]), R.X(q[0]))));
   }
   // Edges with their triangles.
-  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
-  e.reserve(3 * nt);
-  for (std::size_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k)
-    {
-      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
-      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
-    }
-  std::sort(e.begin(), e.end());
+  const std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e = EdgeTriangles(in);
   std::vector<int> featureCount(np, 0);
   std::vector<std::int32_t> firstCurve(np, -1);
   std::vector<std::uint8_t> mixed(np, 0);
@@ -1926,16 +1936,8 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
  */
 std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, double L)
 {
-  const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
-  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
-  e.reserve(3 * nt);
-  for (std::size_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k)
-    {
-      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
-      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
-    }
-  std::sort(e.begin(), e.end());
+  const std::size_t np = in.NumberOfPoints();
+  const std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e = EdgeTriangles(in);
   std::vector<double> sum(np, 0.0), weight(np, 0.0);
   std::vector<std::vector<std::int32_t>> nb(np);
   auto centroid = [&](std::int32_t t)
