@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The flow's set-up: vertex classes, start state (positions, normals, volumes), fairing graphs.
 #include "mmFlowParts.h"
-#include "mmTiming.h"
 
 #include "mmParallel.h"
 
@@ -164,9 +163,7 @@ void Flow::BuildGraphs()
   // (e^4 / 4) d^4/ds^4: tau 4 (h / e)^4 in its units damps a wavelength as the patches' tau h^4.
   const double e = CurveVertices.empty() ? H : curveLength / CurveVertices.size();
   CurveTimeScale = e > 0 ? 4 * std::pow(H / e, 4) : 1.0;
-  PhaseTimer tt("graphs", "MM_FLOW_TIMING");
   ChooseSheets();
-  tt.Lap("sheets");
   SurfaceGraph.Offsets.assign(1, 0);
   std::vector<std::int32_t> nbrs;
   for (std::size_t v = 0; v < np; ++v)
@@ -198,10 +195,8 @@ void Flow::BuildGraphs()
     SurfaceGraph.Neighbours.insert(SurfaceGraph.Neighbours.end(), nbrs.begin(), nbrs.end());
     SurfaceGraph.Offsets.push_back(static_cast<std::int64_t>(SurfaceGraph.Neighbours.size()));
   }
-  tt.Lap("pattern");
   CurveSystem.SetGraph(CurveGraph, np);
   SurfaceSystem.SetGraph(SurfaceGraph, np);
-  tt.Lap("setgraph");
 }
 
 void Flow::ChooseSheets()

@@ -17,21 +17,17 @@ void Flow::SetUpBand()
   const double sinGuard = std::sin(P.MinimumAngle * M_PI / 180.0);
   Sin2Guard = sinGuard * sinGuard;
   Band = P.BandHalfWidth > 0;
-  if (P.HasLattice)
-    for (int r = 0; r < 3; ++r)
-    {
-      for (int c = 0; c < 3; ++c)
-        A[r][c] = P.Lattice.M[r][c];
-      T[r] = P.Lattice.M[r][3];
-    }
-  else
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        A[r][c] = r == c ? H : 0.0;
-  const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
-    A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-    A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-  if (!(std::fabs(det) > 0) || !std::isfinite(det))
+  LatticeToWorld map; // without a lattice: h times the identity
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      map.M[r][c] = P.HasLattice ? P.Lattice.M[r][c] : (r == c ? H : 0.0);
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+      A[r][c] = map.M[r][c];
+    T[r] = map.M[r][3];
+  }
+  if (!map.Inverse(Ainv))
   {
     Band = false;
     return;
@@ -41,12 +37,6 @@ void Flow::SetUpBand()
   if (Exact)
     for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
       MayLeave[v] = Class[v] != Fixed;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-    {
-      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-      Ainv[r][c] = (A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1]) / det;
-    }
   U0.resize(X0.size());
   for (std::size_t v = 0; v < C.NumberOfPoints(); ++v)
     ToLattice(&X0[3 * v], &U0[3 * v]);

@@ -12,6 +12,7 @@
 #ifndef mmGrid_h
 #define mmGrid_h
 
+#include <cmath>      // For std::fabs, std::isfinite
 #include <cstddef>    // For std::size_t
 #include <cstdint>    // For int32_t, int64_t
 #include <functional> // For std::function
@@ -54,6 +55,21 @@ struct LatticeToWorld
     return this->M[0][0] * (this->M[1][1] * this->M[2][2] - this->M[1][2] * this->M[2][1]) -
       this->M[0][1] * (this->M[1][0] * this->M[2][2] - this->M[1][2] * this->M[2][0]) +
       this->M[0][2] * (this->M[1][0] * this->M[2][1] - this->M[1][1] * this->M[2][0]);
+  }
+  /// The inverse of the 3 x 3 part (world offsets -> lattice offsets), by cofactors; false
+  /// (and `inv` untouched) when the map is singular or not finite.
+  bool Inverse(double inv[3][3]) const
+  {
+    const double det = this->Determinant();
+    if (!(std::fabs(det) > 0) || !std::isfinite(det))
+      return false;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+      {
+        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        inv[r][c] = (this->M[r1][c1] * this->M[r2][c2] - this->M[r1][c2] * this->M[r2][c1]) / det;
+      }
+    return true;
   }
 };
 

@@ -214,19 +214,9 @@ struct CentreGuard
 
   void Init(const LatticeToWorld& l)
   {
-    const double det = l.Determinant();
-    On = std::fabs(det) > 0 && std::isfinite(det);
-    if (!On)
-      return;
+    On = l.Inverse(Ainv);
     for (int r = 0; r < 3; ++r)
-    {
       T[r] = l.M[r][3];
-      for (int c = 0; c < 3; ++c)
-      {
-        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-        Ainv[r][c] = (l.M[r1][c1] * l.M[r2][c2] - l.M[r1][c2] * l.M[r2][c1]) / det;
-      }
-    }
   }
   P3 ToLattice(const P3& x) const
   {
@@ -771,10 +761,19 @@ struct Remesher
     sides.push_back(R.PatchPairs[TPatch[t]].second);
   }
   /// Normal offsets tried when the voxel-centre guard refuses a patch vertex's position.
-  std::vector<double> Offsets() const
+  std::array<double, 4> Offsets() const
   {
     const double d = Par.MaximumDistance * H;
     return { 0.3 * d, -0.3 * d, 0.6 * d, -0.6 * d };
+  }
+  /// The unit sum of the (area-weighted) normals of the triangles around `vs`.
+  P3 RingNormal(std::initializer_list<std::int32_t> vs) const
+  {
+    P3 n{ 0, 0, 0 };
+    for (const std::int32_t v : vs)
+      for (const std::int32_t t : VT[v])
+        n = Add(n, TriCross(t));
+    return Unit(n);
   }
   double MinAngleOf(const std::vector<std::int32_t>& tris) const
   {
@@ -1125,11 +1124,7 @@ struct Remesher
       }
     if (projected && Cls[a] == Surface && Centres.Rejected > refusals)
     {
-      P3 n{ 0, 0, 0 };
-      for (const std::int32_t v : { a, b })
-        for (const std::int32_t t : VT[v])
-          n = Add(n, TriCross(t));
-      n = Unit(n);
+      const P3 n = RingNormal({ a, b });
       for (const double d : Offsets())
         if (Collapse(a, b, Add(m, Scale(n, d))))
           return true;
@@ -1257,13 +1252,10 @@ struct Remesher
       target = Add(x, Scale(Sub(Scale(Add(X(curveNb[0]), X(curveNb[1])), 0.5), x), 0.5));
     }
     const double oldMin = MinAngleOf(VT[v]);
-    P3 n{ 0, 0, 0 };
-    for (const std::int32_t t : VT[v])
-      n = Add(n, TriCross(t));
-    n = Unit(n);
+    const P3 n = RingNormal({ v });
     // The target, then half way, each projected onto the input; then (a patch vertex the
     // voxel-centre guard refused) the projected target offset along the normal.
-    const std::vector<double> offsets = Offsets();
+    const std::array<double, 4> offsets = Offsets();
     P3 projected{ 0, 0, 0 };
     bool hasProjected = false;
     for (std::size_t c = 0; c < 2 + offsets.size(); ++c)
@@ -1347,10 +1339,7 @@ struct Remesher
     }
     mean /= std::max<std::size_t>(1, nb.size());
     const P3 x = X(v);
-    P3 n{ 0, 0, 0 };
-    for (const std::int32_t t : VT[v])
-      n = Add(n, TriCross(t));
-    n = Unit(n);
+    const P3 n = RingNormal({ v });
     const P3 ref = std::fabs(n[0]) < 0.9 ? P3{ 1, 0, 0 } : P3{ 0, 1, 0 };
     const P3 e1 = Unit(Cross(n, ref)), e2 = Cross(n, e1);
     auto ringMin = [&](const P3& y)
