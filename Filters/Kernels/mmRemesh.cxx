@@ -1731,10 +1731,12 @@ std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
 /// Minimum-norm normal offsets of the patch vertices that bring the kept volumes back.
 /// A vertex whose move would take a triangle below `guard`, or whose total offset would pass
 /// `maxOffset[v]` (the distance it may still go from the input), or that would move a voxel
-/// centre to the other side, stays where it is and no longer moves.
+/// centre to the other side, or that would make one of its triangles cross a triangle around a
+/// neighbour on a junction curve or point (`edge`: the target edge length, for the pair test),
+/// stays where it is and no longer moves.
 void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
   const std::vector<std::uint8_t>& keep, const std::vector<double>& target, double guard,
-  const std::vector<double>& maxOffset, const CentreGuard& centres)
+  const std::vector<double>& maxOffset, const CentreGuard& centres, double edge)
 {
   std::vector<double> moved(c.NumberOfPoints(), 0.0); // total offset so far
   VertexTriangles vt;
@@ -1903,7 +1905,27 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
         }
         swept = centres.Sweeps(tets, sides);
       }
-      if (swept || ringMin(v) < std::min(guard, before))
+      // The fans of v's neighbours on junction curves and points span several patches: no
+      // triangle of v may cross one of theirs (the final check's exact pair test).
+      bool crosses = false;
+      for (std::int64_t q = vt.Offsets[v]; q < vt.Offsets[v + 1] && !crosses && !swept; ++q)
+      {
+        const std::int32_t t = vt.Triangles[q];
+        const std::int32_t* tv = &c.Triangles[3 * static_cast<std::size_t>(t)];
+        for (int j = 0; j < 3 && !crosses; ++j)
+        {
+          const std::int32_t w = tv[j];
+          if (w == static_cast<std::int32_t>(v) || cls[w] == Surface)
+            continue;
+          for (std::int64_t r = vt.Offsets[w]; r < vt.Offsets[w + 1] && !crosses; ++r)
+          {
+            const std::int32_t u = vt.Triangles[r];
+            crosses = u != t &&
+              TrianglesCross(c.Points, tv, &c.Triangles[3 * static_cast<std::size_t>(u)], edge);
+          }
+        }
+      }
+      if (swept || crosses || ringMin(v) < std::min(guard, before))
       {
         std::copy(old.begin(), old.end(), &c.Points[3 * v]);
         movable[v] = 0;
@@ -2102,7 +2124,7 @@ RemeshResult RemeshComplex(
         if (R.NearestOnPatch(x, -1, 4 * h, y, d2))
           budget[v] = std::max(0.0, 0.9 * p.MaximumDistance * h - std::sqrt(d2));
       }
-      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres);
+      CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres, L);
     }
     res.CentreRejections = m.Centres.Rejected;
     timer.Lap("extract and volume correction");

@@ -645,11 +645,13 @@ TEST(Remesh, Brodmann)
   EXPECT_LE(f.TrianglesAfter, 307517);
   // The quality target: under 1 % of the triangles below 30 degrees.
   EXPECT_LT(c.Remesh->GetShareBelow30Degrees(), 0.01);
-  // Runs: 1 + the re-runs that clear intersections (a figure, not a guarantee: with the flow at
-  // 5756fb3 the first run leaves 4 crossing pairs at one junction curve vertex, the second none).
+  // One run: no re-run to clear intersections (each costs the whole remesh again). Until the
+  // volume correction tested its moves against the fans of junction vertices, it left 4 crossing
+  // pairs at one junction curve vertex here, and a second run was needed.
   vtkDataArray* runs = c.Remesh->GetOutput()->GetFieldData()->GetArray("RemeshRuns");
   ASSERT_NE(runs, nullptr);
   std::cout << "  runs: " << runs->GetComponent(0, 0) << "\n";
+  EXPECT_EQ(runs->GetComponent(0, 0), 1);
   // Every voxel centre in its own material (the flow's output has them all there).
   long long tested = 0;
   const long long wrong = WrongSideCentres(c.Cure->GetOutput(), c.Remesh->GetOutput(), &tested);
