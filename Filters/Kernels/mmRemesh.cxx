@@ -652,10 +652,14 @@ struct Remesher
   bool FanCrosses(std::int32_t w, const std::vector<std::int32_t>& removed,
     const std::vector<NewTriangle>& added, Pos pos) const
   {
-    std::vector<std::int32_t> ids;  // global ids of the local points
-    std::vector<double> pts;        // local points
-    std::vector<std::int32_t> tris; // 3 local ids each
-    std::vector<std::uint8_t> isNew;
+    std::vector<std::int32_t>& ids = CrossScratch.Ids;    // global ids of the local points
+    std::vector<double>& pts = CrossScratch.Points;       // local points
+    std::vector<std::int32_t>& tris = CrossScratch.Tris;  // 3 local ids each
+    std::vector<std::uint8_t>& isNew = CrossScratch.IsNew;
+    ids.clear();
+    pts.clear();
+    tris.clear();
+    isNew.clear();
     auto local = [&](std::int32_t g)
     {
       for (std::size_t i = 0; i < ids.size(); ++i)
@@ -697,7 +701,8 @@ struct Remesher
   bool Folds(
     const std::vector<std::int32_t>& removed, const std::vector<NewTriangle>& added, Pos pos) const
   {
-    std::vector<std::int32_t> corners;
+    std::vector<std::int32_t>& corners = CrossScratch.Corners;
+    corners.clear();
     for (const NewTriangle& t : added)
       corners.insert(corners.end(), t.V, t.V + 3);
     std::sort(corners.begin(), corners.end());
@@ -723,6 +728,12 @@ struct Remesher
     return true;
   }
   mutable std::vector<std::pair<std::int32_t, P3>> FanScratch, MeanScratch;
+  mutable struct
+  {
+    std::vector<std::int32_t> Ids, Tris, Corners;
+    std::vector<double> Points;
+    std::vector<std::uint8_t> IsNew;
+  } CrossScratch;
   std::uint8_t NewClass = Surface; // the class of the vertex a split inserts
   mutable std::int64_t FoldRefusals = 0;
   static constexpr double FoldCosine = 0.2; // about 78 degrees
@@ -930,11 +941,19 @@ struct Remesher
     return false;
   }
   /// Collapse a into b, the kept vertex b ending at x.
+  /// Scratch of Collapse (not re-entrant: one collapse at a time).
+  struct CollapseScratch
+  {
+    std::vector<std::int32_t> E, Changed, Old, Na, Nb, Common, Opposite, Sides;
+    std::vector<Candidate> Cands;
+    std::vector<NewTriangle> Added;
+    std::vector<P3> Tets;
+  } CS;
   bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
   {
     if (Cls[a] == Fixed || Frozen[a] || Frozen[b])
       return Reject(0);
-    std::vector<std::int32_t> e;
+    std::vector<std::int32_t>& e = CS.E;
     EdgeTris(a, b, e);
     if (e.empty())
       return Reject(0);
@@ -955,8 +974,51 @@ struct Remesher
       return Reject(0);
     if (AnyFrozen(VT[a]) || (moveB && AnyFrozen(VT[b])))
       return Reject(0);
+    // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
+    // link condition below; no edge may grow longer than Hi (adaptive: of the mean of the kept
+    // vertex's length, b's or, moved, the mean of both, and the neighbour's).
+    const double kept = S.empty() ? 0 : moveB ? 0.5 * (S[a] + S[b]) : S[b];
+    auto tooLong = [&](std::int32_t v)
+    {
+      const double hi = S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[v] + kept));
+      return Dist2(X(v), x) > hi * hi;
+    };
+    // (These guards refuse most collapses and are cheap: before the link condition.)
+    for (const std::int32_t t : VT[a])
+      for (int k = 0; k < 3; ++k)
+        if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
+          return Reject(4);
+    if (moveB)
+      for (const std::int32_t t : VT[b])
+        for (int k = 0; k < 3; ++k)
+          if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
+            return Reject(4);
+    std::vector<Candidate>& cands = CS.Cands;
+    std::vector<std::int32_t>& changed = CS.Changed;
+    cands.clear();
+    changed.clear();
+    auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
+    for (const std::int32_t t : VT[a])
+      if (std::find(e.begin(), e.end(), t) == e.end())
+        changed.push_back(t);
+    if (moveB)
+      for (const std::int32_t t : VT[b])
+        if (std::find(e.begin(), e.end(), t) == e.end())
+          changed.push_back(t);
+    for (const std::int32_t t : changed)
+    {
+      const std::int32_t* q = Tri(t);
+      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+    }
+    std::vector<std::int32_t>& old = CS.Old;
+    old.assign(changed.begin(), changed.end());
+    old.insert(old.end(), e.begin(), e.end());
+    if (!Acceptable(cands, MinAngleOf(old), OpGuard))
+      return Reject(5);
     // Link condition: the common neighbours of a and b are the opposite vertices of the edge.
-    std::vector<std::int32_t> na, nb, common, opposite;
+    std::vector<std::int32_t>&na = CS.Na, &nb = CS.Nb, &common = CS.Common, &opposite = CS.Opposite;
+    common.clear();
+    opposite.clear();
     Neighbours(a, na);
     Neighbours(b, nb);
     std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
@@ -991,43 +1053,9 @@ struct Remesher
           return Reject(3);
       }
     }
-    // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
-    // link condition; no edge may grow longer than Hi (adaptive: of the mean of the kept
-    // vertex's length, b's or, moved, the mean of both, and the neighbour's).
-    const double kept = S.empty() ? 0 : moveB ? 0.5 * (S[a] + S[b]) : S[b];
-    auto tooLong = [&](std::int32_t v)
     {
-      const double hi = S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[v] + kept));
-      return Dist2(X(v), x) > hi * hi;
-    };
-    for (const std::int32_t v : na)
-      if (v != b && tooLong(v))
-        return Reject(4);
-    if (moveB)
-      for (const std::int32_t v : nb)
-        if (v != a && tooLong(v))
-          return Reject(4);
-    std::vector<Candidate> cands;
-    std::vector<std::int32_t> changed;
-    auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
-    for (const std::int32_t t : VT[a])
-      if (std::find(e.begin(), e.end(), t) == e.end())
-        changed.push_back(t);
-    if (moveB)
-      for (const std::int32_t t : VT[b])
-        if (std::find(e.begin(), e.end(), t) == e.end())
-          changed.push_back(t);
-    for (const std::int32_t t : changed)
-    {
-      const std::int32_t* q = Tri(t);
-      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
-    }
-    std::vector<std::int32_t> old = changed;
-    old.insert(old.end(), e.begin(), e.end());
-    if (!Acceptable(cands, MinAngleOf(old), OpGuard))
-      return Reject(5);
-    {
-      std::vector<NewTriangle> added;
+      std::vector<NewTriangle>& added = CS.Added;
+      added.clear();
       for (const std::int32_t t : changed)
       {
         NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
@@ -1043,8 +1071,10 @@ struct Remesher
     // triangles of b but the edge's, which are flat by then).
     if (Centres.On)
     {
-      std::vector<P3> tets;
-      std::vector<std::int32_t> sides;
+      std::vector<P3>& tets = CS.Tets;
+      std::vector<std::int32_t>& sides = CS.Sides;
+      tets.clear();
+      sides.clear();
       for (const std::int32_t t : VT[a])
         AddTet(tets, sides, t, x);
       if (moveB)
@@ -1205,11 +1235,12 @@ struct Remesher
   }
 
   //------------------------------------------------------------------ relaxation
+  std::vector<std::int32_t> RelaxScratch[3];
   bool Relax(std::int32_t v)
   {
     if (Cls[v] == Fixed || Frozen[v] || VT[v].empty())
       return false;
-    std::vector<std::int32_t> nb;
+    std::vector<std::int32_t>& nb = RelaxScratch[0];
     Neighbours(v, nb);
     for (const std::int32_t u : nb)
       if (Frozen[u])
@@ -1240,7 +1271,8 @@ struct Remesher
     }
     else
     {
-      std::vector<std::int32_t> curveNb, e;
+      std::vector<std::int32_t>&curveNb = RelaxScratch[1], &e = RelaxScratch[2];
+      curveNb.clear();
       for (const std::int32_t u : nb)
       {
         EdgeTris(v, u, e);
@@ -1289,7 +1321,8 @@ struct Remesher
   /// Move v to y if every guard of a move holds (angles against oldMin, fold, voxel centres).
   bool MoveTo(std::int32_t v, const P3& y, double oldMin)
   {
-    std::vector<Candidate> cands;
+    std::vector<Candidate>& cands = CS.Cands;
+    cands.clear();
     for (const std::int32_t t : VT[v])
     {
       const std::int32_t* q = Tri(t);
@@ -1299,7 +1332,8 @@ struct Remesher
     if (!Acceptable(cands, oldMin, OpGuard))
       return false;
     {
-      std::vector<NewTriangle> added;
+      std::vector<NewTriangle>& added = CS.Added;
+      added.clear();
       for (const std::int32_t t : VT[v])
         added.push_back({ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] });
       if (Folds(VT[v], added, [&](std::int32_t u) { return u == v ? y : X(u); }))
@@ -1307,8 +1341,10 @@ struct Remesher
     }
     if (Centres.On)
     {
-      std::vector<P3> tets;
-      std::vector<std::int32_t> sides;
+      std::vector<P3>& tets = CS.Tets;
+      std::vector<std::int32_t>& sides = CS.Sides;
+      tets.clear();
+      sides.clear();
       for (const std::int32_t t : VT[v])
         AddTet(tets, sides, t, y);
       if (Centres.Sweeps(tets, sides))
