@@ -1283,6 +1283,10 @@ struct Remesher
         return false;
       target = Add(x, Scale(Sub(Scale(Add(X(curveNb[0]), X(curveNb[1])), 0.5), x), 0.5));
     }
+    // A vertex whose move toward its target is under 2 % of L is relaxed already (tested
+    // before the projections too: most of the calls in the later rounds end here).
+    if (Dist2(x, target) < 4e-4 * L * L)
+      return false;
     const double oldMin = MinAngleOf(VT[v]);
     const P3 n = RingNormal({ v });
     // The target, then half way, each projected onto the input; then (a patch vertex the
