@@ -59,6 +59,29 @@ inline double MinAngle(const P3& a, const P3& b, const P3& c)
 {
   return MinimumAngle(a.data(), b.data(), c.data());
 }
+/// A triangle's smallest angle as atan2(S, D) (S >= 0), found as MinimumAngle finds it: the
+/// corner facing the shortest edge, S = |u x w|, D = u . w. Angles compare without atan2.
+struct AngleKey
+{
+  double S = 0, D = 1;
+  /// Degrees; the same bits as MinimumAngle of the triangle.
+  double Degrees() const { return std::atan2(S, D) * 180.0 / M_PI; }
+  /// Whether this angle is smaller than o's (cot is decreasing on (0, 180)).
+  bool Below(const AngleKey& o) const { return D * o.S > o.D * S; }
+  /// Whether this angle is below `degrees` (in [0, 90); tanNeed its tangent).
+  static bool BelowTan(const AngleKey& k, double degrees, double tanNeed)
+  {
+    return degrees > 0 && k.D > 0 && k.S < k.D * tanNeed;
+  }
+};
+inline AngleKey MinAngleKey(const P3& a, const P3& b, const P3& c)
+{
+  const P3* v[3] = { &a, &b, &c };
+  const double l[3] = { Dist2(b, c), Dist2(c, a), Dist2(a, b) }; // l[k]: edge facing vertex k
+  const int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+  const P3 u = Sub(*v[(k + 1) % 3], *v[k]), w = Sub(*v[(k + 2) % 3], *v[k]);
+  return { Norm(Cross(u, w)), Dot(u, w) };
+}
 
 /// Closest point to p on triangle (a, b, c) (Voronoi regions of the vertices, edges, face).
 P3 ClosestOnTriangle(const P3& p, const P3& a, const P3& b, const P3& c)
@@ -741,6 +764,7 @@ struct Remesher
   bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
   {
     const double need = std::min(guard, oldMin + Improve) - 1e-9;
+    const double tanNeed = std::tan(need * M_PI / 180.0);
     const double tiny = 1e-12 * L * L;
     for (const Candidate& c : cands)
     {
@@ -753,7 +777,7 @@ struct Remesher
         return Count(1);
       if (Dot(u, c.Ref) < 0.2)
         return Count(2);
-      if (MinAngle(c.A, c.B, c.C) < need)
+      if (AngleKey::BelowTan(MinAngleKey(c.A, c.B, c.C), need, tanNeed))
         return Count(3);
     }
     return true;
@@ -788,13 +812,17 @@ struct Remesher
   }
   double MinAngleOf(const std::vector<std::int32_t>& tris) const
   {
-    double m = 180;
-    for (const std::int32_t t : tris)
+    if (tris.empty())
+      return 180;
+    AngleKey m;
+    for (std::size_t i = 0; i < tris.size(); ++i)
     {
-      const std::int32_t* q = Tri(t);
-      m = std::min(m, MinAngle(X(q[0]), X(q[1]), X(q[2])));
+      const std::int32_t* q = Tri(tris[i]);
+      const AngleKey k = MinAngleKey(X(q[0]), X(q[1]), X(q[2]));
+      if (i == 0 || k.Below(m))
+        m = k;
     }
-    return m;
+    return m.Degrees();
   }
 
   /// v's ring changed: v and its neighbours are relaxed again.
@@ -1384,14 +1412,18 @@ struct Remesher
     const P3 e1 = Unit(Cross(n, ref)), e2 = Cross(n, e1);
     auto ringMin = [&](const P3& y)
     {
-      double m = 180;
-      for (const std::int32_t t : VT[v])
+      if (VT[v].empty())
+        return 180.0;
+      AngleKey m;
+      for (std::size_t i = 0; i < VT[v].size(); ++i)
       {
-        const std::int32_t* q = Tri(t);
+        const std::int32_t* q = Tri(VT[v][i]);
         auto pos = [&](std::int32_t u) { return u == v ? y : X(u); };
-        m = std::min(m, MinAngle(pos(q[0]), pos(q[1]), pos(q[2])));
+        const AngleKey k = MinAngleKey(pos(q[0]), pos(q[1]), pos(q[2]));
+        if (i == 0 || k.Below(m))
+          m = k;
       }
-      return m;
+      return m.Degrees();
     };
     const double oldMin = ringMin(x);
     std::vector<std::pair<double, P3>> ranked;
