@@ -1936,16 +1936,159 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
   }
 }
 
+/// The adaptive length's share of the local feature size: at most half the thickness measured
+/// at a vertex, so a sheet's rim (a half cylinder of diameter t) gets at least pi / (2 f) ~ 3
+/// edges around it and a chord there sags t / 16 at most (l^2 / (8 r), r = t / 2).
+constexpr double FeatureFraction = 0.5;
+
 /**
- * Adaptive local target lengths, one per input vertex (world units): the chord of length l on
- * a surface of curvature k sags l^2 k / 8; lengths are L where the radius of curvature is 4 L
- * or more and shrink as sqrt(radius) below that (the sag held at L / 32), down to 0.4 L. The
- * curvature of an in-patch edge is the angle between its two triangles' normals over the
- * distance of their centroids; a vertex takes the length-weighted mean of its in-patch edges,
- * averaged over its ring three times (the flow's surface is smooth only at a scale of a few
- * voxels); vertices without in-patch edges take L.
+ * The distance from o along unit direction d to the first input triangle that bounds
+ * `material` from the inside (the opposite wall of the material the ray runs through), up to
+ * `reach`; infinity if none. Triangles around vertex v (the ray's origin) are skipped, and so are
+ * grazing hits (the ray within 60 degrees of the triangle's plane: the surface curving away
+ * next to v, not its opposite wall) and triangles of other materials or facing the other way.
+ * A 3D DDA walk through the cells of R.TriGrid, stopping at the first cell that holds a hit
+ * nearer than its exit.
  */
-std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, double L)
+double FirstWallHit(const InterfaceComplex& in, const Reference& R, std::int32_t v, const P3& o,
+  const P3& d, std::int32_t material, double reach)
+{
+  const UniformGrid& g = R.TriGrid;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  int c[3], step[3];
+  double next[3], delta[3];
+  g.CellOf(o, c);
+  for (int k = 0; k < 3; ++k)
+  {
+    step[k] = d[k] > 0 ? 1 : d[k] < 0 ? -1 : 0;
+    if (step[k] == 0)
+    {
+      next[k] = delta[k] = inf;
+      continue;
+    }
+    const double wall = g.Origin[k] + (c[k] + (step[k] > 0 ? 1 : 0)) * g.Cell;
+    next[k] = (wall - o[k]) / d[k];
+    delta[k] = g.Cell / std::fabs(d[k]);
+  }
+  double best = inf;
+  for (;;)
+  {
+    const std::size_t cell = (static_cast<std::size_t>(c[2]) * g.N[1] + c[1]) * g.N[0] + c[0];
+    for (std::int64_t q = g.Offsets[cell]; q < g.Offsets[cell + 1]; ++q)
+    {
+      const std::int32_t t = g.Items[q];
+      const std::int32_t* tri = &in.Triangles[3 * static_cast<std::size_t>(t)];
+      if (Contains(tri, v))
+        continue;
+      const P3& n = R.TriNormal[t];
+      const double cn = Dot(n, d);
+      if (std::fabs(cn) < 0.5)
+        continue; // grazing
+      if (!((in.Inner[t] == material && cn > 0) || (in.Outer[t] == material && cn < 0)))
+        continue; // not the inside of the ray's material
+      // Moller-Trumbore, with a small tolerance so that no ray slips between two triangles.
+      const P3 a = R.X(tri[0]), e1 = Sub(R.X(tri[1]), a), e2 = Sub(R.X(tri[2]), a);
+      const P3 pv = Cross(d, e2);
+      const double det = Dot(e1, pv);
+      if (det == 0)
+        continue;
+      const double inv = 1.0 / det;
+      const P3 s = Sub(o, a);
+      const double u = Dot(s, pv) * inv;
+      if (u < -1e-9 || u > 1 + 1e-9)
+        continue;
+      const P3 qv = Cross(s, e1);
+      const double w = Dot(d, qv) * inv;
+      if (w < -1e-9 || u + w > 1 + 1e-9)
+        continue;
+      const double h = Dot(e2, qv) * inv;
+      if (h > 0 && h < best)
+        best = h;
+    }
+    const double exit = std::min({ next[0], next[1], next[2] });
+    if (best <= exit || exit > reach)
+      break;
+    const int k = next[0] <= next[1] && next[0] <= next[2] ? 0 : next[1] <= next[2] ? 1 : 2;
+    c[k] += step[k];
+    if (c[k] < 0 || c[k] >= g.N[k])
+      break;
+    next[k] += delta[k];
+  }
+  return best <= reach ? best : inf;
+}
+
+/**
+ * The local feature size at every input vertex (world units; infinity where none is found
+ * within `reach`): the thickness of the materials on both sides of it, measured by rays from
+ * the vertex along its normal and against it (per patch around it: junction vertices cast along
+ * the mean normal of each of their patches) to the first wall of the material each ray runs
+ * through (FirstWallHit): the other side of a sheet, of a narrow gyrus, of a gap.
+ */
+std::vector<double> FeatureSize(const InterfaceComplex& in, const Reference& R, double reach)
+{
+  const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
+  std::vector<std::int64_t> offsets(np + 1, 0);
+  for (std::size_t t = 0; t < 3 * nt; ++t)
+    ++offsets[in.Triangles[t] + 1];
+  for (std::size_t v = 0; v < np; ++v)
+    offsets[v + 1] += offsets[v];
+  std::vector<std::int32_t> vt(static_cast<std::size_t>(offsets[np]));
+  {
+    std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k)
+        vt[fill[in.Triangles[3 * t + k]]++] = static_cast<std::int32_t>(t);
+  }
+  std::vector<double> out(np, std::numeric_limits<double>::infinity());
+  std::vector<std::pair<std::int32_t, P3>> normals; // per patch around the vertex
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    normals.clear();
+    for (std::int64_t q = offsets[v]; q < offsets[v + 1]; ++q)
+    {
+      const std::int32_t t = vt[q], p = R.TriPatch[t];
+      const std::int32_t* tri = &in.Triangles[3 * static_cast<std::size_t>(t)];
+      const P3 a = Cross(Sub(R.X(tri[1]), R.X(tri[0])), Sub(R.X(tri[2]), R.X(tri[0])));
+      auto it = std::find_if(normals.begin(), normals.end(),
+        [&](const std::pair<std::int32_t, P3>& e) { return e.first == p; });
+      if (it == normals.end())
+        normals.emplace_back(p, a);
+      else
+        it->second = Add(it->second, a);
+    }
+    const P3 o = R.X(static_cast<std::int32_t>(v));
+    for (const auto& e : normals)
+    {
+      const P3 n = Unit(e.second);
+      if (Dot(n, n) == 0)
+        continue;
+      const auto& pair = R.PatchPairs[e.first];
+      const std::int32_t id = static_cast<std::int32_t>(v);
+      out[v] = std::min({ out[v], FirstWallHit(in, R, id, o, n, pair.second, reach),
+        FirstWallHit(in, R, id, o, Scale(n, -1), pair.first, reach) });
+    }
+  }
+  return out;
+}
+
+/**
+ * Adaptive local target lengths, one per input vertex (world units), the smaller of two:
+ * - curvature: the chord of length l on a surface of curvature k sags l^2 k / 8; lengths are L
+ *   where the radius of curvature is 4 L or more and shrink as sqrt(radius) below that (the sag
+ *   held at L / 32), down to 0.4 L. The curvature of an in-patch edge is the angle between its
+ *   two triangles' normals over the distance of their centroids; a vertex takes the
+ *   length-weighted mean of its in-patch edges, averaged over its ring three times (the flow's
+ *   surface is smooth only at a scale of a few voxels); vertices without in-patch edges take L.
+ * - local feature size: FeatureFraction (1/2) of the thickness t at the vertex (FeatureSize,
+ *   rays up to L / FeatureFraction, beyond which it cannot bind), at most L, at least
+ *   min(0.4 L, h) (the input resolves nothing thinner than a voxel); then three ring passes
+ *   that only lower it (each vertex takes the smaller of its own and its ring's mean), so the
+ *   length grades away from a thin part and never exceeds max(min(0.4 L, h), t / 2) where a wall
+ *   was found.
+ * `thickness`, when given, receives FeatureSize's thickness (infinity: none within reach).
+ */
+std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, double L, double h,
+  std::vector<double>* thickness = nullptr)
 {
   const std::size_t np = in.NumberOfPoints();
   const std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e = EdgeTriangles(in);
@@ -2004,7 +2147,78 @@ std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, 
   for (std::size_t v = 0; v < np; ++v)
     if (k[v] > 0)
       out[v] = std::max(0.4 * L, L * std::min(1.0, std::sqrt(1.0 / (4.0 * L * k[v]))));
+  // Local feature size.
+  const std::vector<double> t = FeatureSize(in, R, L / FeatureFraction);
+  const double floor = std::min(0.4 * L, h);
+  std::vector<double> f(np, L);
+  for (std::size_t v = 0; v < np; ++v)
+    if (std::isfinite(t[v]))
+      f[v] = std::max(floor, std::min(L, FeatureFraction * t[v]));
+  for (int pass = 0; pass < 3; ++pass)
+  {
+    std::vector<double> next(np, 0.0);
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      double s = f[v];
+      for (const std::int32_t u : nb[v])
+        s += f[u];
+      next[v] = std::min(f[v], s / static_cast<double>(1 + nb[v].size()));
+    }
+    f.swap(next);
+  }
+  for (std::size_t v = 0; v < np; ++v)
+    out[v] = std::min(out[v], f[v]);
+  if (thickness)
+    *thickness = t;
   return out;
+}
+
+/// The voxel size h: p.VoxelSize, or the mean edge length of the input.
+double VoxelSizeOf(const InterfaceComplex& in, const Reference& R, const RemeshParameters& p)
+{
+  if (p.VoxelSize > 0)
+    return p.VoxelSize;
+  double sum = 0;
+  for (std::size_t t = 0; t < in.NumberOfTriangles(); ++t)
+    for (int k = 0; k < 3; ++k)
+      sum += std::sqrt(Dist2(R.X(in.Triangles[3 * t + k]), R.X(in.Triangles[3 * t + (k + 1) % 3])));
+  return sum / (3.0 * in.NumberOfTriangles());
+}
+
+/// The uniform grids (cell h) of the input's triangles and junction segments.
+void BuildGrids(const InterfaceComplex& in, Reference& R, double h)
+{
+  std::vector<double> boxes;
+  const std::size_t nt = in.NumberOfTriangles();
+  boxes.reserve(6 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    P3 lo = R.X(in.Triangles[3 * t]), hi = lo;
+    for (int k = 1; k < 3; ++k)
+    {
+      const P3 x = R.X(in.Triangles[3 * t + k]);
+      for (int q = 0; q < 3; ++q)
+      {
+        lo[q] = std::min(lo[q], x[q]);
+        hi[q] = std::max(hi[q], x[q]);
+      }
+    }
+    boxes.insert(boxes.end(), lo.begin(), lo.end());
+    boxes.insert(boxes.end(), hi.begin(), hi.end());
+  }
+  R.TriGrid.Build(boxes, h);
+  R.TriBoxes = boxes;
+  boxes.clear();
+  for (std::size_t s = 0; s < R.SegCurve.size(); ++s)
+  {
+    const P3 a = R.X(R.Segments[2 * s]), b = R.X(R.Segments[2 * s + 1]);
+    for (int q = 0; q < 3; ++q)
+      boxes.push_back(std::min(a[q], b[q]));
+    for (int q = 0; q < 3; ++q)
+      boxes.push_back(std::max(a[q], b[q]));
+  }
+  R.SegGrid.Build(boxes, h);
+  R.SegBoxes = boxes;
 }
 
 } // namespace
@@ -2023,50 +2237,9 @@ RemeshResult RemeshComplex(
   const InterfaceComplex input = c; // the reference every vertex is projected onto
   Reference R;
   Classify(input, R);
-  double h = p.VoxelSize;
-  if (!(h > 0))
-  {
-    double sum = 0;
-    for (std::size_t t = 0; t < input.NumberOfTriangles(); ++t)
-      for (int k = 0; k < 3; ++k)
-        sum += std::sqrt(
-          Dist2(R.X(input.Triangles[3 * t + k]), R.X(input.Triangles[3 * t + (k + 1) % 3])));
-    h = sum / (3.0 * input.NumberOfTriangles());
-  }
+  const double h = VoxelSizeOf(input, R, p);
   const double L = p.TargetEdgeLength * h;
-  {
-    std::vector<double> boxes;
-    const std::size_t nt = input.NumberOfTriangles();
-    boxes.reserve(6 * nt);
-    for (std::size_t t = 0; t < nt; ++t)
-    {
-      P3 lo = R.X(input.Triangles[3 * t]), hi = lo;
-      for (int k = 1; k < 3; ++k)
-      {
-        const P3 x = R.X(input.Triangles[3 * t + k]);
-        for (int q = 0; q < 3; ++q)
-        {
-          lo[q] = std::min(lo[q], x[q]);
-          hi[q] = std::max(hi[q], x[q]);
-        }
-      }
-      boxes.insert(boxes.end(), lo.begin(), lo.end());
-      boxes.insert(boxes.end(), hi.begin(), hi.end());
-    }
-    R.TriGrid.Build(boxes, h);
-    R.TriBoxes = boxes;
-    boxes.clear();
-    for (std::size_t s = 0; s < R.SegCurve.size(); ++s)
-    {
-      const P3 a = R.X(R.Segments[2 * s]), b = R.X(R.Segments[2 * s + 1]);
-      for (int q = 0; q < 3; ++q)
-        boxes.push_back(std::min(a[q], b[q]));
-      for (int q = 0; q < 3; ++q)
-        boxes.push_back(std::max(a[q], b[q]));
-    }
-    R.SegGrid.Build(boxes, h);
-    R.SegBoxes = boxes;
-  }
+  BuildGrids(input, R, h);
   for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
   {
     res.FixedVertices += R.Class[v] == Fixed;
@@ -2083,7 +2256,11 @@ RemeshResult RemeshComplex(
 
   std::vector<std::uint8_t> frozen(input.NumberOfPoints(), 0);
   if (p.Adaptive)
-    R.Sizing = SizingField(input, R, L);
+  {
+    PhaseTimer timer("remesh", "MM_REMESH_TIMING");
+    R.Sizing = SizingField(input, R, L, h);
+    timer.Lap("adaptive sizing");
+  }
   const std::vector<double>& sizing = R.Sizing;
   const int runs = 1 + std::max(0, p.IntersectionRetries);
   for (int run = 0; run < runs; ++run)
@@ -2301,6 +2478,24 @@ RemeshResult RemeshComplex(
   res.Valid = res.Failure.empty();
   ReportProgress(progress, 1.0);
   return res;
+}
+
+std::vector<double> AdaptiveEdgeLengths(
+  const InterfaceComplex& c, const RemeshParameters& p, std::vector<double>* thickness)
+{
+  if (c.NumberOfTriangles() == 0)
+    return std::vector<double>(c.NumberOfPoints(), p.TargetEdgeLength);
+  Reference R;
+  Classify(c, R);
+  const double h = VoxelSizeOf(c, R, p);
+  BuildGrids(c, R, h);
+  std::vector<double> s = SizingField(c, R, p.TargetEdgeLength * h, h, thickness);
+  for (double& x : s)
+    x /= h;
+  if (thickness)
+    for (double& x : *thickness)
+      x /= h;
+  return s;
 }
 
 } // namespace mm

@@ -61,9 +61,15 @@ struct RemeshParameters
 {
   /// Target edge length L, in voxels. Range [0.5, 100].
   double TargetEdgeLength = 2.0;
-  /// Adaptive edge length: TargetEdgeLength is the longest; where the input's radius of
-  /// curvature is below 4 L the local length shrinks as its square root, down to 0.4 L (see
-  /// SizingField in the .cxx). Curvature only: no local feature size (thin sheets).
+  /// Adaptive edge length (default off): TargetEdgeLength L is the longest; the local length
+  /// (per input vertex, see SizingField in the .cxx, AdaptiveEdgeLengths below) is the smaller of
+  /// - curvature: where the input's radius of curvature is below 4 L, L times the square root
+  ///   of radius / (4 L), down to 0.4 L;
+  /// - local feature size: half the thickness t measured at the vertex (rays along and against
+  ///   its normal to the first opposite wall of the material on each side: a sheet, a narrow
+  ///   gyrus, a gap), within [min(0.4 L, 1 voxel), L], so a sheet keeps ~3 edges around its rim.
+  /// Both smoothed over the vertex's ring three times (the feature size only downwards). The
+  /// fraction 1/2, the 4 L radius, the floors and the rays' reach (2 L) are fixed constants.
   bool Adaptive = false;
   /// Rounds of split / collapse / flip / relax. Range [1, 100].
   int Iterations = 5;
@@ -119,6 +125,15 @@ struct RemeshResult
  */
 RemeshResult RemeshComplex(
   InterfaceComplex& c, const RemeshParameters& p, const ProgressFunction& progress = {});
+
+/**
+ * The adaptive mode's local target length at every vertex of `c`, in voxels (what
+ * RemeshComplex uses with p.Adaptive; p's TargetEdgeLength and VoxelSize). `thickness`, when
+ * given, receives the local feature size measured at each vertex, in voxels (infinity where no
+ * opposite wall lies within 2 L). For tests and inspection.
+ */
+std::vector<double> AdaptiveEdgeLengths(
+  const InterfaceComplex& c, const RemeshParameters& p, std::vector<double>* thickness = nullptr);
 
 } // namespace mm
 

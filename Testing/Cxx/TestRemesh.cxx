@@ -14,6 +14,8 @@
 
 #include "Kernels/mmMeshChecks.h"
 #include "Kernels/mmParallel.h"
+#include "Kernels/mmRemesh.h"
+#include "mmVTKComplex.h"
 
 #include "vtkCellArray.h"
 #include "vtkConstrainedGeometricFlow.h"
@@ -480,6 +482,109 @@ TEST(Remesh, AdaptiveRefinesWhereCurved)
             << "\n";
   // Where the surface is flat the adaptive length is L, as the isotropic one.
   EXPECT_GT(faceEdge[1], 0.9 * faceEdge[0]);
+}
+
+// Adaptive and the local feature size (issue 15): a slab of material 2, 3 voxels thick and
+// 16 x 24 wide, against a block of material 1, 12 voxels thick. At L = 4 the slab's walls are
+// 3 voxels apart (2 to 4 after the flow), so its local length is at most half the thickness
+// measured at each vertex, while the middle of the block's top face (nearly flat, its opposite
+// wall 12 voxels away: beyond the rays' 2 L) keeps about L.
+// The remeshed slab has shorter edges than the block's face, and every guarantee holds.
+TEST(Remesh, AdaptiveFollowsFeatureSize)
+{
+  mmdata::LabelVolume v(34, 30, 18, 0);
+  Fill(v, 2, 16, 2, 28, 2, 14, 1); // the block: z 1.5 .. 13.5
+  Fill(v, 16, 32, 2, 28, 2, 5, 2); // the slab: z 1.5 .. 4.5, x 15.5 .. 31.5
+  auto img = ToImage(v);
+  const double L = 4.0;
+  Chain c(img, L);
+  c.Remesh->SetAdaptive(true);
+  vtkNew<mmtest::ErrorObserver> errors;
+  mmtest::Watch(c.Remesh, errors);
+  c.Remesh->Update();
+  EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+  ASSERT_TRUE(c.Remesh->GetValid());
+  CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0);
+
+  // The sizing on the flow's output (the remesh's input).
+  mm::InterfaceComplex complex;
+  mmComplexMapping mapping;
+  std::string error;
+  ASSERT_TRUE(mmMaterialsToComplex(c.Flow->GetOutput(), complex, mapping, error)) << error;
+  mm::RemeshParameters p;
+  p.TargetEdgeLength = L;
+  p.VoxelSize = mapping.VoxelSize;
+  p.Adaptive = true;
+  std::vector<double> thickness;
+  const std::vector<double> s = mm::AdaptiveEdgeLengths(complex, p, &thickness);
+  ASSERT_EQ(s.size(), complex.NumberOfPoints());
+  const double floor = std::min(0.4 * L, 1.0);
+  double slabMax = 0, faceMin = 1e300;
+  int slabN = 0, faceN = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+  {
+    const double* x = &complex.Points[3 * i];
+    EXPECT_GE(s[i], floor - 1e-12);
+    EXPECT_LE(s[i], L + 1e-12);
+    if (std::isfinite(thickness[i]))
+    {
+      EXPECT_LE(s[i], std::max(floor, 0.5 * thickness[i]) + 1e-12) << "at vertex " << i;
+    }
+    // The slab's walls, away from its rim and from the block.
+    if (x[0] > 19 && x[0] < 28 && x[1] > 6 && x[1] < 24 &&
+      (std::fabs(x[2] - 1.5) < 0.3 || std::fabs(x[2] - 4.5) < 0.3))
+    {
+      ++slabN;
+      EXPECT_GT(thickness[i], 2.0); // each wall between its voxel centres: z 1 .. 2, 4 .. 5
+      EXPECT_LT(thickness[i], 4.0);
+      slabMax = std::max(slabMax, s[i]);
+    }
+    // The middle of the block's top face.
+    if (x[0] > 5 && x[0] < 12 && x[1] > 9 && x[1] < 21 && std::fabs(x[2] - 13.5) < 0.3)
+    {
+      ++faceN;
+      faceMin = std::min(faceMin, s[i]);
+      EXPECT_FALSE(std::isfinite(thickness[i])) << "no wall within 2 L";
+    }
+  }
+  std::cout << "  slab: " << slabN << " vertices, longest local length " << slabMax
+            << "; block face: " << faceN << " vertices, shortest " << faceMin << "\n";
+  ASSERT_GT(slabN, 50);
+  ASSERT_GT(faceN, 20);
+  EXPECT_LE(slabMax, 0.5 * 4.0);
+  EXPECT_GE(faceMin, 0.9 * L); // the flow's face is not quite flat: curvature alone
+
+  // The remesh follows it: the slab's mean edge well below the block face's.
+  auto meanEdge = [&](auto inside)
+  {
+    double sum = 0;
+    int n = 0;
+    for (const Mesh& m : Meshes(c.Remesh->GetOutput()))
+      for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+      {
+        P3 g{ 0, 0, 0 };
+        for (int k = 0; k < 3; ++k)
+          for (int i = 0; i < 3; ++i)
+            g[i] += At(m, m.Triangles[3 * t + k])[i] / 3;
+        if (!inside(g))
+          continue;
+        for (int k = 0; k < 3; ++k)
+        {
+          const P3 a = At(m, m.Triangles[3 * t + k]), b = At(m, m.Triangles[3 * t + (k + 1) % 3]);
+          sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+            (a[2] - b[2]) * (a[2] - b[2]));
+          ++n;
+        }
+      }
+    return n ? sum / n : 0.0;
+  };
+  const double slabEdge = meanEdge(
+    [](const P3& g) { return g[0] > 19 && g[0] < 28 && g[1] > 6 && g[1] < 24 && g[2] < 5.5; });
+  const double faceEdge = meanEdge(
+    [](const P3& g) { return g[0] > 4 && g[0] < 13 && g[1] > 8 && g[1] < 22 && g[2] > 13; });
+  std::cout << "  mean remeshed edge: slab " << slabEdge << ", block face " << faceEdge << "\n";
+  EXPECT_GT(slabEdge, 0);
+  EXPECT_LT(slabEdge, 0.6 * faceEdge);
 }
 
 /// Winding number of closed mesh m around q (solid angles of its triangles, Van Oosterom and
