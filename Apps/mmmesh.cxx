@@ -57,6 +57,7 @@ const char* Usage =
   "                       edge length L voxels (0.5 to 100; default: no remeshing)\n"
   "  --adaptive           with --edge-length: local edge lengths follow curvature (L the\n"
   "                       longest, down to 0.4 L where the radius of curvature is small)\n"
+  "                       and thickness (at most half of it on thin sheets and gaps)\n"
   "  --no-cure            skip the tiny-region and non-manifold cures\n"
   "  --background L       background label (default 0)\n"
   "  --format F           per-material file format for a directory OUTPUT: vtp|stl|ply|obj;\n"

@@ -39,8 +39,6 @@
  *
  * Serial and deterministic (the same bytes for any thread count); progress and abort.
  *
- * @warning Adaptive sizing follows curvature only (no local feature size for thin sheets).
- *
  * @sa vtkConstrainedGeometricFlow vtkMultiMaterialMeshQuality
  */
 #ifndef vtkMultiMaterialRemesh_h
@@ -64,9 +62,11 @@ public:
   ///@}
 
   ///@{
-  /// Adaptive edge length: TargetEdgeLength is the longest; where the input's radius of
-  /// curvature is below 4 TargetEdgeLength the local length shrinks as its square root, down
-  /// to 0.4 TargetEdgeLength. Default off.
+  /// Adaptive edge length: TargetEdgeLength L is the longest; the local length follows
+  /// curvature (where the input's radius of curvature is below 4 L it shrinks as its square
+  /// root, down to 0.4 L) and the local feature size (at most half the thickness of the
+  /// material on either side, found by rays to its opposite wall: thin sheets, narrow gyri,
+  /// gaps; not below min(0.4 L, 1 voxel)). Default off. See mm::RemeshParameters::Adaptive.
   vtkSetMacro(Adaptive, bool);
   vtkGetMacro(Adaptive, bool);
   vtkBooleanMacro(Adaptive, bool);

@@ -174,7 +174,7 @@
       </DoubleVectorProperty>
       <IntVectorProperty name="Adaptive" label="Adaptive" command="SetAdaptive" number_of_elements="1" default_values="0">
         <BooleanDomain name="bool" />
-        <Documentation>Local edge lengths follow curvature: Target Edge Length is the longest; where the radius of curvature is below 4 times it the length shrinks as its square root, down to 0.4 times it.</Documentation>
+        <Documentation>Local edge lengths follow curvature: Target Edge Length is the longest; where the radius of curvature is below 4 times it the length shrinks as its square root, down to 0.4 times it; and at most half the local thickness (thin sheets, narrow gyri, gaps: the distance to the material's opposite wall), down to the smaller of 0.4 times it and one voxel.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfIterations" label="Number Of Iterations" command="SetNumberOfIterations" number_of_elements="1" default_values="5" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="100" />
