@@ -840,23 +840,24 @@ struct Remesher
   }
 
   //------------------------------------------------------------------ edges of the mesh
+  /// Every edge (a, b), a < b, sorted: each vertex's larger neighbours in vertex order (no
+  /// global sort).
   void Edges(std::vector<std::pair<std::int32_t, std::int32_t>>& out) const
   {
     out.clear();
-    for (std::size_t t = 0; t < TAlive.size(); ++t)
+    std::vector<std::int32_t>& nb = EdgeScratch;
+    for (std::size_t v = 0; v < VT.size(); ++v)
     {
-      if (!TAlive[t])
+      if (VT[v].empty())
         continue;
-      const std::int32_t* q = &T[3 * t];
-      for (int k = 0; k < 3; ++k)
-      {
-        const std::int32_t a = q[k], b = q[(k + 1) % 3];
-        out.emplace_back(std::min(a, b), std::max(a, b));
-      }
+      const std::int32_t a = static_cast<std::int32_t>(v);
+      Neighbours(a, nb);
+      for (const std::int32_t b : nb)
+        if (b > a)
+          out.emplace_back(a, b);
     }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
   }
+  mutable std::vector<std::int32_t> EdgeScratch;
 
   //------------------------------------------------------------------ split
   bool Split(std::int32_t a, std::int32_t b)
