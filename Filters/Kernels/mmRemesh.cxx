@@ -388,7 +388,16 @@ struct Reference
   {
     d2 = std::numeric_limits<double>::max();
     bool found = false;
-    for (double r = 0.25 * grid.Cell;; r *= 2)
+    double r0 = 0.25 * grid.Cell;
+    // A starting item (a hint, *item >= 0): its distance bounds the search from the start.
+    if (item && *item >= 0 && keep(*item))
+    {
+      out = closest(*item);
+      d2 = Dist2(p, out);
+      found = true;
+      r0 = std::min(r0, std::sqrt(d2));
+    }
+    for (double r = r0;; r *= 2)
     {
       const double rr = std::min(r, radius);
       grid.Box(p, rr,
@@ -409,6 +418,8 @@ struct Reference
         });
       if ((found && d2 <= rr * rr) || rr >= radius)
         break;
+      if (!(r > 0))
+        r = 0.25 * grid.Cell; // a hint at distance 0: found, d2 = 0 <= 0 ended above
     }
     return found && d2 <= radius * radius;
   }
@@ -493,6 +504,9 @@ struct Remesher
   }
   std::vector<std::uint8_t> CollapseDirty; // ring changed since the last collapse phase
   std::vector<std::int32_t> Origin;        // input vertex id, -1 for new vertices
+  /// Patch vertices: an input triangle of their patch near them (the last projection's), the
+  /// start of the next projection's search; -1 for the others.
+  std::vector<std::int32_t> Hint;
   std::vector<std::int32_t> T, TPatch;
   std::vector<std::uint8_t> TAlive;
   std::vector<P3> TRef;
@@ -544,6 +558,10 @@ struct Remesher
     for (std::size_t t = 0; t < nt; ++t)
       for (int k = 0; k < 3; ++k)
         VT[T[3 * t + k]].push_back(static_cast<std::int32_t>(t));
+    Hint.assign(np, -1);
+    for (std::size_t v = 0; v < np; ++v)
+      if (Cls[v] == Surface && !VT[v].empty())
+        Hint[v] = VT[v][0];
     PatchTriangles.assign(R.PatchPairs.size(), 0);
     for (std::size_t t = 0; t < nt; ++t)
       ++PatchTriangles[TPatch[t]];
@@ -590,13 +608,15 @@ struct Remesher
   }
 
   /// Project x onto the input where vertex class / id says it belongs.
-  bool Project(std::uint8_t cls, std::int32_t id, const P3& x, P3& out) const
+  /// `hint` (patch vertices; may be null): an input triangle near x, updated to the nearest.
+  bool Project(std::uint8_t cls, std::int32_t id, const P3& x, P3& out,
+    std::int32_t* hint = nullptr) const
   {
     const double radius = 2 * L + H;
     if (cls == Surface)
     {
       double d2;
-      return R.NearestOnPatch(x, id, radius, out, d2);
+      return R.NearestOnPatch(x, id, radius, out, d2, hint);
     }
     if (cls == Curve)
       return R.NearestOnCurve(x, id, radius, out);
@@ -883,7 +903,8 @@ struct Remesher
       id = TPatch[e[0]];
     }
     P3 m;
-    if (!Project(cls, id, Scale(Add(X(a), X(b)), 0.5), m))
+    std::int32_t hint = cls == Surface ? Hint[a] : -1;
+    if (!Project(cls, id, Scale(Add(X(a), X(b)), 0.5), m, &hint))
       return false;
     std::vector<Candidate> cands;
     for (const std::int32_t t : e)
@@ -935,6 +956,7 @@ struct Remesher
     CollapseDirty.push_back(1);
     Frozen.push_back(0);
     Origin.push_back(-1);
+    Hint.push_back(cls == Surface ? hint : -1);
     VT.emplace_back();
     for (const std::int32_t t : e)
     {
@@ -1167,10 +1189,15 @@ struct Remesher
     // the voxel-centre guard, the midpoint offset along the normal (a vertex may sit up to
     // MaximumDistance off the input: the chord then wraps the centre instead of cutting it).
     P3 m;
-    const bool projected = Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m);
+    std::int32_t hint = Cls[a] == Surface ? Hint[a] : -1;
+    const bool projected = Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m, &hint);
     const std::int64_t refusals = Centres.Rejected;
     if (projected && Collapse(a, b, m))
+    {
+      if (hint >= 0)
+        Hint[b] = hint;
       return true;
+    }
     if (Collapse(a, b, X(b)) || Collapse(b, a, X(a)))
       return true;
     // Then a quarter of the way from either end, on the input.
@@ -1178,7 +1205,9 @@ struct Remesher
       for (const double w : { 0.25, 0.75 })
       {
         P3 y;
-        if (Project(Cls[a], Id[a], Add(Scale(X(a), w), Scale(X(b), 1 - w)), y) && Collapse(a, b, y))
+        std::int32_t h = hint;
+        if (Project(Cls[a], Id[a], Add(Scale(X(a), w), Scale(X(b), 1 - w)), y, &h) &&
+          Collapse(a, b, y))
           return true;
       }
     if (projected && Cls[a] == Surface && Centres.Rejected > refusals)
@@ -1323,17 +1352,20 @@ struct Remesher
     const std::array<double, 4> offsets = Offsets();
     P3 projected{ 0, 0, 0 };
     bool hasProjected = false;
+    std::int32_t h = -1, projectedHint = -1;
     for (std::size_t c = 0; c < 2 + offsets.size(); ++c)
     {
       P3 y;
       if (c < 2)
       {
-        if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), c == 0 ? 1.0 : 0.5)), y))
+        h = Cls[v] == Surface ? Hint[v] : -1;
+        if (!Project(Cls[v], Id[v], Add(x, Scale(Sub(target, x), c == 0 ? 1.0 : 0.5)), y, &h))
           continue;
         if (c == 0)
         {
           projected = y;
           hasProjected = true;
+          projectedHint = h;
         }
       }
       else
@@ -1341,12 +1373,17 @@ struct Remesher
         if (!hasProjected || Cls[v] != Surface || Centres.Rejected == refusalsBefore)
           return false;
         y = Add(projected, Scale(n, offsets[c - 2]));
+        h = projectedHint;
       }
       // A vertex whose full move is under 2 % of L is relaxed already.
       if (Dist2(x, y) < (c == 0 ? 4e-4 : 1e-12) * L * L)
         return false;
       if (MoveTo(v, y, oldMin))
+      {
+        if (h >= 0)
+          Hint[v] = h;
         return true;
+      }
     }
     return false;
   }
@@ -1444,8 +1481,12 @@ struct Remesher
     for (std::size_t i = 0; i < ranked.size() && i < 4; ++i)
     {
       P3 y;
-      if (Project(Surface, Id[v], ranked[i].second, y) && MoveTo(v, y, oldMin))
+      std::int32_t h = Hint[v];
+      if (Project(Surface, Id[v], ranked[i].second, y, &h) && MoveTo(v, y, oldMin))
+      {
+        Hint[v] = h;
         return true;
+      }
     }
     return false;
   }
