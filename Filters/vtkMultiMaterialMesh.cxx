@@ -242,6 +242,7 @@ int vtkMultiMaterialMesh::RequestData(
     {
       this->RemeshFilter->SetInputData(meshes);
       this->RemeshFilter->SetTargetEdgeLength(std::max(0.5, this->RemeshEdgeLength));
+      this->RemeshFilter->SetAdaptive(this->RemeshAdaptive);
       this->RemeshFilter->SetBackgroundLabel(this->BackgroundLabel);
       if (!this->RunStage(this->RemeshFilter, 0.7, 0.95, this->RemeshTime, piece, pieces))
         return this->GetAbortExecute() ? 1 : 0;
@@ -268,6 +269,7 @@ void vtkMultiMaterialMesh::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Smooth: " << this->Smooth << "\n";
   os << indent << "ComputeQuality: " << this->ComputeQuality << "\n";
   os << indent << "RemeshEdgeLength: " << this->RemeshEdgeLength << "\n";
+  os << indent << "RemeshAdaptive: " << this->RemeshAdaptive << "\n";
   os << indent << "RemeshTime: " << this->RemeshTime << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "CureTime: " << this->CureTime << "\n";

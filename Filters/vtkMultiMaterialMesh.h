@@ -25,7 +25,7 @@
  *
  * With RemeshEdgeLength > 0 (and Smooth on) the flow's output is then remeshed by
  * vtkMultiMaterialRemesh (GetRemeshFilter()) and port 0 holds its output (rebuilt blocks, same
- * structure), port 2 its quality.
+ * structure), port 2 its quality; RemeshAdaptive turns on its adaptive edge length.
  *
  * A stage's error is reported as this filter's error with the stage's message; abort and
  * progress are passed through (the cures 0-30 %, partition 30-45 %, flow 45-95 %; with the
@@ -100,6 +100,17 @@ public:
   ///@}
 
   ///@{
+  /// With RemeshEdgeLength > 0: the remesh's adaptive edge length (vtkMultiMaterialRemesh's
+  /// Adaptive: RemeshEdgeLength is the longest, the local length follows curvature and local
+  /// feature size; `mmmesh --edge-length L --adaptive`). Ignored when RemeshEdgeLength is 0.
+  /// Default off. Like RemeshEdgeLength, it is set on GetRemeshFilter() at every execution,
+  /// which overrides that filter's own Adaptive.
+  vtkSetMacro(RemeshAdaptive, bool);
+  vtkGetMacro(RemeshAdaptive, bool);
+  vtkBooleanMacro(RemeshAdaptive, bool);
+  ///@}
+
+  ///@{
   /// Fill output port 2 with the quality table. Default on.
   vtkSetMacro(ComputeQuality, bool);
   vtkGetMacro(ComputeQuality, bool);
@@ -169,6 +180,7 @@ protected:
   bool Smooth = true;
   bool ComputeQuality = true;
   double RemeshEdgeLength = 0;
+  bool RemeshAdaptive = false;
   vtkTypeInt64 BackgroundLabel = 0;
   double CureTime = 0;
   double PartitionTime = 0;

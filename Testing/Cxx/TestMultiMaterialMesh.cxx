@@ -4,7 +4,8 @@
 // vtkMultiMaterialMeshQuality chained by hand with the same parameters (defaults, stage
 // parameters set through the owned filters, cell-data labels chosen by name, no cure, no flow);
 // a stage parameter changed through the owned filter re-executes it, nothing else does; a
-// stage's error is the filter's error.
+// stage's error is the filter's error. With RemeshEdgeLength (and RemeshAdaptive) the chain
+// ends in vtkMultiMaterialRemesh (with Adaptive).
 #include "mmPhantoms.h"
 #include "mmSnapshot.h"
 #include "mmTestHelpers.h"
@@ -18,6 +19,7 @@
 #include "vtkMultiMaterialMesh.h"
 #include "vtkMultiMaterialMeshQuality.h"
 #include "vtkMultiMaterialPartition.h"
+#include "vtkMultiMaterialRemesh.h"
 #include "vtkNew.h"
 #include "vtkNonManifoldCure.h"
 #include "vtkPolyData.h"
@@ -63,6 +65,8 @@ void AddTable(Snapshot& s, vtkTable* t)
 struct ChainSetup
 {
   bool Cure = true, Smooth = true;
+  double RemeshEdgeLength = 0; // > 0: vtkMultiMaterialRemesh on the flow's output
+  bool RemeshAdaptive = false; // its Adaptive
   std::function<void(vtkNonManifoldCure*)> CureSetup = [](vtkNonManifoldCure*) {};
   std::function<void(vtkConstrainedGeometricFlow*)> FlowSetup = [](vtkConstrainedGeometricFlow*) {};
   std::function<void(vtkAlgorithm*)> Select = [](vtkAlgorithm*) {};
@@ -85,14 +89,19 @@ Snapshot Chain(vtkImageData* image, const ChainSetup& s)
   vtkNew<vtkConstrainedGeometricFlow> flow;
   flow->SetInputConnection(part->GetOutputPort(0));
   s.FlowSetup(flow);
+  vtkNew<vtkMultiMaterialRemesh> remesh;
+  remesh->SetInputConnection(flow->GetOutputPort());
+  remesh->SetTargetEdgeLength(s.RemeshEdgeLength);
+  remesh->SetAdaptive(s.RemeshAdaptive);
+  const bool remeshed = s.Smooth && s.RemeshEdgeLength > 0;
+  vtkAlgorithm* last = remeshed ? static_cast<vtkAlgorithm*>(remesh)
+    : s.Smooth                  ? static_cast<vtkAlgorithm*>(flow)
+                                : static_cast<vtkAlgorithm*>(part);
   vtkNew<vtkMultiMaterialMeshQuality> quality;
-  if (s.Smooth)
-    quality->SetInputConnection(flow->GetOutputPort());
-  else
-    quality->SetInputConnection(part->GetOutputPort(0));
+  quality->SetInputConnection(last->GetOutputPort(0));
   quality->Update();
   Snapshot snap;
-  snap.AddBlocks(s.Smooth ? flow->GetOutput() : part->GetOutput(0));
+  snap.AddBlocks(vtkMultiBlockDataSet::SafeDownCast(last->GetOutputDataObject(0)));
   vtkImageData* labels = s.Cure ? cure->GetOutput() : image;
   snap.Add("labels", labels->GetPointData()->GetScalars());
   snap.Add("cell labels", labels->GetCellData()->GetScalars());
@@ -112,6 +121,16 @@ Snapshot OneClick(vtkMultiMaterialMesh* mesh)
   snap.AddAttributes("labels field data", labels->GetFieldData(), false);
   AddTable(snap, mesh->GetQuality());
   return snap;
+}
+
+/// The number of triangles in all blocks.
+vtkIdType Triangles(vtkMultiBlockDataSet* mb)
+{
+  vtkIdType n = 0;
+  for (unsigned b = 0; b < mb->GetNumberOfBlocks(); ++b)
+    if (vtkPolyData* pd = vtkPolyData::SafeDownCast(mb->GetBlock(b)))
+      n += pd->GetNumberOfPolys();
+  return n;
 }
 } // namespace
 
@@ -172,6 +191,64 @@ TEST(MultiMaterialMesh, StageParametersByComposition)
   EXPECT_EQ(mesh->GetCureFilter()->GetMinimumRegionSize(), 9);
   mesh->IncludeBackgroundOn();
   EXPECT_TRUE(mesh->GetPartitionFilter()->GetIncludeBackground());
+}
+
+// Issue 15: RemeshAdaptive (with RemeshEdgeLength) is the chain ending in vtkMultiMaterialRemesh
+// with Adaptive on, byte for byte (blocks and quality table). On a ball of radius 3.5 (radius of
+// curvature under 4 L) at L = 3 the adaptive remesh gives at least 20 % more triangles than the
+// isotropic one. Toggling it re-executes, nothing else does; without RemeshEdgeLength it
+// changes nothing.
+TEST(MultiMaterialMesh, RemeshAdaptive)
+{
+  const mmdata::LabelVolume v = mmdata::Sphere(14, 3.5);
+  auto image = mmtest::MakeImage(v.Dims, mmtest::ImageGeometry(), mmtest::MakeIntLabels(v, "m"));
+  ChainSetup s;
+  const Snapshot flowOnly = Chain(image, s);
+  s.RemeshEdgeLength = 3.0;
+  const Snapshot isotropic = Chain(image, s);
+  s.RemeshAdaptive = true;
+  const Snapshot adaptive = Chain(image, s);
+  ASSERT_NE(FirstDifference(isotropic, adaptive), "") << "Adaptive changes nothing here";
+
+  vtkNew<vtkMultiMaterialMesh> mesh;
+  mesh->SetInputData(image);
+  EXPECT_FALSE(mesh->GetRemeshAdaptive()) << "default off";
+  mesh->RemeshAdaptiveOn(); // without RemeshEdgeLength: ignored
+  EXPECT_EQ(FirstDifference(flowOnly, OneClick(mesh)), "");
+  EXPECT_EQ(mesh->GetRemeshTime(), 0.0);
+  mesh->RemeshAdaptiveOff();
+  mesh->SetRemeshEdgeLength(3.0);
+  EXPECT_EQ(FirstDifference(isotropic, OneClick(mesh)), "");
+  const vtkIdType isotropicTriangles = Triangles(mesh->GetOutput());
+  EXPECT_FALSE(mesh->GetRemeshFilter()->GetAdaptive());
+
+  vtkNew<mmtest::ErrorObserver> errors;
+  mmtest::Watch(mesh, errors);
+  const vtkMTimeType before = mesh->GetMTime();
+  mesh->RemeshAdaptiveOn();
+  EXPECT_GT(mesh->GetMTime(), before);
+  EXPECT_EQ(FirstDifference(adaptive, OneClick(mesh)), "");
+  EXPECT_EQ(errors->Errors, 0) << errors->ErrorText;
+  EXPECT_TRUE(mesh->GetRemeshFilter()->GetAdaptive());
+  EXPECT_TRUE(mesh->GetRemeshFilter()->GetValid());
+  EXPECT_GT(mesh->GetRemeshTime(), 0.0);
+  const vtkIdType adaptiveTriangles = Triangles(mesh->GetOutput());
+  std::cout << "  ball at L = 3: " << isotropicTriangles << " triangles isotropic, "
+            << adaptiveTriangles << " adaptive\n";
+  EXPECT_GT(adaptiveTriangles, isotropicTriangles * 6 / 5) << "at least 20 % more triangles";
+  EXPECT_EQ(mesh->GetQuality()->GetNumberOfRows(), 1);
+
+  // Up to date: no re-execution (setting the remesh filter's Adaptive is not a change).
+  const vtkMTimeType executed = mesh->GetOutput()->GetMTime();
+  mesh->Update();
+  EXPECT_EQ(mesh->GetOutput()->GetMTime(), executed) << "re-executed without a change";
+  mesh->SetRemeshAdaptive(true); // the same value: no change either
+  mesh->Update();
+  EXPECT_EQ(mesh->GetOutput()->GetMTime(), executed) << "re-executed without a change";
+
+  mesh->RemeshAdaptiveOff();
+  EXPECT_EQ(FirstDifference(isotropic, OneClick(mesh)), "") << "back to isotropic";
+  EXPECT_GT(mesh->GetOutput()->GetMTime(), executed);
 }
 
 TEST(MultiMaterialMesh, CellLabelsByNameNoCureNoFlow)
