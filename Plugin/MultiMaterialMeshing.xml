@@ -238,6 +238,10 @@
         <DoubleRangeDomain name="range" min="0.0" max="100.0" />
         <Documentation>Remesh the smoothed meshes (Multi-Material Remesh) toward this edge length in voxels: fewer, well-shaped triangles, interfaces still shared. 0 (default): no remeshing. Needs Smooth.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="RemeshAdaptive" label="Remesh Adaptive" command="SetRemeshAdaptive" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>With Remesh Edge Length above 0: the remesh's adaptive edge length (Multi-Material Remesh's Adaptive): Remesh Edge Length is the longest, the local length follows curvature (shorter where the radius of curvature is below 4 times it, down to 0.4 times it) and local feature size (at most half the local thickness, down to the smaller of 0.4 times it and one voxel). Default off; ignored without remeshing.</Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="LabelTableFileName" label="Label Table File Name" command="SetLabelTableFileName" number_of_elements="1" default_values="">
         <FileListDomain name="files" />
         <Documentation>Optional label table naming and colouring the materials: MRIcron names (ID NAME ...), MRIcron .lut (768 bytes), ITK-SNAP label descriptions, FreeSurfer or 3D Slicer colour tables (ID NAME R G B A); several files separated by ';' (e.g. aal.nii.txt;aal.nii.lut). Blocks are named after the labels and get field data LabelName and Color (RGB 0-255). A bad table warns and never stops the meshing. Empty: none.</Documentation>

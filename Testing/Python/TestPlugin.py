@@ -56,6 +56,36 @@ q1 = MultiMaterialMeshQuality(Input=chain)
 q1.UpdatePipeline()
 check(servermanager.Fetch(q1), 4)
 assert servermanager.Fetch(chain).GetNumberOfBlocks() == 4
+
+
+# Issue 15: the one-click filter's remesh, adaptive through one property (off by default):
+# each wedge of the ball (radius 9.6 voxels, under 4 L) gets more triangles than the isotropic
+# remesh gives it at the same Remesh Edge Length (118, 172, 124 -> 140, 216, 142 at L = 4; the
+# 4-voxel cube is not compared: the isotropic remesh keeps its input surface there), and the
+# four materials stay closed.
+def wedge_triangles(source):
+    mb = servermanager.Fetch(source)
+    counts = {}
+    for b in range(mb.GetNumberOfBlocks()):
+        label = int(mb.GetBlock(b).GetFieldData().GetArray('Label').GetTuple1(0))
+        counts[label] = mb.GetBlock(b).GetNumberOfCells()
+    return [counts[label] for label in (1, 2, 3)]
+
+
+oneclick = MultiMaterialMesh(Input=src, MinimumRegionSize=8, NumberOfIterations=10)
+oneclick.Labels = ['POINTS', 'labels']  # the default here is stale: ['ROWS', 'BoundaryEdges']
+assert oneclick.RemeshEdgeLength == 0 and oneclick.RemeshAdaptive == 0
+oneclick.RemeshEdgeLength = 4.0
+oneclick.UpdatePipeline()
+isotropic = wedge_triangles(oneclick)
+oneclick.RemeshAdaptive = 1
+oneclick.UpdatePipeline()
+adaptive = wedge_triangles(oneclick)
+assert all(a > i for a, i in zip(adaptive, isotropic)), (isotropic, adaptive)
+assert sum(adaptive) > 1.1 * sum(isotropic), (isotropic, adaptive)
+check(servermanager.Fetch(MultiMaterialMeshQuality(Input=oneclick)), 4)
+print('one-click remesh at L = 4, the wedges: %s triangles isotropic, %s adaptive'
+      % (isotropic, adaptive))
 # The label property lists integral arrays only, so a float array that is the active scalars
 # is neither listed nor the default.
 from vtkmodules.vtkCommonCore import vtkFloatArray  # noqa: E402
