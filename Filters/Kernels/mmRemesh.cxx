@@ -1104,20 +1104,7 @@ struct Remesher
           return Reject(3);
       }
     }
-    {
-      std::vector<NewTriangle>& added = CS.Added;
-      added.clear();
-      for (const std::int32_t t : changed)
-      {
-        NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
-        for (auto& v : n.V)
-          if (v == a)
-            v = b;
-        added.push_back(n);
-      }
-      if (Folds(old, added, pos))
-        return Reject(8);
-    }
+    // (Before the fold guard: it refuses about 7 times as often and costs half as much.)
     // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
     // triangles of b but the edge's, which are flat by then).
     if (Centres.On)
@@ -1134,6 +1121,20 @@ struct Remesher
             AddTet(tets, sides, t, x);
       if (Centres.Sweeps(tets, sides))
         return Reject(7);
+    }
+    {
+      std::vector<NewTriangle>& added = CS.Added;
+      added.clear();
+      for (const std::int32_t t : changed)
+      {
+        NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
+        for (auto& v : n.V)
+          if (v == a)
+            v = b;
+        added.push_back(n);
+      }
+      if (Folds(old, added, pos))
+        return Reject(8);
     }
     // No triangle may become a copy of another.
     for (const std::int32_t t : VT[a])
@@ -1401,14 +1402,7 @@ struct Remesher
     }
     if (!Acceptable(cands, oldMin, OpGuard))
       return false;
-    {
-      std::vector<NewTriangle>& added = CS.Added;
-      added.clear();
-      for (const std::int32_t t : VT[v])
-        added.push_back({ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] });
-      if (Folds(VT[v], added, [&](std::int32_t u) { return u == v ? y : X(u); }))
-        return false;
-    }
+    // The voxel-centre guard before the fold guard (cheaper, and refuses more often).
     if (Centres.On)
     {
       std::vector<P3>& tets = CS.Tets;
@@ -1418,6 +1412,14 @@ struct Remesher
       for (const std::int32_t t : VT[v])
         AddTet(tets, sides, t, y);
       if (Centres.Sweeps(tets, sides))
+        return false;
+    }
+    {
+      std::vector<NewTriangle>& added = CS.Added;
+      added.clear();
+      for (const std::int32_t t : VT[v])
+        added.push_back({ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] });
+      if (Folds(VT[v], added, [&](std::int32_t u) { return u == v ? y : X(u); }))
         return false;
     }
     SetX(v, y);
