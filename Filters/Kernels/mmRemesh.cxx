@@ -1590,16 +1590,17 @@ struct Remesher
       timer.Lap(("flip, centre refusals " + std::to_string(Centres.Rejected)).c_str());
       if (!report(3))
         return false;
-      // Tangential relaxation with projection, of the vertices whose ring changed since they
-      // were last tried (all of them in the first round).
-      for (int pass = 0; pass < 2; ++pass)
-        for (std::size_t v = 0; v < VAlive.size(); ++v)
-          if (VAlive[v] && Dirty[v])
-          {
-            Dirty[v] = 0;
-            if (Relax(static_cast<std::int32_t>(v)))
-              ++Res.Relaxations;
-          }
+      // Tangential relaxation with projection, one pass over the vertices whose ring changed
+      // since they were last tried (all of them in the first round). A second pass gave the
+      // same fidelity on the phantoms (mean 3.17 degrees over the ten at L = 2 either way) for
+      // 8 % more time on Brodmann.
+      for (std::size_t v = 0; v < VAlive.size(); ++v)
+        if (VAlive[v] && Dirty[v])
+        {
+          Dirty[v] = 0;
+          if (Relax(static_cast<std::int32_t>(v)))
+            ++Res.Relaxations;
+        }
       timer.Lap(("relax, centre refusals " + std::to_string(Centres.Rejected)).c_str());
     }
     // Clean-up toward QualityTarget: each triangle below it gets, in turn, flips of its
