@@ -19,6 +19,17 @@
 
 #include <algorithm>
 
+bool mmSelectsPointOrCellData(vtkAlgorithm* self)
+{
+  vtkInformation* request = self->GetInputArrayInformation(0);
+  if (!request || !request->Has(vtkDataObject::FIELD_ASSOCIATION()))
+    return true;
+  const int a = request->Get(vtkDataObject::FIELD_ASSOCIATION());
+  return a == vtkDataObject::FIELD_ASSOCIATION_POINTS ||
+    a == vtkDataObject::FIELD_ASSOCIATION_CELLS ||
+    a == vtkDataObject::FIELD_ASSOCIATION_POINTS_THEN_CELLS;
+}
+
 bool mmGetSelectedLabels(vtkAlgorithm* self, vtkDataArray* array, int association,
   vtkImageData* image, long long backgroundLabel, mmLabelField& field, std::string& error)
 {

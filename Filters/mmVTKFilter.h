@@ -22,6 +22,15 @@ class vtkInformationVector;
 struct mmLabelField;
 
 /**
+ * Whether `self`'s SetInputArrayToProcess(0, ...) asks for point or cell data (or names no
+ * association): only then may the filter call GetInputArrayToProcess on an image. Another
+ * association (a stale ParaView default such as ROWS, 'BoundaryEdges', from a table filter)
+ * would make VTK raise an error there; the filter passes a null array instead and
+ * mmGetSelectedLabels falls back to the obvious label array with a warning.
+ */
+bool mmSelectsPointOrCellData(vtkAlgorithm* self);
+
+/**
  * The labels of `image` chosen by `self`'s SetInputArrayToProcess(0, ...): `array` and
  * `association` are what `self->GetInputArrayToProcess(0, inputVector, association)` returned
  * (protected in vtkAlgorithm, so the filter fetches them), the requested name comes from

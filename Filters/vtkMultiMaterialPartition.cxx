@@ -99,7 +99,9 @@ int vtkMultiMaterialPartition::RequestData(
   mmLabelField field;
   std::string error;
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkDataArray* array = mmSelectsPointOrCellData(this)
+    ? this->GetInputArrayToProcess(0, inputVector, association)
+    : nullptr;
   if (!mmGetSelectedLabels(this, array, association, input, this->BackgroundLabel, field, error))
   {
     vtkErrorMacro(<< error);

@@ -57,7 +57,9 @@ int vtkNonManifoldCure::RequestData(
   p.NonManifold.JoinLoops = this->JoinLoops;
   p.NonManifold.MaximumLoops = this->MaximumLoops;
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkDataArray* array = mmSelectsPointOrCellData(this)
+    ? this->GetInputArrayToProcess(0, inputVector, association)
+    : nullptr;
   mm::CureResult r;
   const char* text = p.CureTinyRegions ? "Tiny-region and non-manifold cures" : "Non-manifold cure";
   const int status = mmCureRequest(

@@ -47,7 +47,9 @@ int vtkTinyRegionCure::RequestData(
   p.Tiny.MinimumRegionSize = this->MinimumRegionSize;
   p.Tiny.KeepLargestRegion = this->KeepLargestRegion;
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkDataArray* array = mmSelectsPointOrCellData(this)
+    ? this->GetInputArrayToProcess(0, inputVector, association)
+    : nullptr;
   mm::CureResult r;
   const int status = mmCureRequest(this, array, association, inputVector, outputVector,
     this->BackgroundLabel, p, "Tiny-region cure", r);

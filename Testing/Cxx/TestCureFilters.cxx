@@ -628,9 +628,9 @@ TEST(CureFilters, MissingScalarsAreAnError)
 }
 
 // Issue 16 item 6: a selection that names no label array of the input (ParaView's stale
-// property default 'GlobalIds', a float array) falls back to the obvious label array and says
-// so in a warning: the active integral scalars, else the only integral array. Without such an
-// array it stays an error: nothing is cured silently.
+// property defaults 'GlobalIds' and ROWS 'BoundaryEdges', a float array) falls back to the obvious
+// label array and says so in a warning: the active integral scalars, else the only integral array.
+// Without such an array it stays an error: nothing is cured silently.
 TEST(CureFilters, MissingNamedArrayFallsBackWithAWarning)
 {
   const mmdata::LabelVolume v = TestVolume();
@@ -649,12 +649,20 @@ TEST(CureFilters, MissingNamedArrayFallsBackWithAWarning)
         active ? mmtest::MakeIntLabels(v, "labels") : vtkSmartPointer<vtkDataArray>(intensity));
       image->GetPointData()->AddArray(
         active ? vtkSmartPointer<vtkDataArray>(intensity) : mmtest::MakeIntLabels(v, "labels"));
-      for (const char* name : { "GlobalIds", "intensity" })
+      // (ROWS 'BoundaryEdges': the stale default pvpython gives a filter made after a table
+      // filter; VTK itself raises an error if such a selection reaches GetInputArrayToProcess.)
+      const std::pair<int, const char*> selections[] = { { vtkDataObject::FIELD_ASSOCIATION_POINTS,
+                                                           "GlobalIds" },
+        { vtkDataObject::FIELD_ASSOCIATION_POINTS, "intensity" },
+        { vtkDataObject::FIELD_ASSOCIATION_ROWS, "BoundaryEdges" } };
+      for (const auto& selection : selections)
       {
+        const char* name = selection.second;
+        SCOPED_TRACE(name);
         vtkNew<mmtest::ErrorObserver> obs;
         auto f = MakeFilter(w, obs);
         f->SetInputData(image);
-        f->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, name);
+        f->SetInputArrayToProcess(0, 0, 0, selection.first, name);
         ASSERT_EQ(f->GetExecutive()->Update(), 1) << obs->ErrorText;
         EXPECT_EQ(obs->Errors, 0) << obs->ErrorText;
         EXPECT_EQ(obs->Warnings, 1) << obs->WarningText;

@@ -50,12 +50,21 @@ check(servermanager.Fetch(qr), 4)
 # filters fall back to the active scalars (with a warning) and mesh as the explicit chain does.
 once = MultiMaterialMesh(Input=src)
 once.UpdatePipeline()
+assert servermanager.Fetch(once).GetNumberOfBlocks() == 4
 chain = ConstrainedGeometricFlow(Input=MultiMaterialPartition(Input=NonManifoldCure(
     Input=TinyRegionCure(Input=src, MinimumRegionSize=8))), NumberOfIterations=10)
 q1 = MultiMaterialMeshQuality(Input=chain)
 q1.UpdatePipeline()
 check(servermanager.Fetch(q1), 4)
 assert servermanager.Fetch(chain).GetNumberOfBlocks() == 4
+# The default pvpython gives a filter made after the quality reports is ROWS 'BoundaryEdges' (a
+# table's column); VTK raises an error if that reaches GetInputArrayToProcess on an image. The
+# one-click filter falls back to the labels, with a warning, and meshes the four materials.
+stale = MultiMaterialMesh(Input=src, MinimumRegionSize=8, NumberOfIterations=10)
+stale.Labels = ['ROWS', 'BoundaryEdges']
+stale.UpdatePipeline()
+assert servermanager.Fetch(stale).GetNumberOfBlocks() == 4
+check(servermanager.Fetch(MultiMaterialMeshQuality(Input=stale)), 4)
 
 
 # Issue 15: the one-click filter's remesh, adaptive through one property (off by default):
@@ -73,7 +82,7 @@ def wedge_triangles(source):
 
 
 oneclick = MultiMaterialMesh(Input=src, MinimumRegionSize=8, NumberOfIterations=10)
-oneclick.Labels = ['POINTS', 'labels']  # the default here is stale: ['ROWS', 'BoundaryEdges']
+oneclick.Labels = ['POINTS', 'labels']  # (the default here is the stale one above)
 assert oneclick.RemeshEdgeLength == 0 and oneclick.RemeshAdaptive == 0
 oneclick.RemeshEdgeLength = 4.0
 oneclick.UpdatePipeline()
