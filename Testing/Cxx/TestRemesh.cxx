@@ -328,10 +328,12 @@ std::string Bytes(vtkMultiBlockDataSet* mb)
 
 /// Run the chain on `v`, check everything, print the figures; the flow's output and the
 /// remeshed bytes for determinism checks.
-Figures RunAndCheck(const mmdata::LabelVolume& v, double edgeLength, std::string* bytes = nullptr)
+Figures RunAndCheck(const mmdata::LabelVolume& v, double edgeLength, std::string* bytes = nullptr,
+  bool adaptive = false)
 {
   auto img = ToImage(v);
   Chain c(img, edgeLength);
+  c.Remesh->SetAdaptive(adaptive);
   vtkNew<mmtest::ErrorObserver> errors;
   mmtest::Watch(c.Remesh, errors);
   c.Remesh->Update();
@@ -413,6 +415,15 @@ TEST(Remesh, EdgeLengthsAndDeterminism)
   mm::SetNumberOfThreads(saved);
   EXPECT_TRUE(one == again) << "two runs differ";
   EXPECT_TRUE(one == two) << "1 and 2 threads differ";
+  // The adaptive mode too (its sizing: curvature and the feature-size rays).
+  std::string adaptiveOne, adaptiveTwo;
+  mm::SetNumberOfThreads(1);
+  RunAndCheck(v, 1.5, &adaptiveOne, true);
+  mm::SetNumberOfThreads(2);
+  RunAndCheck(v, 1.5, &adaptiveTwo, true);
+  mm::SetNumberOfThreads(saved);
+  EXPECT_TRUE(adaptiveOne == adaptiveTwo) << "adaptive: 1 and 2 threads differ";
+  EXPECT_FALSE(adaptiveOne == one) << "adaptive gives the isotropic mesh";
   const Figures f3 = RunAndCheck(v, 3.0);
   EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
 }
