@@ -1259,8 +1259,13 @@ struct Remesher
       if (Contains(Tri(t), d))
         return false; // c-d is already an edge
     const P3 xa = X(a), xb = X(b), xc = X(c), xd = X(d);
-    const double oldMin = std::min(MinAngle(xa, xb, xc), MinAngle(xb, xa, xd));
-    const double newMin = std::min(MinAngle(xc, xa, xd), MinAngle(xd, xb, xc));
+    // The smallest angles before and after, compared first without atan2 (most edges end here).
+    const AngleKey o1 = MinAngleKey(xa, xb, xc), o2 = MinAngleKey(xb, xa, xd);
+    const AngleKey k1 = MinAngleKey(xc, xa, xd), k2 = MinAngleKey(xd, xb, xc);
+    const AngleKey oldKey = o2.Below(o1) ? o2 : o1, newKey = k2.Below(k1) ? k2 : k1;
+    if (!oldKey.Below(newKey))
+      return false;
+    const double oldMin = oldKey.Degrees(), newMin = newKey.Degrees();
     if (newMin <= oldMin + 0.5)
       return false;
     const P3 n1 = Unit(TriCross(t1)), n2 = Unit(TriCross(t2));
