@@ -815,6 +815,26 @@ struct Remesher
     sides.push_back(R.PatchPairs[TPatch[t]].first);
     sides.push_back(R.PatchPairs[TPatch[t]].second);
   }
+  /// The tetrahedra triangles `tris` (but those in `skip`) sweep when a corner moves to y,
+  /// gathered for Swept().
+  void AddTets(const std::vector<std::int32_t>& tris, const P3& y,
+    const std::vector<std::int32_t>* skip = nullptr) const
+  {
+    for (const std::int32_t t : tris)
+      if (!skip || std::find(skip->begin(), skip->end(), t) == skip->end())
+        AddTet(SweepTets, SweepSides, t, y);
+  }
+  /// Whether the tetrahedra gathered by AddTets move a voxel centre (CentreGuard::Sweeps);
+  /// empties the gathering.
+  bool Swept() const
+  {
+    const bool swept = Centres.Sweeps(SweepTets, SweepSides);
+    SweepTets.clear();
+    SweepSides.clear();
+    return swept;
+  }
+  mutable std::vector<P3> SweepTets;
+  mutable std::vector<std::int32_t> SweepSides;
   /// Normal offsets tried when the voxel-centre guard refuses a patch vertex's position.
   std::array<double, 4> Offsets() const
   {
@@ -938,11 +958,8 @@ struct Remesher
     }
     if (Centres.On)
     {
-      std::vector<P3> tets;
-      std::vector<std::int32_t> sides;
-      for (const std::int32_t t : e)
-        AddTet(tets, sides, t, m);
-      if (Centres.Sweeps(tets, sides))
+      AddTets(e, m);
+      if (Swept())
         return false;
     }
     const std::int32_t mv = static_cast<std::int32_t>(VAlive.size());
@@ -995,10 +1012,9 @@ struct Remesher
   /// Scratch of Collapse (not re-entrant: one collapse at a time).
   struct CollapseScratch
   {
-    std::vector<std::int32_t> E, Changed, Old, Na, Nb, Common, Opposite, Sides;
+    std::vector<std::int32_t> E, Changed, Old, Na, Nb, Common, Opposite;
     std::vector<Candidate> Cands;
     std::vector<NewTriangle> Added;
-    std::vector<P3> Tets;
   } CS;
   bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
   {
@@ -1109,17 +1125,10 @@ struct Remesher
     // triangles of b but the edge's, which are flat by then).
     if (Centres.On)
     {
-      std::vector<P3>& tets = CS.Tets;
-      std::vector<std::int32_t>& sides = CS.Sides;
-      tets.clear();
-      sides.clear();
-      for (const std::int32_t t : VT[a])
-        AddTet(tets, sides, t, x);
+      AddTets(VT[a], x);
       if (moveB)
-        for (const std::int32_t t : VT[b])
-          if (std::find(e.begin(), e.end(), t) == e.end())
-            AddTet(tets, sides, t, x);
-      if (Centres.Sweeps(tets, sides))
+        AddTets(VT[b], x, &e);
+      if (Swept())
         return Reject(7);
     }
     {
@@ -1410,13 +1419,8 @@ struct Remesher
     // The voxel-centre guard before the fold guard (cheaper, and refuses more often).
     if (Centres.On)
     {
-      std::vector<P3>& tets = CS.Tets;
-      std::vector<std::int32_t>& sides = CS.Sides;
-      tets.clear();
-      sides.clear();
-      for (const std::int32_t t : VT[v])
-        AddTet(tets, sides, t, y);
-      if (Centres.Sweeps(tets, sides))
+      AddTets(VT[v], y);
+      if (Swept())
         return false;
     }
     {
