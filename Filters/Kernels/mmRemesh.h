@@ -37,8 +37,9 @@
  * the tangent plane ranked by the ring's smallest angle) or a relaxation, each only when the
  * smallest angle around it rises (or all reach 30) and every guard holds.
  * Then: per-material volume correction (normal offsets of patch vertices, the minimum
- * norm solution of the linear volume constraints over the patches, a few rounds), then the final
- * checks. If some triangles intersect, the remesh is run again from the input with every
+ * norm solution of the linear volume constraints over the patches, a few rounds; an offset is
+ * refused if it takes an angle below the guard, sweeps a voxel centre or makes a triangle cross
+ * one around a neighbour on a junction curve or point), then the final checks. If some triangles intersect, the remesh is run again from the input with every
  * operation forbidden near them (the input there is kept), up to a few times. The result says
  * which guarantee failed, if any; callers must not present a failed result as valid.
  *
