@@ -2197,6 +2197,27 @@ std::vector<double> FeatureSize(const InterfaceComplex& in, const Reference& R, 
   return out;
 }
 
+/// Three passes of averaging each value with its ring's (`nb`: each vertex's neighbours);
+/// `downOnly`: a value never rises (the mean only where it is lower).
+void RingSmooth(
+  std::vector<double>& values, const std::vector<std::vector<std::int32_t>>& nb, bool downOnly)
+{
+  const std::size_t np = values.size();
+  for (int pass = 0; pass < 3; ++pass)
+  {
+    std::vector<double> next(np, 0.0);
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      double s = values[v];
+      for (const std::int32_t u : nb[v])
+        s += values[u];
+      const double mean = s / static_cast<double>(1 + nb[v].size());
+      next[v] = downOnly ? std::min(values[v], mean) : mean;
+    }
+    values.swap(next);
+  }
+}
+
 /**
  * Adaptive local target lengths, one per input vertex (world units), the smaller of two:
  * - curvature: the chord of length l on a surface of curvature k sags l^2 k / 8; lengths are L
@@ -2257,18 +2278,7 @@ std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, 
   std::vector<double> k(np, 0.0);
   for (std::size_t v = 0; v < np; ++v)
     k[v] = weight[v] > 0 ? sum[v] / weight[v] : 0.0;
-  for (int pass = 0; pass < 3; ++pass)
-  {
-    std::vector<double> next(np, 0.0);
-    for (std::size_t v = 0; v < np; ++v)
-    {
-      double s = k[v];
-      for (const std::int32_t u : nb[v])
-        s += k[u];
-      next[v] = s / static_cast<double>(1 + nb[v].size());
-    }
-    k.swap(next);
-  }
+  RingSmooth(k, nb, false);
   std::vector<double> out(np, L);
   for (std::size_t v = 0; v < np; ++v)
     if (k[v] > 0)
@@ -2280,18 +2290,7 @@ std::vector<double> SizingField(const InterfaceComplex& in, const Reference& R, 
   for (std::size_t v = 0; v < np; ++v)
     if (std::isfinite(t[v]))
       f[v] = std::max(floor, std::min(L, FeatureFraction * t[v]));
-  for (int pass = 0; pass < 3; ++pass)
-  {
-    std::vector<double> next(np, 0.0);
-    for (std::size_t v = 0; v < np; ++v)
-    {
-      double s = f[v];
-      for (const std::int32_t u : nb[v])
-        s += f[u];
-      next[v] = std::min(f[v], s / static_cast<double>(1 + nb[v].size()));
-    }
-    f.swap(next);
-  }
+  RingSmooth(f, nb, true);
   for (std::size_t v = 0; v < np; ++v)
     out[v] = std::min(out[v], f[v]);
   if (thickness)
