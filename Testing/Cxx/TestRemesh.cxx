@@ -93,6 +93,29 @@ P3 At(const Mesh& m, std::int64_t v)
   return { m.Points[3 * v], m.Points[3 * v + 1], m.Points[3 * v + 2] };
 }
 
+/// Adds to `sum` the edge lengths (and to `n` their number) of the triangles of `m` whose
+/// centroid `inside` accepts.
+template <typename Inside>
+void AddEdgesWhere(const Mesh& m, Inside inside, double& sum, int& n)
+{
+  for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
+  {
+    P3 g{ 0, 0, 0 };
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i)
+        g[i] += At(m, m.Triangles[3 * t + k])[i] / 3;
+    if (!inside(g))
+      continue;
+    for (int k = 0; k < 3; ++k)
+    {
+      const P3 a = At(m, m.Triangles[3 * t + k]), b = At(m, m.Triangles[3 * t + (k + 1) % 3]);
+      sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+        (a[2] - b[2]) * (a[2] - b[2]));
+      ++n;
+    }
+  }
+}
+
 /// Voxel centres of `labels` (axis-aligned, point data) not inside their own material's mesh
 /// alone, by ray parity (mmVoxelSides.h); -1 when the image does not suit the check.
 long long WrongSideCentres(vtkImageData* labels, vtkMultiBlockDataSet* out, long long* tested)
@@ -464,25 +487,13 @@ TEST(Remesh, AdaptiveRefinesWhereCurved)
         vtkPolyData::SafeDownCast(out->GetBlock(b))->GetNumberOfCells();
       if (BlockLabel(out, b) != 1)
         continue;
-      const Mesh& m = meshes[b];
       double sum = 0;
       int n = 0;
-      for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
-      {
-        P3 c{ 0, 0, 0 };
-        for (int k = 0; k < 3; ++k)
-          for (int i = 0; i < 3; ++i)
-            c[i] += At(m, m.Triangles[3 * t + k])[i] / 3;
-        if (c[2] > 2.0 || std::fabs(c[0] - 9.5) > 2.5 || std::fabs(c[1] - 9.5) > 2.5)
-          continue;
-        for (int k = 0; k < 3; ++k)
-        {
-          const P3 p = At(m, m.Triangles[3 * t + k]), q = At(m, m.Triangles[3 * t + (k + 1) % 3]);
-          sum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-            (p[2] - q[2]) * (p[2] - q[2]));
-          ++n;
-        }
-      }
+      AddEdgesWhere(
+        meshes[b],
+        [](const P3& c)
+        { return !(c[2] > 2.0 || std::fabs(c[0] - 9.5) > 2.5 || std::fabs(c[1] - 9.5) > 2.5); },
+        sum, n);
       faceEdge[adaptive] = n ? sum / n : 0;
     }
   }
@@ -571,22 +582,7 @@ TEST(Remesh, AdaptiveFollowsFeatureSize)
     double sum = 0;
     int n = 0;
     for (const Mesh& m : Meshes(c.Remesh->GetOutput()))
-      for (std::size_t t = 0; t < m.NumberOfTriangles(); ++t)
-      {
-        P3 g{ 0, 0, 0 };
-        for (int k = 0; k < 3; ++k)
-          for (int i = 0; i < 3; ++i)
-            g[i] += At(m, m.Triangles[3 * t + k])[i] / 3;
-        if (!inside(g))
-          continue;
-        for (int k = 0; k < 3; ++k)
-        {
-          const P3 a = At(m, m.Triangles[3 * t + k]), b = At(m, m.Triangles[3 * t + (k + 1) % 3]);
-          sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-            (a[2] - b[2]) * (a[2] - b[2]));
-          ++n;
-        }
-      }
+      AddEdgesWhere(m, inside, sum, n);
     return n ? sum / n : 0.0;
   };
   const double slabEdge = meanEdge(
