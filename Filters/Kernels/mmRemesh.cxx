@@ -2152,27 +2152,17 @@ double FirstWallHit(const InterfaceComplex& in, const Reference& R, std::int32_t
  */
 std::vector<double> FeatureSize(const InterfaceComplex& in, const Reference& R, double reach)
 {
-  const std::size_t np = in.NumberOfPoints(), nt = in.NumberOfTriangles();
-  std::vector<std::int64_t> offsets(np + 1, 0);
-  for (std::size_t t = 0; t < 3 * nt; ++t)
-    ++offsets[in.Triangles[t] + 1];
-  for (std::size_t v = 0; v < np; ++v)
-    offsets[v + 1] += offsets[v];
-  std::vector<std::int32_t> vt(static_cast<std::size_t>(offsets[np]));
-  {
-    std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t)
-      for (int k = 0; k < 3; ++k)
-        vt[fill[in.Triangles[3 * t + k]]++] = static_cast<std::int32_t>(t);
-  }
+  const std::size_t np = in.NumberOfPoints();
+  VertexTriangles vt;
+  BuildVertexTriangles(in, vt);
   std::vector<double> out(np, std::numeric_limits<double>::infinity());
   std::vector<std::pair<std::int32_t, P3>> normals; // per patch around the vertex
   for (std::size_t v = 0; v < np; ++v)
   {
     normals.clear();
-    for (std::int64_t q = offsets[v]; q < offsets[v + 1]; ++q)
+    for (std::int64_t q = vt.Offsets[v]; q < vt.Offsets[v + 1]; ++q)
     {
-      const std::int32_t t = vt[q], p = R.TriPatch[t];
+      const std::int32_t t = vt.Triangles[q], p = R.TriPatch[t];
       const std::int32_t* tri = &in.Triangles[3 * static_cast<std::size_t>(t)];
       const P3 a = Cross(Sub(R.X(tri[1]), R.X(tri[0])), Sub(R.X(tri[2]), R.X(tri[0])));
       auto it = std::find_if(normals.begin(), normals.end(),
