@@ -1438,12 +1438,14 @@ struct Remesher
     return true;
   }
 
-  /// The clean-up's relaxation of a patch vertex: positions around it in its tangent plane
-  /// (8 directions, 3 step lengths) ranked by the smallest angle of its ring there, the best
-  /// few that raise it projected onto the input and tried (every guard of a move).
+  /// The clean-up's relaxation of a vertex by its ring's smallest angle: positions around it
+  /// (a patch vertex: in its tangent plane, 8 directions; a curve vertex: along the curve,
+  /// both ways; 3 step lengths each) ranked by the smallest angle of its ring there, the best
+  /// few that raise it projected onto the input (its patch or its curve) and tried (every
+  /// guard of a move).
   bool Optimize(std::int32_t v)
   {
-    if (Cls[v] != Surface || Frozen[v] || VT[v].empty())
+    if (Cls[v] == Fixed || Frozen[v] || VT[v].empty())
       return false;
     std::vector<std::int32_t> nb;
     Neighbours(v, nb);
@@ -1456,13 +1458,36 @@ struct Remesher
     }
     mean /= std::max<std::size_t>(1, nb.size());
     const P3 x = X(v);
-    const P3 n = RingNormal({ v });
-    const P3 ref = std::fabs(n[0]) < 0.9 ? P3{ 1, 0, 0 } : P3{ 0, 1, 0 };
-    const P3 e1 = Unit(Cross(n, ref)), e2 = Cross(n, e1);
+    // The directions to try: two in the tangent plane (each at 8 angles), or the curve's
+    // tangent (both ways).
+    std::vector<P3> dirs;
+    if (Cls[v] == Surface)
+    {
+      const P3 n = RingNormal({ v });
+      const P3 ref = std::fabs(n[0]) < 0.9 ? P3{ 1, 0, 0 } : P3{ 0, 1, 0 };
+      const P3 e1 = Unit(Cross(n, ref)), e2 = Cross(n, e1);
+      for (int k = 0; k < 8; ++k)
+      {
+        const double a = k * M_PI / 4;
+        dirs.push_back(Add(Scale(e1, std::cos(a)), Scale(e2, std::sin(a))));
+      }
+    }
+    else
+    {
+      std::vector<std::int32_t> curveNb, e;
+      for (const std::int32_t u : nb)
+      {
+        EdgeTris(v, u, e);
+        if (IsFeature(e))
+          curveNb.push_back(u);
+      }
+      if (curveNb.size() != 2)
+        return false;
+      const P3 t = Unit(Sub(X(curveNb[1]), X(curveNb[0])));
+      dirs = { t, Scale(t, -1.0) };
+    }
     auto ringMin = [&](const P3& y)
     {
-      if (VT[v].empty())
-        return 180.0;
       AngleKey m;
       for (std::size_t i = 0; i < VT[v].size(); ++i)
       {
@@ -1477,11 +1502,9 @@ struct Remesher
     const double oldMin = ringMin(x);
     std::vector<std::pair<double, P3>> ranked;
     for (const double step : { 0.3, 0.15, 0.05 })
-      for (int k = 0; k < 8; ++k)
+      for (const P3& d : dirs)
       {
-        const double a = k * M_PI / 4;
-        const P3 y =
-          Add(x, Scale(Add(Scale(e1, std::cos(a)), Scale(e2, std::sin(a))), step * mean));
+        const P3 y = Add(x, Scale(d, step * mean));
         const double m = ringMin(y);
         if (m > oldMin + 0.1)
           ranked.emplace_back(-m, y);
@@ -1492,10 +1515,11 @@ struct Remesher
     for (std::size_t i = 0; i < ranked.size() && i < 4; ++i)
     {
       P3 y;
-      std::int32_t h = Hint[v];
-      if (Project(Surface, Id[v], ranked[i].second, y, &h) && MoveTo(v, y, oldMin))
+      std::int32_t h = Cls[v] == Surface ? Hint[v] : -1;
+      if (Project(Cls[v], Id[v], ranked[i].second, y, &h) && MoveTo(v, y, oldMin))
       {
-        Hint[v] = h;
+        if (Cls[v] == Surface)
+          Hint[v] = h;
         return true;
       }
     }
