@@ -259,8 +259,20 @@ struct CentreGuard
   /// `sides` holds the Inner and Outer labels of each tetrahedron's triangle.
   bool Sweeps(const std::vector<P3>& tets, const std::vector<std::int32_t>& sides) const
   {
+    return this->Sweeps(tets, sides, Sums, Rejected);
+  }
+  /// The same with the caller's scratch and refusal counter (one per thread).
+  bool Sweeps(const std::vector<P3>& tets, const std::vector<std::int32_t>& sides,
+    std::vector<std::pair<std::array<long, 4>, int>>& sums, std::int64_t& rejected) const
+  {
     if (!On)
       return false;
+    std::vector<std::pair<std::array<long, 4>, int>>& Sums = sums;
+    auto Reject = [&rejected]()
+    {
+      ++rejected;
+      return true;
+    };
     Sums.clear();
     constexpr double m = 1e-9, eps = 1e-9;
     for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
@@ -328,11 +340,6 @@ struct CentreGuard
       if (e.second != 0)
         return Reject();
     return false;
-  }
-  bool Reject() const
-  {
-    ++Rejected;
-    return true;
   }
 };
 
@@ -470,6 +477,9 @@ bool Contains(const std::int32_t* t, std::int32_t v)
 }
 
 /// The mesh being remeshed, with its vertex -> triangle lists.
+/// The worker (a share of a parallel phase of the remesh) running on this thread; 0 outside.
+thread_local int CurrentWorker = 0;
+
 struct Remesher
 {
   const Reference& R;
@@ -630,10 +640,9 @@ struct Remesher
     P3 A, B, C;
     P3 Before, Ref;
   };
-  mutable std::int64_t GuardWhy[4] = { 0, 0, 0, 0 };
   bool Count(int k) const
   {
-    ++GuardWhy[k];
+    ++W().GuardWhy[k];
     return false;
   }
   /// A triangle of an operation's result: its corners (NewVertex for a vertex a split inserts)
@@ -651,7 +660,7 @@ struct Remesher
   double FanCosine(std::int32_t w, const std::vector<std::int32_t>& removed,
     const std::vector<NewTriangle>& added, Pos pos) const
   {
-    std::vector<std::pair<std::int32_t, P3>>& fan = FanScratch; // (patch, normal)
+    std::vector<std::pair<std::int32_t, P3>>& fan = W().Fan; // (patch, normal)
     fan.clear();
     auto take = [&](const std::int32_t* q, std::int32_t patch)
     { fan.emplace_back(patch, Cross(Sub(pos(q[1]), pos(q[0])), Sub(pos(q[2]), pos(q[0])))); };
@@ -663,7 +672,7 @@ struct Remesher
       if (t.V[0] == w || t.V[1] == w || t.V[2] == w)
         take(t.V, t.Patch);
     // The mean normal of each patch of the fan (summed in fan order), then each triangle's.
-    std::vector<std::pair<std::int32_t, P3>>& means = MeanScratch;
+    std::vector<std::pair<std::int32_t, P3>>& means = W().Mean;
     means.clear();
     for (const auto& f : fan)
     {
@@ -695,10 +704,11 @@ struct Remesher
   bool FanCrosses(std::int32_t w, const std::vector<std::int32_t>& removed,
     const std::vector<NewTriangle>& added, Pos pos) const
   {
-    std::vector<std::int32_t>& ids = CrossScratch.Ids;    // global ids of the local points
-    std::vector<double>& pts = CrossScratch.Points;       // local points
-    std::vector<std::int32_t>& tris = CrossScratch.Tris;  // 3 local ids each
-    std::vector<std::uint8_t>& isNew = CrossScratch.IsNew;
+    Scratch& scratch = W();
+    std::vector<std::int32_t>& ids = scratch.Cross.Ids;   // global ids of the local points
+    std::vector<double>& pts = scratch.Cross.Points;      // local points
+    std::vector<std::int32_t>& tris = scratch.Cross.Tris; // 3 local ids each
+    std::vector<std::uint8_t>& isNew = scratch.Cross.IsNew;
     ids.clear();
     pts.clear();
     tris.clear();
@@ -744,7 +754,7 @@ struct Remesher
   bool Folds(
     const std::vector<std::int32_t>& removed, const std::vector<NewTriangle>& added, Pos pos) const
   {
-    std::vector<std::int32_t>& corners = CrossScratch.Corners;
+    std::vector<std::int32_t>& corners = W().Cross.Corners;
     corners.clear();
     for (const NewTriangle& t : added)
       corners.insert(corners.end(), t.V, t.V + 3);
@@ -753,7 +763,7 @@ struct Remesher
     for (const std::int32_t w : corners)
       if ((w >= 0 ? Cls[w] : NewClass) != Surface && FanCrosses(w, removed, added, pos))
       {
-        ++FoldRefusals;
+        ++W().FoldRefusals;
         return true;
       }
     double after = 1;
@@ -767,18 +777,10 @@ struct Remesher
         before = std::min(before, FanCosine(w, {}, {}, [&](std::int32_t v) { return X(v); }));
     if (after >= before && after > 0)
       return false;
-    ++FoldRefusals;
+    ++W().FoldRefusals;
     return true;
   }
-  mutable std::vector<std::pair<std::int32_t, P3>> FanScratch, MeanScratch;
-  mutable struct
-  {
-    std::vector<std::int32_t> Ids, Tris, Corners;
-    std::vector<double> Points;
-    std::vector<std::uint8_t> IsNew;
-  } CrossScratch;
   std::uint8_t NewClass = Surface; // the class of the vertex a split inserts
-  mutable std::int64_t FoldRefusals = 0;
   static constexpr double FoldCosine = 0.2; // about 78 degrees
   /// The guards of every operation.
   bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
@@ -822,19 +824,18 @@ struct Remesher
   {
     for (const std::int32_t t : tris)
       if (!skip || std::find(skip->begin(), skip->end(), t) == skip->end())
-        AddTet(SweepTets, SweepSides, t, y);
+        AddTet(W().SweepTets, W().SweepSides, t, y);
   }
   /// Whether the tetrahedra gathered by AddTets move a voxel centre (CentreGuard::Sweeps);
   /// empties the gathering.
   bool Swept() const
   {
-    const bool swept = Centres.Sweeps(SweepTets, SweepSides);
-    SweepTets.clear();
-    SweepSides.clear();
+    Scratch& w = W();
+    const bool swept = Centres.Sweeps(w.SweepTets, w.SweepSides, w.Sums, w.CentreRejected);
+    w.SweepTets.clear();
+    w.SweepSides.clear();
     return swept;
   }
-  mutable std::vector<P3> SweepTets;
-  mutable std::vector<std::int32_t> SweepSides;
   /// Normal offsets tried when the voxel-centre guard refuses a patch vertex's position.
   std::array<double, 4> Offsets() const
   {
@@ -1002,25 +1003,63 @@ struct Remesher
   }
 
   //------------------------------------------------------------------ collapse
-  std::int64_t Why[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 }; // collapse refusals by reason
   bool Reject(int why)
   {
-    ++Why[why];
+    ++W().Why[why];
     return false;
   }
   /// Collapse a into b, the kept vertex b ending at x.
   /// Scratch of Collapse (not re-entrant: one collapse at a time).
-  struct CollapseScratch
+  /// Per worker (the thread running one share of a parallel phase; 0 outside them): the
+  /// scratch of the operations (none allocates per attempt) and the counters they keep, summed
+  /// where they are reported.
+  struct Scratch
   {
+    // Collapse and MoveTo.
     std::vector<std::int32_t> E, Changed, Old, Na, Nb, Common, Opposite;
     std::vector<Candidate> Cands;
     std::vector<NewTriangle> Added;
-  } CS;
+    // The fold guard (FanCosine, FanCrosses, Folds).
+    std::vector<std::pair<std::int32_t, P3>> Fan, Mean;
+    struct
+    {
+      std::vector<std::int32_t> Ids, Tris, Corners;
+      std::vector<double> Points;
+      std::vector<std::uint8_t> IsNew;
+    } Cross;
+    // The voxel-centre guard (AddTets, Swept).
+    std::vector<P3> SweepTets;
+    std::vector<std::int32_t> SweepSides;
+    std::vector<std::pair<std::array<long, 4>, int>> Sums;
+    // Relax.
+    std::vector<std::int32_t> Relax[3];
+    // Counters: refusals by the voxel-centre guard, by the guards of Acceptable (degenerate,
+    // turned, off-input, angle), by the fold guard, collapse refusals by reason (Reject).
+    std::int64_t CentreRejected = 0;
+    std::int64_t GuardWhy[4] = { 0, 0, 0, 0 };
+    std::int64_t FoldRefusals = 0;
+    std::int64_t Why[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  };
+  mutable std::vector<Scratch> Workers = std::vector<Scratch>(1);
+  Scratch& W() const { return Workers[static_cast<std::size_t>(CurrentWorker)]; }
+  /// A counter summed over the workers.
+  template <typename F>
+  std::int64_t Total(F&& f) const
+  {
+    std::int64_t n = 0;
+    for (const Scratch& w : Workers)
+      n += f(w);
+    return n;
+  }
+  std::int64_t CentreRejections() const
+  {
+    return Total([](const Scratch& w) { return w.CentreRejected; });
+  }
   bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
   {
     if (Cls[a] == Fixed || Frozen[a] || Frozen[b])
       return Reject(0);
-    std::vector<std::int32_t>& e = CS.E;
+    std::vector<std::int32_t>& e = W().E;
     EdgeTris(a, b, e);
     if (e.empty())
       return Reject(0);
@@ -1060,8 +1099,8 @@ struct Remesher
         for (int k = 0; k < 3; ++k)
           if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
             return Reject(4);
-    std::vector<Candidate>& cands = CS.Cands;
-    std::vector<std::int32_t>& changed = CS.Changed;
+    std::vector<Candidate>& cands = W().Cands;
+    std::vector<std::int32_t>& changed = W().Changed;
     cands.clear();
     changed.clear();
     auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
@@ -1077,13 +1116,14 @@ struct Remesher
       const std::int32_t* q = Tri(t);
       cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
     }
-    std::vector<std::int32_t>& old = CS.Old;
+    std::vector<std::int32_t>& old = W().Old;
     old.assign(changed.begin(), changed.end());
     old.insert(old.end(), e.begin(), e.end());
     if (!Acceptable(cands, MinAngleOf(old), OpGuard))
       return Reject(5);
     // Link condition: the common neighbours of a and b are the opposite vertices of the edge.
-    std::vector<std::int32_t>&na = CS.Na, &nb = CS.Nb, &common = CS.Common, &opposite = CS.Opposite;
+    Scratch& w = W();
+    std::vector<std::int32_t>&na = w.Na, &nb = w.Nb, &common = w.Common, &opposite = w.Opposite;
     common.clear();
     opposite.clear();
     Neighbours(a, na);
@@ -1132,7 +1172,7 @@ struct Remesher
         return Reject(7);
     }
     {
-      std::vector<NewTriangle>& added = CS.Added;
+      std::vector<NewTriangle>& added = W().Added;
       added.clear();
       for (const std::int32_t t : changed)
       {
@@ -1201,7 +1241,7 @@ struct Remesher
     P3 m;
     std::int32_t hint = Cls[a] == Surface ? Hint[a] : -1;
     const bool projected = Project(Cls[a], Id[a], Scale(Add(X(a), X(b)), 0.5), m, &hint);
-    const std::int64_t refusals = Centres.Rejected;
+    const std::int64_t refusals = W().CentreRejected;
     if (projected && Collapse(a, b, m))
     {
       if (hint >= 0)
@@ -1220,7 +1260,7 @@ struct Remesher
           Collapse(a, b, y))
           return true;
       }
-    if (projected && Cls[a] == Surface && Centres.Rejected > refusals)
+    if (projected && Cls[a] == Surface && W().CentreRejected > refusals)
     {
       const P3 n = RingNormal({ a, b });
       for (const double d : Offsets())
@@ -1290,8 +1330,9 @@ struct Remesher
       return false;
     // The tetrahedron of the four corners: t1 = (a, b, c) and d.
     if (Centres.On &&
-      Centres.Sweeps(
-        { xa, xb, xc, xd }, { R.PatchPairs[TPatch[t1]].first, R.PatchPairs[TPatch[t1]].second }))
+      Centres.Sweeps({ xa, xb, xc, xd },
+        { R.PatchPairs[TPatch[t1]].first, R.PatchPairs[TPatch[t1]].second }, W().Sums,
+        W().CentreRejected))
       return false;
     // (a, b, c), (b, a, d) -> (c, a, d), (d, b, c)
     const std::int32_t q1[3] = { c, a, d }, q2[3] = { d, b, c };
@@ -1308,18 +1349,17 @@ struct Remesher
   }
 
   //------------------------------------------------------------------ relaxation
-  std::vector<std::int32_t> RelaxScratch[3];
   bool Relax(std::int32_t v)
   {
     if (Cls[v] == Fixed || Frozen[v] || VT[v].empty())
       return false;
-    std::vector<std::int32_t>& nb = RelaxScratch[0];
+    std::vector<std::int32_t>& nb = W().Relax[0];
     Neighbours(v, nb);
     for (const std::int32_t u : nb)
       if (Frozen[u])
         return false;
     const P3 x = X(v);
-    const std::int64_t refusalsBefore = Centres.Rejected;
+    const std::int64_t refusalsBefore = W().CentreRejected;
     P3 target;
     if (Cls[v] == Surface)
     {
@@ -1344,7 +1384,7 @@ struct Remesher
     }
     else
     {
-      std::vector<std::int32_t>&curveNb = RelaxScratch[1], &e = RelaxScratch[2];
+      std::vector<std::int32_t>&curveNb = W().Relax[1], &e = W().Relax[2];
       curveNb.clear();
       for (const std::int32_t u : nb)
       {
@@ -1385,7 +1425,7 @@ struct Remesher
       }
       else
       {
-        if (!hasProjected || Cls[v] != Surface || Centres.Rejected == refusalsBefore)
+        if (!hasProjected || Cls[v] != Surface || W().CentreRejected == refusalsBefore)
           return false;
         y = Add(projected, Scale(n, offsets[c - 2]));
         h = projectedHint;
@@ -1406,7 +1446,7 @@ struct Remesher
   /// Move v to y if every guard of a move holds (angles against oldMin, fold, voxel centres).
   bool MoveTo(std::int32_t v, const P3& y, double oldMin)
   {
-    std::vector<Candidate>& cands = CS.Cands;
+    std::vector<Candidate>& cands = W().Cands;
     cands.clear();
     for (const std::int32_t t : VT[v])
     {
@@ -1424,7 +1464,7 @@ struct Remesher
         return false;
     }
     {
-      std::vector<NewTriangle>& added = CS.Added;
+      std::vector<NewTriangle>& added = W().Added;
       added.clear();
       for (const std::int32_t t : VT[v])
         added.push_back({ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] });
@@ -1565,7 +1605,7 @@ struct Remesher
             ++Res.RejectedOperations;
         }
       }
-      timer.Lap(("split, centre refusals " + std::to_string(Centres.Rejected)).c_str());
+      timer.Lap(("split, centre refusals " + std::to_string(CentreRejections())).c_str());
       if (!report(1))
         return false;
       // Collapse short edges, shortest first; an edge tried before is tried again only when
@@ -1600,16 +1640,16 @@ struct Remesher
         std::fprintf(stderr,
           "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard "
           "%lld copy %lld centre %lld fold %lld\n",
-          (long long)Why[0], (long long)Why[1], (long long)Why[2], (long long)Why[3],
-          (long long)Why[4], (long long)Why[5], (long long)Why[6], (long long)Why[7],
-          (long long)Why[8]);
+          (long long)Total([](const Scratch& w) { return w.Why[0]; }), (long long)Total([](const Scratch& w) { return w.Why[1]; }), (long long)Total([](const Scratch& w) { return w.Why[2]; }), (long long)Total([](const Scratch& w) { return w.Why[3]; }),
+          (long long)Total([](const Scratch& w) { return w.Why[4]; }), (long long)Total([](const Scratch& w) { return w.Why[5]; }), (long long)Total([](const Scratch& w) { return w.Why[6]; }), (long long)Total([](const Scratch& w) { return w.Why[7]; }),
+          (long long)Total([](const Scratch& w) { return w.Why[8]; }));
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle "
           "%lld\n",
-          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
-          (long long)GuardWhy[3]);
-      timer.Lap(("collapse, centre refusals " + std::to_string(Centres.Rejected)).c_str());
+          (long long)Total([](const Scratch& w) { return w.GuardWhy[0]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[1]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[2]; }),
+          (long long)Total([](const Scratch& w) { return w.GuardWhy[3]; }));
+      timer.Lap(("collapse, centre refusals " + std::to_string(CentreRejections())).c_str());
       if (!report(2))
         return false;
       // Flips that raise the smallest angle.
@@ -1620,7 +1660,7 @@ struct Remesher
           if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
             ++Res.Flips;
       }
-      timer.Lap(("flip, centre refusals " + std::to_string(Centres.Rejected)).c_str());
+      timer.Lap(("flip, centre refusals " + std::to_string(CentreRejections())).c_str());
       if (!report(3))
         return false;
       // Tangential relaxation with projection, one pass over the vertices whose ring changed
@@ -1634,7 +1674,7 @@ struct Remesher
           if (Relax(static_cast<std::int32_t>(v)))
             ++Res.Relaxations;
         }
-      timer.Lap(("relax, centre refusals " + std::to_string(Centres.Rejected)).c_str());
+      timer.Lap(("relax, centre refusals " + std::to_string(CentreRejections())).c_str());
     }
     // Clean-up toward QualityTarget: each triangle below it gets, in turn, flips of its
     // edges, the collapse of its shortest edge, relaxations of its corners; each accepted
@@ -1690,15 +1730,15 @@ struct Remesher
           "clean-up pass %d: flips %lld collapses %lld relax %lld; guard: deg %lld turned %lld off "
           "%lld angle %lld; centre %lld fold %lld\n",
           pass, (long long)Res.Flips, (long long)Res.Collapses, (long long)Res.Relaxations,
-          (long long)GuardWhy[0], (long long)GuardWhy[1], (long long)GuardWhy[2],
-          (long long)GuardWhy[3], (long long)Centres.Rejected, (long long)FoldRefusals);
+          (long long)Total([](const Scratch& w) { return w.GuardWhy[0]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[1]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[2]; }),
+          (long long)Total([](const Scratch& w) { return w.GuardWhy[3]; }), (long long)CentreRejections(), (long long)Total([](const Scratch& w) { return w.FoldRefusals; }));
       if (!any)
         break;
     }
     Improve = 0;
     OpGuard = Guard;
-    timer.Lap(("clean-up, centre refusals " + std::to_string(Centres.Rejected) +
-      ", fold refusals " + std::to_string(FoldRefusals))
+    timer.Lap(("clean-up, centre refusals " + std::to_string(CentreRejections()) +
+      ", fold refusals " + std::to_string(Total([](const Scratch& w) { return w.FoldRefusals; })))
                 .c_str());
     return ReportProgress(progress, hi);
   }
@@ -2442,7 +2482,7 @@ RemeshResult RemeshComplex(
       }
       CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres, L);
     }
-    res.CentreRejections = m.Centres.Rejected;
+    res.CentreRejections = m.CentreRejections();
     timer.Lap("extract and volume correction");
     // Final checks.
     res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
