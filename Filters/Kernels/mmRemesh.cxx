@@ -3,6 +3,7 @@
 #include "mmRemesh.h"
 
 #include "mmMeshChecks.h"
+#include "mmParallel.h"
 #include "mmTiming.h"
 
 #include <algorithm>
@@ -1039,6 +1040,10 @@ struct Remesher
     std::int64_t GuardWhy[4] = { 0, 0, 0, 0 };
     std::int64_t FoldRefusals = 0;
     std::int64_t Why[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+    // A parallel phase's operations done and refused, and triangles removed per patch.
+    std::int64_t Done = 0, Refused = 0;
+    std::vector<std::int64_t> PatchRemoved;
+    std::vector<std::size_t> Deferred; // items left to the serial pass after the phases
   };
   mutable std::vector<Scratch> Workers = std::vector<Scratch>(1);
   Scratch& W() const { return Workers[static_cast<std::size_t>(CurrentWorker)]; }
@@ -1207,7 +1212,10 @@ struct Remesher
     for (const std::int32_t t : e)
     {
       TAlive[t] = 0;
-      --PatchTriangles[TPatch[t]];
+      if (Colour >= 0)
+        ++W().PatchRemoved[static_cast<std::size_t>(TPatch[t])]; // summed after the phase
+      else
+        --PatchTriangles[TPatch[t]];
       for (int k = 0; k < 3; ++k)
         RemoveFrom(Tri(t)[k], t);
     }
@@ -1566,6 +1574,267 @@ struct Remesher
     return false;
   }
 
+  //------------------------------------------------------------------ parallel phases
+  // The rounds' collapses, flips and relaxations run on all threads, with the same result for
+  // any thread count. Space is cut into cubic cells of side 3 M (M = max(8 voxels, 4 L)),
+  // coloured by the parities of their indices (8 colours). An operation phase snapshots the
+  // vertex positions, gives each item (an edge or a vertex) the cell of its vertex, and runs
+  // the colours in turn; within a colour, its cells in parallel, each cell's items in the
+  // phase's order. A colour's cell K owns the vertices whose snapshot lies in K grown by M
+  // (RegionOf: at most one cell of a colour per vertex, so two cells of a colour never share
+  // a vertex), and an operation runs there only if it reads and writes owned vertices and
+  // triangles alone: its vertices and every corner of their triangles are Inner (themselves
+  // and their whole ring owned). Every guard then sees only K's data, which no other cell of
+  // the colour touches, so each cell computes what it would alone. A collapse that could
+  // take a patch below 2 triangles within the colour (the patch has fewer than 2 triangles
+  // outside the colour's owned ones) waits too. The items refused this way (near the cells'
+  // boundaries, or by the patch rule) run after the 8 colours, serially, in order.
+  struct CellGrid
+  {
+    double Origin[3] = { 0, 0, 0 };
+    double Side = 1, Margin = 0;
+    std::int32_t N[3] = { 1, 1, 1 };
+  } Cells;
+  std::vector<std::int32_t> HomeCell; // 3 per vertex: the snapshot's cell indices
+  std::vector<std::uint8_t> NearSide; // per vertex and axis k: bit 2k near the low side, 2k + 1 high
+  int Colour = -1;                    // the colour running (-1: serial)
+  std::uint32_t PhaseStamp = 0;
+  std::vector<std::uint32_t> InnerStamp;
+  std::vector<std::uint8_t> InnerValue;
+  std::vector<std::uint8_t> PatchSafe; // per patch, during a collapse colour
+
+  void SetUpCells()
+  {
+    const InterfaceComplex& in = *R.In;
+    double lo[3] = { 0, 0, 0 }, hi[3] = { 0, 0, 0 };
+    for (std::size_t v = 0; v < in.NumberOfPoints(); ++v)
+      for (int k = 0; k < 3; ++k)
+      {
+        const double x = in.Points[3 * v + k];
+        lo[k] = v == 0 ? x : std::min(lo[k], x);
+        hi[k] = v == 0 ? x : std::max(hi[k], x);
+      }
+    Cells.Margin = std::max(8 * H, 4 * L);
+    Cells.Side = 3 * Cells.Margin;
+    for (int k = 0; k < 3; ++k)
+    {
+      Cells.Origin[k] = lo[k] - Cells.Margin;
+      Cells.N[k] = 1 +
+        static_cast<std::int32_t>(
+          std::min(1e6, std::floor((hi[k] - lo[k] + 2 * Cells.Margin) / Cells.Side)));
+    }
+  }
+  /// Each vertex's cell at its current position.
+  void Snapshot()
+  {
+    const std::size_t np = VAlive.size();
+    HomeCell.resize(3 * np);
+    NearSide.resize(np);
+    InnerStamp.resize(np, 0);
+    InnerValue.resize(np, 0);
+    const double m = Cells.Margin / Cells.Side;
+    ParallelFor(static_cast<std::int64_t>(np), 20000,
+      [&](int, std::int64_t v0, std::int64_t v1)
+      {
+        for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+        {
+          std::uint8_t near = 0;
+          for (int k = 0; k < 3; ++k)
+          {
+            const double f = (P[3 * v + k] - Cells.Origin[k]) / Cells.Side;
+            const double c = std::floor(f);
+            const std::int32_t i = static_cast<std::int32_t>(
+              std::min<double>(Cells.N[k] - 1, std::max(0.0, std::isfinite(c) ? c : 0.0)));
+            const double frac = f - i;
+            HomeCell[3 * v + k] = i;
+            if (frac < m)
+              near |= static_cast<std::uint8_t>(1u << (2 * k));
+            else if (frac > 1 - m)
+              near |= static_cast<std::uint8_t>(2u << (2 * k));
+          }
+          NearSide[v] = near;
+        }
+      });
+  }
+  /// The cell id of colour `colour` whose grown region holds v's snapshot, or -1.
+  std::int64_t RegionOf(std::int32_t v, int colour) const
+  {
+    std::int64_t id = 0;
+    for (int k = 2; k >= 0; --k)
+    {
+      const std::int32_t i = HomeCell[3 * static_cast<std::size_t>(v) + k];
+      const int parity = (colour >> k) & 1;
+      std::int32_t j;
+      if ((i & 1) == parity)
+        j = i;
+      else if (NearSide[v] & (1u << (2 * k)))
+        j = i - 1;
+      else if (NearSide[v] & (2u << (2 * k)))
+        j = i + 1;
+      else
+        return -1;
+      id = id * (Cells.N[k] + 2) + (j + 1);
+    }
+    return id;
+  }
+  /// Whether v (owned by K) has its whole ring owned by K (cached for the colour: a ring
+  /// changes only by K's operations, which keep it owned).
+  bool Inner(std::int32_t v, std::int64_t K)
+  {
+    if (InnerStamp[v] != PhaseStamp)
+    {
+      bool inner = true;
+      for (const std::int32_t t : VT[v])
+        for (int k = 0; k < 3 && inner; ++k)
+          inner = RegionOf(Tri(t)[k], Colour) == K;
+      InnerValue[v] = inner;
+      InnerStamp[v] = PhaseStamp;
+    }
+    return InnerValue[v] != 0;
+  }
+  /// Whether an operation on a (owned by K) and, if b >= 0, on edge (a, b) reads and writes
+  /// K's vertices and triangles alone: a, b and every corner of their triangles Inner.
+  bool Local(std::int32_t a, std::int32_t b, std::int64_t K)
+  {
+    if (!Inner(a, K))
+      return false;
+    if (b >= 0 && RegionOf(b, Colour) != K)
+      return false; // not a neighbour of a: the operation fails anyway, run it serially
+    for (const std::int32_t v : { a, b })
+      if (v >= 0)
+        for (const std::int32_t t : VT[v])
+          for (int k = 0; k < 3; ++k)
+            if (!Inner(Tri(t)[k], K))
+              return false;
+    return true;
+  }
+  /// Runs op(item, K) for items [0, n), item i at the cell of vertex vertexOf(i), by colours
+  /// as above (K: the cell id; -1 in the serial pass). op returns false to leave its item to
+  /// the serial pass. `collapses`: the phase removes triangles (the patch rule).
+  template <typename VertexOf, typename Op>
+  void RunByCells(std::size_t n, VertexOf vertexOf, Op op, bool collapses)
+  {
+    Snapshot();
+    const std::size_t cells =
+      static_cast<std::size_t>(Cells.N[0]) * Cells.N[1] * static_cast<std::size_t>(Cells.N[2]);
+    // The items of each cell, in order (a counting sort).
+    std::vector<std::int64_t> start(cells + 1, 0);
+    std::vector<std::uint32_t> cellOf(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const std::size_t v = static_cast<std::size_t>(vertexOf(i));
+      cellOf[i] = static_cast<std::uint32_t>(
+        (static_cast<std::size_t>(HomeCell[3 * v + 2]) * Cells.N[1] + HomeCell[3 * v + 1]) *
+          Cells.N[0] +
+        HomeCell[3 * v]);
+      ++start[cellOf[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c)
+      start[c + 1] += start[c];
+    std::vector<std::size_t> items(n);
+    {
+      std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        items[static_cast<std::size_t>(fill[cellOf[i]]++)] = i;
+    }
+    const int threads = std::max(1, GetNumberOfThreads());
+    if (Workers.size() < static_cast<std::size_t>(threads))
+      Workers.resize(static_cast<std::size_t>(threads));
+    for (Scratch& w : Workers)
+      w.PatchRemoved.assign(PatchTriangles.size(), 0);
+    for (int colour = 0; colour < 8; ++colour)
+    {
+      std::vector<std::size_t> todo;
+      for (std::size_t c = 0; c < cells; ++c)
+      {
+        const std::size_t ix = c % Cells.N[0], iy = (c / Cells.N[0]) % Cells.N[1],
+                          iz = c / (static_cast<std::size_t>(Cells.N[0]) * Cells.N[1]);
+        if (static_cast<int>((ix & 1) | (iy & 1) << 1 | (iz & 1) << 2) == colour &&
+          start[c + 1] > start[c])
+          todo.push_back(c);
+      }
+      if (todo.empty())
+        continue;
+      Colour = colour;
+      ++PhaseStamp;
+      if (collapses)
+      {
+        // Triangles the colour may remove: all three corners owned by one of its cells.
+        std::vector<std::vector<std::int64_t>> part(static_cast<std::size_t>(threads));
+        ParallelFor(static_cast<std::int64_t>(TAlive.size()), 50000,
+          [&](int worker, std::int64_t t0, std::int64_t t1)
+          {
+            std::vector<std::int64_t>& owned = part[static_cast<std::size_t>(worker)];
+            owned.assign(PatchTriangles.size(), 0);
+            for (std::int64_t t = t0; t < t1; ++t)
+              if (TAlive[static_cast<std::size_t>(t)])
+              {
+                const std::int32_t* q = Tri(static_cast<std::int32_t>(t));
+                const std::int64_t k0 = RegionOf(q[0], colour);
+                if (k0 >= 0 && RegionOf(q[1], colour) == k0 && RegionOf(q[2], colour) == k0)
+                  ++owned[static_cast<std::size_t>(TPatch[static_cast<std::size_t>(t)])];
+              }
+          });
+        std::vector<std::int64_t> owned(PatchTriangles.size(), 0);
+        for (const std::vector<std::int64_t>& o : part)
+          for (std::size_t q = 0; q < o.size(); ++q)
+            owned[q] += o[q];
+        PatchSafe.resize(PatchTriangles.size());
+        for (std::size_t q = 0; q < owned.size(); ++q)
+          PatchSafe[q] = PatchTriangles[q] - owned[q] >= 2;
+      }
+      ParallelForEach(static_cast<std::int64_t>(todo.size()),
+        [&](int worker, std::int64_t ti)
+        {
+          CurrentWorker = worker;
+          const std::size_t c = todo[static_cast<std::size_t>(ti)];
+          const std::size_t ix = c % Cells.N[0], iy = (c / Cells.N[0]) % Cells.N[1],
+                            iz = c / (static_cast<std::size_t>(Cells.N[0]) * Cells.N[1]);
+          const std::int64_t K =
+            (static_cast<std::int64_t>(iz + 1) * (Cells.N[1] + 2) + static_cast<std::int64_t>(iy + 1)) *
+              (Cells.N[0] + 2) +
+            static_cast<std::int64_t>(ix + 1);
+          for (std::int64_t q = start[c]; q < start[c + 1]; ++q)
+          {
+            const std::size_t i = items[static_cast<std::size_t>(q)];
+            if (!op(i, K))
+              W().Deferred.push_back(i);
+          }
+          CurrentWorker = 0;
+        });
+      Colour = -1;
+      for (Scratch& w : Workers)
+        for (std::size_t q = 0; q < w.PatchRemoved.size(); ++q)
+        {
+          PatchTriangles[q] -= w.PatchRemoved[q];
+          w.PatchRemoved[q] = 0;
+        }
+    }
+    std::vector<std::size_t> deferred;
+    for (Scratch& w : Workers)
+    {
+      deferred.insert(deferred.end(), w.Deferred.begin(), w.Deferred.end());
+      w.Deferred.clear();
+    }
+    std::sort(deferred.begin(), deferred.end());
+    Res.CellItems += static_cast<std::int64_t>(n - deferred.size());
+    Res.SerialItems += static_cast<std::int64_t>(deferred.size());
+    for (const std::size_t i : deferred)
+      op(i, -1);
+  }
+  /// The operations done and refused in the phases, summed over the workers and reset.
+  std::pair<std::int64_t, std::int64_t> TakeCounts()
+  {
+    std::pair<std::int64_t, std::int64_t> n{ 0, 0 };
+    for (Scratch& w : Workers)
+    {
+      n.first += w.Done;
+      n.second += w.Refused;
+      w.Done = w.Refused = 0;
+    }
+    return n;
+  }
+
   //------------------------------------------------------------------ the loop
   bool Run(const ProgressFunction& progress, double lo, double hi)
   {
@@ -1573,6 +1842,7 @@ struct Remesher
     const int n = Par.Iterations;
     // MM_REMESH_TIMING=1 prints the phases to stderr.
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
+    SetUpCells();
     for (int it = 0; it < n; ++it)
     {
       // No operation leaves a changed triangle below the smaller of QualityTarget and the
@@ -1625,16 +1895,33 @@ struct Remesher
             order.emplace_back(S.empty() ? l2 : l2 / (lo * lo), ab.first, ab.second);
         }
         std::sort(order.begin(), order.end());
-        for (const auto& o : order)
-        {
-          const std::int32_t a = std::get<1>(o), b = std::get<2>(o);
-          if (!VAlive[a] || !VAlive[b] || Dist2(X(a), X(b)) >= LoOf(a, b) * LoOf(a, b))
-            continue;
-          if (TryCollapse(a, b))
-            ++Res.Collapses;
-          else
-            ++Res.RejectedOperations;
-        }
+        RunByCells(
+          order.size(), [&](std::size_t i) { return std::get<1>(order[i]); },
+          [&](std::size_t i, std::int64_t K)
+          {
+            const std::int32_t a = std::get<1>(order[i]), b = std::get<2>(order[i]);
+            if (!VAlive[a])
+              return true;
+            if (K >= 0)
+            {
+              if (!Local(a, b, K))
+                return false;
+              for (const std::int32_t t : VT[a])
+                if (Contains(Tri(t), b) && !PatchSafe[static_cast<std::size_t>(TPatch[t])])
+                  return false;
+            }
+            if (!VAlive[b] || Dist2(X(a), X(b)) >= LoOf(a, b) * LoOf(a, b))
+              return true;
+            if (TryCollapse(a, b))
+              ++W().Done;
+            else
+              ++W().Refused;
+            return true;
+          },
+          true);
+        const auto counts = TakeCounts();
+        Res.Collapses += counts.first;
+        Res.RejectedOperations += counts.second;
       }
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
@@ -1656,9 +1943,21 @@ struct Remesher
       for (int pass = 0; pass < 2; ++pass)
       {
         Edges(edges);
-        for (const auto& ab : edges)
-          if (VAlive[ab.first] && VAlive[ab.second] && Flip(ab.first, ab.second))
-            ++Res.Flips;
+        RunByCells(
+          edges.size(), [&](std::size_t i) { return edges[i].first; },
+          [&](std::size_t i, std::int64_t K)
+          {
+            const std::int32_t a = edges[i].first, b = edges[i].second;
+            if (!VAlive[a])
+              return true;
+            if (K >= 0 && !Local(a, b, K))
+              return false;
+            if (VAlive[b] && Flip(a, b))
+              ++W().Done;
+            return true;
+          },
+          false);
+        Res.Flips += TakeCounts().first;
       }
       timer.Lap(("flip, centre refusals " + std::to_string(CentreRejections())).c_str());
       if (!report(3))
@@ -1667,13 +1966,22 @@ struct Remesher
       // since they were last tried (all of them in the first round). A second pass gave the
       // same fidelity on the phantoms (mean 3.17 degrees over the ten at L = 2 either way) for
       // 8 % more time on Brodmann.
-      for (std::size_t v = 0; v < VAlive.size(); ++v)
-        if (VAlive[v] && Dirty[v])
+      RunByCells(
+        VAlive.size(), [](std::size_t v) { return static_cast<std::int32_t>(v); },
+        [&](std::size_t i, std::int64_t K)
         {
+          const std::int32_t v = static_cast<std::int32_t>(i);
+          if (!VAlive[v] || !Dirty[v])
+            return true;
+          if (K >= 0 && !Local(v, -1, K))
+            return false;
           Dirty[v] = 0;
-          if (Relax(static_cast<std::int32_t>(v)))
-            ++Res.Relaxations;
-        }
+          if (Relax(v))
+            ++W().Done;
+          return true;
+        },
+        false);
+      Res.Relaxations += TakeCounts().first;
       timer.Lap(("relax, centre refusals " + std::to_string(CentreRejections())).c_str());
     }
     // Clean-up toward QualityTarget: each triangle below it gets, in turn, flips of its
@@ -1737,6 +2045,9 @@ struct Remesher
     }
     Improve = 0;
     OpGuard = Guard;
+    if (std::getenv("MM_REMESH_TIMING"))
+      std::fprintf(stderr, "remesh: %lld items in the cells, %lld in the serial passes\n",
+        static_cast<long long>(Res.CellItems), static_cast<long long>(Res.SerialItems));
     timer.Lap(("clean-up, centre refusals " + std::to_string(CentreRejections()) +
       ", fold refusals " + std::to_string(Total([](const Scratch& w) { return w.FoldRefusals; })))
                 .c_str());
@@ -2446,6 +2757,7 @@ RemeshResult RemeshComplex(
   {
     res.Runs = run + 1;
     res.Splits = res.Collapses = res.Flips = res.Relaxations = res.RejectedOperations = 0;
+    res.CellItems = res.SerialItems = 0;
     Remesher m(R, p, res);
     m.H = h;
     m.L = L;

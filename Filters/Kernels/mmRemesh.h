@@ -107,6 +107,9 @@ struct RemeshResult
   int Runs = 0;                          ///< 1 + re-runs with frozen neighbourhoods.
   std::int64_t FrozenVertices = 0;       ///< Input vertices kept as they were in the last run.
   std::int64_t CentreRejections = 0;     ///< Operations refused: they swept a voxel centre.
+  /// Items (edges, vertices) of the rounds' parallel phases: run in the spatial cells, and left
+  /// to the serial passes (their neighbourhood crosses a cell's region, or the patch rule).
+  std::int64_t CellItems = 0, SerialItems = 0;
   double MinimumAngle = 0;               ///< Smallest angle of the output, degrees.
   double ShareBelow30Degrees = 0;        ///< Fraction of output triangles with an angle below 30.
   double MaximumRelativeVolumeError = 0; ///< Over kept labels, against the input complex.

@@ -451,6 +451,39 @@ TEST(Remesh, EdgeLengthsAndDeterminism)
   EXPECT_LT(f3.TrianglesAfter, f15.TrianglesAfter) << "a longer target gives fewer triangles";
 }
 
+// The rounds' collapses, flips and relaxations run in parallel over spatial cells of side
+// 3 max(8, 4 L) voxels, 8 colours of them in turn. A ball of radius 27 cut into four materials,
+// with a fifth ball of radius 8 inside, in a box of 64: at L = 2 the cells are 24 voxels, 4 per
+// axis over the grown box, so every colour has several cells working at once. The output is
+// the same to the byte with 1 and 2 threads, and every guarantee holds.
+TEST(Remesh, CellsInParallel)
+{
+  const int n = 64;
+  mmdata::LabelVolume v = Box(n);
+  const double c = 0.5 * n;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const double r2 = (i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c);
+        std::int32_t l = 0;
+        if (r2 < 27.0 * 27.0)
+          l = 1 + (i > c + 0.3 * (j - c) ? 1 : 0) + (k > c ? 2 : 0);
+        if ((i - 19.2) * (i - 19.2) + (j - 38.4) * (j - 38.4) + (k - c) * (k - c) < 8.0 * 8.0)
+          l = 5;
+        v.Labels[v.Index(i, j, k)] = l;
+      }
+  const int saved = mm::GetNumberOfThreads();
+  std::string one, two;
+  mm::SetNumberOfThreads(1);
+  RunAndCheck(v, 2.0, &one);
+  mm::SetNumberOfThreads(2);
+  RunAndCheck(v, 2.0, &two);
+  mm::SetNumberOfThreads(saved);
+  EXPECT_FALSE(one.empty());
+  EXPECT_TRUE(one == two) << "1 and 2 threads differ";
+}
+
 // Adaptive: where the surface is curved the edges get shorter. A cube of 16 voxels (flat faces,
 // edges rounded by the flow) and a ball of radius 3.5 (radius of curvature under 4 L): at L = 3
 // the ball gets at least 20 % more triangles than the isotropic remesh gives it, the middle of a
