@@ -883,23 +883,33 @@ struct Remesher
 
   //------------------------------------------------------------------ edges of the mesh
   /// Every edge (a, b), a < b, sorted: each vertex's larger neighbours in vertex order (no
-  /// global sort).
+  /// global sort), by blocks of vertices on all threads, the blocks joined in order.
   void Edges(std::vector<std::pair<std::int32_t, std::int32_t>>& out) const
   {
+    constexpr std::int64_t block = 16384;
+    const std::int64_t nv = static_cast<std::int64_t>(VT.size());
+    std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> parts(
+      static_cast<std::size_t>((nv + block - 1) / block));
+    ParallelForEach(static_cast<std::int64_t>(parts.size()),
+      [&](int, std::int64_t p)
+      {
+        std::vector<std::int32_t> nb;
+        std::vector<std::pair<std::int32_t, std::int32_t>>& part = parts[static_cast<std::size_t>(p)];
+        for (std::int64_t v = p * block; v < std::min(nv, (p + 1) * block); ++v)
+        {
+          if (VT[static_cast<std::size_t>(v)].empty())
+            continue;
+          const std::int32_t a = static_cast<std::int32_t>(v);
+          Neighbours(a, nb);
+          for (const std::int32_t b : nb)
+            if (b > a)
+              part.emplace_back(a, b);
+        }
+      });
     out.clear();
-    std::vector<std::int32_t>& nb = EdgeScratch;
-    for (std::size_t v = 0; v < VT.size(); ++v)
-    {
-      if (VT[v].empty())
-        continue;
-      const std::int32_t a = static_cast<std::int32_t>(v);
-      Neighbours(a, nb);
-      for (const std::int32_t b : nb)
-        if (b > a)
-          out.emplace_back(a, b);
-    }
+    for (const auto& part : parts)
+      out.insert(out.end(), part.begin(), part.end());
   }
-  mutable std::vector<std::int32_t> EdgeScratch;
 
   //------------------------------------------------------------------ split
   bool Split(std::int32_t a, std::int32_t b)
