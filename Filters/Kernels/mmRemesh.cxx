@@ -2213,29 +2213,54 @@ std::vector<MaterialShape> Shapes(const InterfaceComplex& c)
   MaterialTriangles mt;
   GroupByMaterial(c, mt);
   std::vector<MaterialShape> out(static_cast<std::size_t>(c.NumberOfLabels) + 1);
+  // Each material's triangles, oriented outward, its vertices numbered locally (in order of
+  // first use), so that each analysis costs its own material's size; the analyses run on all
+  // threads (each material's on its own).
+  std::vector<std::vector<std::int64_t>> tris(out.size());
+  std::vector<std::size_t> vertices(out.size(), 0);
+  std::vector<std::int64_t> local(c.NumberOfPoints(), -1);
+  std::vector<std::int32_t> used;
   for (int l = -1; l < c.NumberOfLabels; ++l)
   {
-    std::vector<std::int64_t> tris;
+    std::vector<std::int64_t>& t3 = tris[static_cast<std::size_t>(l + 1)];
+    auto add = [&](std::int32_t v)
+    {
+      if (local[v] < 0)
+      {
+        local[v] = static_cast<std::int64_t>(used.size());
+        used.push_back(v);
+      }
+      t3.push_back(local[v]);
+    };
     for (std::int64_t q = mt.Begin(l); q < mt.End(l); ++q)
     {
       const std::int64_t t = mt.Triangles[q] >> 1;
       const bool flip = mt.Triangles[q] & 1;
       const std::int32_t* v = &c.Triangles[3 * t];
-      tris.push_back(v[0]);
-      tris.push_back(flip ? v[2] : v[1]);
-      tris.push_back(flip ? v[1] : v[2]);
+      add(v[0]);
+      add(flip ? v[2] : v[1]);
+      add(flip ? v[1] : v[2]);
     }
-    MaterialShape& s = out[l + 1];
-    if (tris.empty())
-      continue;
-    const MeshTopology topo = AnalyzeTopology(c.NumberOfPoints(), tris);
-    s.Present = true;
-    s.Closed = topo.Closed();
-    s.Manifold = topo.NonManifoldVertices == 0 && topo.NonManifoldEdges == 0;
-    s.Oriented = topo.MisorientedEdges == 0;
-    s.Components = topo.Components;
-    s.Genus = topo.Genus;
+    vertices[static_cast<std::size_t>(l + 1)] = used.size();
+    for (const std::int32_t v : used)
+      local[v] = -1;
+    used.clear();
   }
+  ParallelForEach(static_cast<std::int64_t>(out.size()),
+    [&](int, std::int64_t m)
+    {
+      const std::size_t i = static_cast<std::size_t>(m);
+      if (tris[i].empty())
+        return;
+      const MeshTopology topo = AnalyzeTopology(vertices[i], tris[i]);
+      MaterialShape& s = out[i];
+      s.Present = true;
+      s.Closed = topo.Closed();
+      s.Manifold = topo.NonManifoldVertices == 0 && topo.NonManifoldEdges == 0;
+      s.Oriented = topo.MisorientedEdges == 0;
+      s.Components = topo.Components;
+      s.Genus = topo.Genus;
+    });
   return out;
 }
 
@@ -2734,12 +2759,15 @@ RemeshResult RemeshComplex(
     res.Valid = true;
     return res;
   }
+  PhaseTimer setup("remesh", "MM_REMESH_TIMING");
   const InterfaceComplex input = c; // the reference every vertex is projected onto
   Reference R;
   Classify(input, R);
+  setup.Lap("classify");
   const double h = VoxelSizeOf(input, R, p);
   const double L = p.TargetEdgeLength * h;
   BuildGrids(input, R, h);
+  setup.Lap("grids");
   for (std::size_t v = 0; v < input.NumberOfPoints(); ++v)
   {
     res.FixedVertices += R.Class[v] == Fixed;
@@ -2753,6 +2781,7 @@ RemeshResult RemeshComplex(
     if (l >= 0 && l + 1 < nl)
       keep[l + 1] = 0;
   const std::vector<MaterialShape> shape0 = Shapes(input);
+  setup.Lap("input volumes and shapes");
 
   std::vector<std::uint8_t> frozen(input.NumberOfPoints(), 0);
   if (p.Adaptive)
@@ -2776,6 +2805,7 @@ RemeshResult RemeshComplex(
     m.Guard = p.MinimumAngle;
     m.EarlyGuard = p.MinimumAngle;
     m.Init(frozen);
+    setup.Lap("init");
     if (p.Adaptive)
       m.S = sizing;
     if (p.HasLattice)
