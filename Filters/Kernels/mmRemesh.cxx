@@ -871,10 +871,20 @@ struct Remesher
   void Touch(std::int32_t v)
   {
     Dirty[v] = CollapseDirty[v] = 1;
+    if (!TouchStamp.empty())
+      TouchStamp[v] = TouchClock;
     for (const std::int32_t t : VT[v])
       for (int k = 0; k < 3; ++k)
+      {
         Dirty[Tri(t)[k]] = CollapseDirty[Tri(t)[k]] = 1;
+        if (!TouchStamp.empty())
+          TouchStamp[Tri(t)[k]] = TouchClock;
+      }
   }
+  /// The clean-up's pass (from 1) when each vertex's ring last changed (empty before it).
+  std::vector<std::uint32_t> TouchStamp;
+  std::uint32_t TouchClock = 0;
+  std::vector<std::uint32_t> Failed; // per triangle: the clean-up pass it was tried in vain
   void RemoveFrom(std::int32_t v, std::int32_t t)
   {
     auto& l = VT[v];
@@ -2003,46 +2013,76 @@ struct Remesher
     Improve = 0.1;
     for (int pass = 0; pass < 8; ++pass)
     {
-      bool any = false;
-      for (std::size_t t = 0; t < TAlive.size(); ++t)
+      // The triangles below the target, found on all threads (by blocks, joined in order),
+      // then taken in order, each tested again when its turn comes.
+      if (pass == 0)
       {
-        if (!TAlive[t])
-          continue;
-        const std::int32_t* q = &T[3 * t];
-        if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= QualityTarget)
-          continue;
-        const std::int32_t vs[3] = { q[0], q[1], q[2] };
-        bool done = false;
-        for (int k = 0; k < 3 && !done; ++k)
-          if (Flip(vs[k], vs[(k + 1) % 3]))
-          {
-            ++Res.Flips;
-            done = true;
-          }
-        if (done)
-        {
-          any = true;
-          continue;
-        }
-        int shortest = 0;
-        for (int k = 1; k < 3; ++k)
-          if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) <
-            Dist2(X(vs[shortest]), X(vs[(shortest + 1) % 3])))
-            shortest = k;
-        if (TryCollapse(vs[shortest], vs[(shortest + 1) % 3]))
-        {
-          ++Res.Collapses;
-          any = true;
-          continue;
-        }
-        for (const std::int32_t v : vs)
-          if (Optimize(v) || Relax(v))
-          {
-            ++Res.Relaxations;
-            any = true;
-            break;
-          }
+        TouchStamp.assign(VAlive.size(), 0);
+        Failed.assign(TAlive.size(), 0);
       }
+      constexpr std::int64_t block = 65536;
+      const std::int64_t nt = static_cast<std::int64_t>(TAlive.size());
+      std::vector<std::vector<std::int32_t>> found(static_cast<std::size_t>((nt + block - 1) / block));
+      ParallelForEach(static_cast<std::int64_t>(found.size()),
+        [&](int, std::int64_t b)
+        {
+          for (std::int64_t t = b * block; t < std::min(nt, (b + 1) * block); ++t)
+          {
+            const std::int32_t* q = &T[3 * static_cast<std::size_t>(t)];
+            if (TAlive[static_cast<std::size_t>(t)] &&
+              MinAngle(X(q[0]), X(q[1]), X(q[2])) < QualityTarget)
+              found[static_cast<std::size_t>(b)].push_back(static_cast<std::int32_t>(t));
+          }
+        });
+      bool any = false;
+      TouchClock = static_cast<std::uint32_t>(pass + 1);
+      for (const std::vector<std::int32_t>& list : found)
+        for (const std::int32_t t : list)
+        {
+          if (!TAlive[t])
+            continue;
+          const std::int32_t* q = &T[3 * static_cast<std::size_t>(t)];
+          // Tried in vain in an earlier pass and no corner's ring changed since: skipped.
+          if (Failed[t] != 0 && TouchStamp[q[0]] < Failed[t] && TouchStamp[q[1]] < Failed[t] &&
+            TouchStamp[q[2]] < Failed[t])
+            continue;
+          if (MinAngle(X(q[0]), X(q[1]), X(q[2])) >= QualityTarget)
+            continue;
+          const std::int32_t vs[3] = { q[0], q[1], q[2] };
+          bool done = false;
+          for (int k = 0; k < 3 && !done; ++k)
+            if (Flip(vs[k], vs[(k + 1) % 3]))
+            {
+              ++Res.Flips;
+              done = true;
+            }
+          if (done)
+          {
+            any = true;
+            continue;
+          }
+          int shortest = 0;
+          for (int k = 1; k < 3; ++k)
+            if (Dist2(X(vs[k]), X(vs[(k + 1) % 3])) <
+              Dist2(X(vs[shortest]), X(vs[(shortest + 1) % 3])))
+              shortest = k;
+          if (TryCollapse(vs[shortest], vs[(shortest + 1) % 3]))
+          {
+            ++Res.Collapses;
+            any = true;
+            continue;
+          }
+          bool moved = false;
+          for (const std::int32_t v : vs)
+            if (Optimize(v) || Relax(v))
+            {
+              ++Res.Relaxations;
+              any = moved = true;
+              break;
+            }
+          if (!moved)
+            Failed[t] = TouchClock;
+        }
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "clean-up pass %d: flips %lld collapses %lld relax %lld; guard: deg %lld turned %lld off "
