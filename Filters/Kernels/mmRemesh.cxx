@@ -1181,7 +1181,11 @@ struct Remesher
         int lost = 0;
         for (const std::int32_t u : e)
           lost += TPatch[u] == TPatch[t];
-        if (PatchTriangles[TPatch[t]] - lost < 2)
+        // (In a parallel phase the count at the colour's start less what this worker removed
+        // since: exact where one cell owns all the patch's removable triangles, and where
+        // several do, never below the 2 that PatchSafe leaves.)
+        const std::size_t pt = static_cast<std::size_t>(TPatch[t]);
+        if (PatchTriangles[pt] - (Colour >= 0 ? W().PatchRemoved[pt] : 0) - lost < 2)
           return Reject(3);
       }
     }
@@ -1779,29 +1783,43 @@ struct Remesher
       ++PhaseStamp;
       if (collapses)
       {
-        // Triangles the colour may remove: all three corners owned by one of its cells.
-        std::vector<std::vector<std::int64_t>> part(static_cast<std::size_t>(threads));
+        // Triangles the colour may remove: all three corners owned by one of its cells. A
+        // patch is safe when 2 of its triangles are not among them, or when one cell owns all
+        // of those (then that cell alone counts the patch down, exactly).
+        const std::size_t np = PatchTriangles.size();
+        std::vector<std::vector<std::int64_t>> part(static_cast<std::size_t>(threads)),
+          owners(static_cast<std::size_t>(threads));
+        auto join = [](std::int64_t a, std::int64_t b) { return a == -1 ? b : (b == -1 || a == b ? a : -2); };
         ParallelFor(static_cast<std::int64_t>(TAlive.size()), 50000,
           [&](int worker, std::int64_t t0, std::int64_t t1)
           {
             std::vector<std::int64_t>& owned = part[static_cast<std::size_t>(worker)];
-            owned.assign(PatchTriangles.size(), 0);
+            std::vector<std::int64_t>& owner = owners[static_cast<std::size_t>(worker)];
+            owned.assign(np, 0);
+            owner.assign(np, -1);
             for (std::int64_t t = t0; t < t1; ++t)
               if (TAlive[static_cast<std::size_t>(t)])
               {
                 const std::int32_t* q = Tri(static_cast<std::int32_t>(t));
                 const std::int64_t k0 = RegionOf(q[0], colour);
                 if (k0 >= 0 && RegionOf(q[1], colour) == k0 && RegionOf(q[2], colour) == k0)
-                  ++owned[static_cast<std::size_t>(TPatch[static_cast<std::size_t>(t)])];
+                {
+                  const std::size_t pt = static_cast<std::size_t>(TPatch[static_cast<std::size_t>(t)]);
+                  ++owned[pt];
+                  owner[pt] = join(owner[pt], k0);
+                }
               }
           });
-        std::vector<std::int64_t> owned(PatchTriangles.size(), 0);
-        for (const std::vector<std::int64_t>& o : part)
-          for (std::size_t q = 0; q < o.size(); ++q)
-            owned[q] += o[q];
-        PatchSafe.resize(PatchTriangles.size());
-        for (std::size_t q = 0; q < owned.size(); ++q)
-          PatchSafe[q] = PatchTriangles[q] - owned[q] >= 2;
+        std::vector<std::int64_t> owned(np, 0), owner(np, -1);
+        for (std::size_t w = 0; w < part.size(); ++w)
+          for (std::size_t q = 0; q < part[w].size(); ++q)
+          {
+            owned[q] += part[w][q];
+            owner[q] = join(owner[q], owners[w][q]);
+          }
+        PatchSafe.resize(np);
+        for (std::size_t q = 0; q < np; ++q)
+          PatchSafe[q] = PatchTriangles[q] - owned[q] >= 2 || owner[q] >= 0;
       }
       ParallelForEach(static_cast<std::int64_t>(todo.size()),
         [&](int worker, std::int64_t ti)
