@@ -2878,18 +2878,24 @@ RemeshResult RemeshComplex(
     std::vector<std::uint8_t> cls;
     PhaseTimer timer("remesh", "MM_REMESH_TIMING");
     m.Extract(c, origin, cls);
+    timer.Lap("extract");
     if (p.PreserveVolume)
     {
       // Each vertex's offset budget: 0.9 MaximumDistance less its distance to the input.
       std::vector<double> budget(c.NumberOfPoints(), 0.0);
-      for (std::size_t v = 0; v < c.NumberOfPoints(); ++v)
-      {
-        const P3 x{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
-        P3 y;
-        double d2;
-        if (R.NearestOnPatch(x, -1, 4 * h, y, d2))
-          budget[v] = std::max(0.0, 0.9 * p.MaximumDistance * h - std::sqrt(d2));
-      }
+      ParallelFor(static_cast<std::int64_t>(c.NumberOfPoints()), 4096,
+        [&](int, std::int64_t v0, std::int64_t v1)
+        {
+          for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
+          {
+            const P3 x{ c.Points[3 * v], c.Points[3 * v + 1], c.Points[3 * v + 2] };
+            P3 y;
+            double d2;
+            if (R.NearestOnPatch(x, -1, 4 * h, y, d2))
+              budget[v] = std::max(0.0, 0.9 * p.MaximumDistance * h - std::sqrt(d2));
+          }
+        });
+      timer.Lap("budgets");
       CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres, L);
     }
     res.CentreRejections = m.CentreRejections();
