@@ -1701,10 +1701,13 @@ struct Remesher
     }
     return id;
   }
-  /// Whether v (owned by K) has its whole ring owned by K (cached for the colour: a ring
-  /// changes only by K's operations, which keep it owned).
+  /// Whether v is owned by K and has its whole ring owned by K (cached for the colour, by v's
+  /// owner only: a ring changes only by its owner's operations, which keep it owned; a vertex
+  /// K does not own is not Inner, and its ring and cache are not touched).
   bool Inner(std::int32_t v, std::int64_t K)
   {
+    if (RegionOf(v, Colour) != K)
+      return false;
     if (InnerStamp[v] != PhaseStamp)
     {
       bool inner = true;
@@ -1722,8 +1725,8 @@ struct Remesher
   {
     if (!Inner(a, K))
       return false;
-    if (b >= 0 && RegionOf(b, Colour) != K)
-      return false; // not a neighbour of a: the operation fails anyway, run it serially
+    if (b >= 0 && !Inner(b, K))
+      return false; // (b not a neighbour of a: the operation fails anyway, run it serially)
     for (const std::int32_t v : { a, b })
       if (v >= 0)
         for (const std::int32_t t : VT[v])
@@ -2898,7 +2901,7 @@ RemeshResult RemeshComplex(
       timer.Lap("budgets");
       CorrectVolumes(c, cls, keep, V0, p.MinimumAngle, budget, m.Centres, L);
     }
-    res.CentreRejections = m.CentreRejections();
+    res.CentreRejections = m.CentreRejections() + m.Centres.Rejected; // (the correction's)
     timer.Lap("extract and volume correction");
     // Final checks.
     res.OutputTriangles = static_cast<std::int64_t>(c.NumberOfTriangles());
