@@ -559,7 +559,15 @@ bool mmMaterialsToComplex(
       totalPoints += pd->GetNumberOfPoints();
       if (!gid || gid->GetNumberOfTuples() == 0)
         continue;
-      const double* r = gid->GetRange(0);
+      // (A plain loop: vtkDataArray::GetRange runs on vtkSMPTools, whose STDThread backend in
+      // VTK 9.2 starts its threads for every call.)
+      double r[2] = { gid->GetComponent(0, 0), gid->GetComponent(0, 0) };
+      for (vtkIdType q = 1; q < gid->GetNumberOfTuples(); ++q)
+      {
+        const double g = gid->GetComponent(q, 0);
+        r[0] = std::min(r[0], g);
+        r[1] = std::max(r[1], g);
+      }
       if (first || r[0] < gidMin)
         gidMin = static_cast<long long>(r[0]);
       if (first || r[1] > gidMax)
