@@ -763,9 +763,12 @@ TEST(Remesh, EmptyAndBadInput)
   }
 }
 
-TEST(Remesh, Brodmann)
+// An atlas at 2 voxels: every guarantee, issue 15's quality target (under 1 % below 30
+// degrees), one run, every voxel centre in its own material; and the triangle count against the
+// issue's cap (a quarter of the voxel-face mesh's triangles), asserted where `assertCap`.
+void CheckAtlasAtTwoVoxels(const std::string& file, vtkIdType cap, bool assertCap)
 {
-  const std::string path = std::string(MM_ATLAS_DIR) + "/brodmann.nii.gz";
+  const std::string path = std::string(MM_ATLAS_DIR) + "/" + file;
   if (!std::ifstream(path).good())
     GTEST_SKIP() << path << " missing (apt-get install mricron-data)";
   vtkNew<vtkNIFTIImageReader> reader;
@@ -781,18 +784,19 @@ TEST(Remesh, Brodmann)
   // The brute-force distance is quadratic: the filter's own grid figure is checked instead.
   EXPECT_LE(c.Remesh->GetMaximumDistanceDone(), 0.5);
   const Figures f = CheckRemesh(c.Flow->GetOutput(), c.Remesh->GetOutput(), 1.0, false);
-  std::cout << "  Brodmann at 2 voxels: triangles (per-material sum) " << f.TrianglesBefore
-            << " -> " << f.TrianglesAfter << ", smallest angle " << f.MinimumAngle
-            << ", below 30: " << 100 * c.Remesh->GetShareBelow30Degrees()
+  std::cout << "  " << file << " at 2 voxels: triangles (per-material sum) " << f.TrianglesBefore
+            << " -> " << f.TrianglesAfter << " (cap " << cap << "), smallest angle "
+            << f.MinimumAngle << ", below 30: " << 100 * c.Remesh->GetShareBelow30Degrees()
             << " %, worst volume error " << 100 * f.WorstVolumeError << " %, max distance "
             << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
-  // The issue's target: at most a quarter of the voxel-face mesh's 1,230,068 triangles.
-  EXPECT_LE(f.TrianglesAfter, 307517);
-  // The issue's quality target: under 1 % of the triangles below 30 degrees.
+  if (assertCap)
+  {
+    EXPECT_LE(f.TrianglesAfter, cap);
+  }
   EXPECT_LT(c.Remesh->GetShareBelow30Degrees(), 0.01);
   // One run: no re-run to clear intersections (each costs the whole remesh again). Until the
   // volume correction tested its moves against the fans of junction vertices, it left 4 crossing
-  // pairs at one junction curve vertex here, and a second run was needed.
+  // pairs at one junction curve vertex of Brodmann, and a second run was needed.
   vtkDataArray* runs = c.Remesh->GetOutput()->GetFieldData()->GetArray("RemeshRuns");
   ASSERT_NE(runs, nullptr);
   std::cout << "  runs: " << runs->GetComponent(0, 0) << "\n";
@@ -803,5 +807,19 @@ TEST(Remesh, Brodmann)
   std::cout << "  voxel centres on the wrong side: " << wrong << " of " << tested
             << " (voxel centre, material) pairs\n";
   EXPECT_EQ(wrong, 0);
+}
+
+// The cap: a quarter of 1,230,068.
+TEST(Remesh, Brodmann)
+{
+  CheckAtlasAtTwoVoxels("brodmann.nii.gz", 307517, true);
+}
+
+// The same guarantees on AAL (116 regions, more junction curves per area). Its cap, a quarter of
+// 1,354,864, is missed by 2.4 % (346,828; see the README's Remeshing section): printed, not
+// asserted.
+TEST(Remesh, AAL)
+{
+  CheckAtlasAtTwoVoxels("aal.nii.gz", 338716, false);
 }
 } // namespace
