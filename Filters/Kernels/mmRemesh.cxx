@@ -1062,6 +1062,10 @@ struct Remesher
     std::int64_t Why[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
     // A parallel phase's operations done and refused, and triangles removed per patch.
     std::int64_t Done = 0, Refused = 0;
+    // Flip in a parallel phase: the cell it runs in (-1: none), and whether it stopped there
+    // for want of ownership.
+    std::int64_t Gate = -1;
+    bool Gated = false;
     std::vector<std::int64_t> PatchRemoved;
     std::vector<std::size_t> Deferred; // items left to the serial pass after the phases
   };
@@ -1357,6 +1361,16 @@ struct Remesher
       return false;
     if (!Acceptable({ { xc, xa, xd, before, ref }, { xd, xb, xc, before, ref } }, oldMin, OpGuard))
       return false;
+    // In a parallel phase (Gate: the cell) what follows reads and writes the rings of b, c and
+    // d: left to the serial pass unless the cell owns them whole (a's ring it owns already).
+    {
+      Scratch& w = W();
+      if (w.Gate >= 0 && !(Inner(b, w.Gate) && Inner(c, w.Gate) && Inner(d, w.Gate)))
+      {
+        w.Gated = true;
+        return false;
+      }
+    }
     if (Folds({ t1, t2 }, { { { c, a, d }, TPatch[t1] }, { { d, b, c }, TPatch[t1] } },
           [&](std::int32_t v) { return X(v); }))
       return false;
@@ -1991,10 +2005,19 @@ struct Remesher
             const std::int32_t a = edges[i].first, b = edges[i].second;
             if (!VAlive[a])
               return true;
-            if (K >= 0 && !Local(a, b, K))
+            // a's ring owned: Flip's cheap tests read only that (and its ring vertices'
+            // triangles), then Flip asks the cell for the rest (Gate) before its guards.
+            if (K >= 0 && !Inner(a, K))
               return false;
-            if (VAlive[b] && Flip(a, b))
-              ++W().Done;
+            Scratch& w = W();
+            w.Gate = K;
+            w.Gated = false;
+            const bool flipped = Flip(a, b);
+            w.Gate = -1;
+            if (w.Gated)
+              return false;
+            if (flipped)
+              ++w.Done;
             return true;
           },
           false);
