@@ -2015,7 +2015,10 @@ struct Remesher
             const bool flipped = Flip(a, b);
             w.Gate = -1;
             if (w.Gated)
+            {
+              w.Gated = false;
               return false;
+            }
             if (flipped)
               ++w.Done;
             return true;
