@@ -1394,6 +1394,21 @@ struct Remesher
     return true;
   }
 
+  /// A curve vertex's two neighbours along its curve (of its neighbours `nb`, those across a
+  /// feature edge) into `out`; false unless there are exactly two. `e`: scratch.
+  bool CurveNeighbours(std::int32_t v, const std::vector<std::int32_t>& nb,
+    std::vector<std::int32_t>& out, std::vector<std::int32_t>& e) const
+  {
+    out.clear();
+    for (const std::int32_t u : nb)
+    {
+      EdgeTris(v, u, e);
+      if (IsFeature(e))
+        out.push_back(u);
+    }
+    return out.size() == 2;
+  }
+
   //------------------------------------------------------------------ relaxation
   bool Relax(std::int32_t v)
   {
@@ -1430,15 +1445,8 @@ struct Remesher
     }
     else
     {
-      std::vector<std::int32_t>&curveNb = W().Relax[1], &e = W().Relax[2];
-      curveNb.clear();
-      for (const std::int32_t u : nb)
-      {
-        EdgeTris(v, u, e);
-        if (IsFeature(e))
-          curveNb.push_back(u);
-      }
-      if (curveNb.size() != 2)
+      std::vector<std::int32_t>& curveNb = W().Relax[1];
+      if (!CurveNeighbours(v, nb, curveNb, W().Relax[2]))
         return false;
       target = Add(x, Scale(Sub(Scale(Add(X(curveNb[0]), X(curveNb[1])), 0.5), x), 0.5));
     }
@@ -1561,13 +1569,7 @@ struct Remesher
     else
     {
       std::vector<std::int32_t> curveNb, e;
-      for (const std::int32_t u : nb)
-      {
-        EdgeTris(v, u, e);
-        if (IsFeature(e))
-          curveNb.push_back(u);
-      }
-      if (curveNb.size() != 2)
+      if (!CurveNeighbours(v, nb, curveNb, e))
         return false;
       const P3 t = Unit(Sub(X(curveNb[1]), X(curveNb[0])));
       dirs = { t, Scale(t, -1.0) };
