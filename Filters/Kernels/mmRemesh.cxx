@@ -2191,16 +2191,35 @@ struct Remesher
 std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> EdgeTriangles(
   const InterfaceComplex& in)
 {
-  const std::size_t nt = in.NumberOfTriangles();
-  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e;
-  e.reserve(3 * nt);
+  // Bucketed by the smaller end (a counting sort), each vertex's few entries then sorted: the
+  // order of one global sort of the tuples, without it.
+  const std::size_t nt = in.NumberOfTriangles(), np = in.NumberOfPoints();
+  std::vector<std::int64_t> start(np + 1, 0);
   for (std::size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k)
+      ++start[static_cast<std::size_t>(
+               std::min(in.Triangles[3 * t + k], in.Triangles[3 * t + (k + 1) % 3])) +
+        1];
+  for (std::size_t v = 0; v < np; ++v)
+    start[v + 1] += start[v];
+  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> e(3 * nt);
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k)
+      {
+        const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
+        e[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] =
+          std::make_tuple(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
+      }
+  }
+  ParallelFor(static_cast<std::int64_t>(np), 16384,
+    [&](int, std::int64_t v0, std::int64_t v1)
     {
-      const std::int32_t a = in.Triangles[3 * t + k], b = in.Triangles[3 * t + (k + 1) % 3];
-      e.emplace_back(std::min(a, b), std::max(a, b), static_cast<std::int32_t>(t));
-    }
-  std::sort(e.begin(), e.end());
+      for (std::int64_t v = v0; v < v1; ++v)
+        std::sort(e.begin() + start[static_cast<std::size_t>(v)],
+          e.begin() + start[static_cast<std::size_t>(v) + 1]);
+    });
   return e;
 }
 
