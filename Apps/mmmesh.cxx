@@ -428,6 +428,7 @@ int Run(int argc, char* argv[])
   // VTK's XML writers run their array ranges through vtkSMPTools, whose STDThread backend in
   // VTK 9.2 starts its threads for every call (about 2,000 for Brodmann's 41 files): sequential
   // while writing, the same bytes (Brodmann: 0.42 -> 0.24 s).
+  const std::string backend = vtkSMPTools::GetBackend();
   vtkSMPTools::SetBackend("Sequential");
   if (!o.LabelsFile.empty() &&
     !mmWriteLabelVolume(mesh->GetCuredLabels(), o.LabelsFile, files, error))
@@ -439,7 +440,7 @@ int Run(int argc, char* argv[])
   }
   else if (!mmWriteMeshes(meshes, o.Output, o.Format, files, error))
     return Fail(2, error);
-  vtkSMPTools::SetBackend("STDThread");
+  vtkSMPTools::SetBackend(backend.c_str());
   lap("write");
   report.Times.emplace_back("check", mesh->GetQualityTime());
   if (!o.StatsFile.empty() && !mmWriteRunReport(report, o.StatsFile, files, error))

@@ -268,13 +268,12 @@ struct CentreGuard
   {
     if (!On)
       return false;
-    std::vector<std::pair<std::array<long, 4>, int>>& Sums = sums;
     auto Reject = [&rejected]()
     {
       ++rejected;
       return true;
     };
-    Sums.clear();
+    sums.clear();
     constexpr double m = 1e-9, eps = 1e-9;
     for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
     {
@@ -328,16 +327,16 @@ struct CentreGuard
             {
               const std::array<long, 4> key{ i, j, k, sides[t / 2 + side] };
               const int w = (o < 0) == (side == 0) ? -1 : 1;
-              auto it = std::find_if(Sums.begin(), Sums.end(),
+              auto it = std::find_if(sums.begin(), sums.end(),
                 [&](const std::pair<std::array<long, 4>, int>& e) { return e.first == key; });
-              if (it == Sums.end())
-                Sums.emplace_back(key, w);
+              if (it == sums.end())
+                sums.emplace_back(key, w);
               else
                 it->second += w;
             }
           }
     }
-    for (const auto& e : Sums)
+    for (const auto& e : sums)
       if (e.second != 0)
         return Reject();
     return false;
