@@ -619,8 +619,8 @@ struct Remesher
 
   /// Project x onto the input where vertex class / id says it belongs.
   /// `hint` (patch vertices; may be null): an input triangle near x, updated to the nearest.
-  bool Project(std::uint8_t cls, std::int32_t id, const P3& x, P3& out,
-    std::int32_t* hint = nullptr) const
+  bool Project(
+    std::uint8_t cls, std::int32_t id, const P3& x, P3& out, std::int32_t* hint = nullptr) const
   {
     const double radius = 2 * L + H;
     if (cls == Surface)
@@ -780,7 +780,7 @@ struct Remesher
     ++W().FoldRefusals;
     return true;
   }
-  std::uint8_t NewClass = Surface; // the class of the vertex a split inserts
+  std::uint8_t NewClass = Surface;          // the class of the vertex a split inserts
   static constexpr double FoldCosine = 0.2; // about 78 degrees
   /// The guards of every operation.
   bool Acceptable(const std::vector<Candidate>& cands, double oldMin, double guard) const
@@ -903,7 +903,8 @@ struct Remesher
       [&](int, std::int64_t p)
       {
         std::vector<std::int32_t> nb;
-        std::vector<std::pair<std::int32_t, std::int32_t>>& part = parts[static_cast<std::size_t>(p)];
+        std::vector<std::pair<std::int32_t, std::int32_t>>& part =
+          parts[static_cast<std::size_t>(p)];
         for (std::int64_t v = p * block; v < std::min(nv, (p + 1) * block); ++v)
         {
           if (VT[static_cast<std::size_t>(v)].empty())
@@ -1082,6 +1083,20 @@ struct Remesher
   std::int64_t CentreRejections() const
   {
     return Total([](const Scratch& w) { return w.CentreRejected; });
+  }
+  /// The diagnostics' sums (MM_REMESH_TIMING): collapse refusals by reason, guard refusals by
+  /// reason, fold refusals.
+  long long WhyTotal(int k) const
+  {
+    return static_cast<long long>(Total([k](const Scratch& w) { return w.Why[k]; }));
+  }
+  long long GuardTotal(int k) const
+  {
+    return static_cast<long long>(Total([k](const Scratch& w) { return w.GuardWhy[k]; }));
+  }
+  long long FoldTotal() const
+  {
+    return static_cast<long long>(Total([](const Scratch& w) { return w.FoldRefusals; }));
   }
   bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
   {
@@ -1635,8 +1650,9 @@ struct Remesher
     std::int32_t N[3] = { 1, 1, 1 };
   } Cells;
   std::vector<std::int32_t> HomeCell; // 3 per vertex: the snapshot's cell indices
-  std::vector<std::uint8_t> NearSide; // per vertex and axis k: bit 2k near the low side, 2k + 1 high
-  int Colour = -1;                    // the colour running (-1: serial)
+  // Per vertex and axis k: bit 2k near the low side of its cell, bit 2k + 1 near the high side.
+  std::vector<std::uint8_t> NearSide;
+  int Colour = -1; // the colour running (-1: serial)
   std::uint32_t PhaseStamp = 0;
   std::vector<std::uint32_t> InnerStamp;
   std::vector<std::uint8_t> InnerValue;
@@ -1694,6 +1710,25 @@ struct Remesher
           NearSide[v] = near;
         }
       });
+  }
+  /// Cell c (x fastest) of the grid: its indices, its colour (the parities), its region id (the
+  /// numbering RegionOf uses).
+  void CellOf(std::size_t c, std::size_t ijk[3]) const
+  {
+    ijk[0] = c % static_cast<std::size_t>(Cells.N[0]);
+    ijk[1] = (c / static_cast<std::size_t>(Cells.N[0])) % static_cast<std::size_t>(Cells.N[1]);
+    ijk[2] = c / (static_cast<std::size_t>(Cells.N[0]) * static_cast<std::size_t>(Cells.N[1]));
+  }
+  static int ColourOf(const std::size_t ijk[3])
+  {
+    return static_cast<int>((ijk[0] & 1) | (ijk[1] & 1) << 1 | (ijk[2] & 1) << 2);
+  }
+  std::int64_t RegionId(const std::size_t ijk[3]) const
+  {
+    std::int64_t id = 0;
+    for (int k = 2; k >= 0; --k)
+      id = id * (Cells.N[k] + 2) + static_cast<std::int64_t>(ijk[k] + 1);
+    return id;
   }
   /// The cell id of colour `colour` whose grown region holds v's snapshot, or -1.
   std::int64_t RegionOf(std::int32_t v, int colour) const
@@ -1789,10 +1824,9 @@ struct Remesher
       std::vector<std::size_t> todo;
       for (std::size_t c = 0; c < cells; ++c)
       {
-        const std::size_t ix = c % Cells.N[0], iy = (c / Cells.N[0]) % Cells.N[1],
-                          iz = c / (static_cast<std::size_t>(Cells.N[0]) * Cells.N[1]);
-        if (static_cast<int>((ix & 1) | (iy & 1) << 1 | (iz & 1) << 2) == colour &&
-          start[c + 1] > start[c])
+        std::size_t ijk[3];
+        CellOf(c, ijk);
+        if (ColourOf(ijk) == colour && start[c + 1] > start[c])
           todo.push_back(c);
       }
       if (todo.empty())
@@ -1807,7 +1841,8 @@ struct Remesher
         const std::size_t np = PatchTriangles.size();
         std::vector<std::vector<std::int64_t>> part(static_cast<std::size_t>(threads)),
           owners(static_cast<std::size_t>(threads));
-        auto join = [](std::int64_t a, std::int64_t b) { return a == -1 ? b : (b == -1 || a == b ? a : -2); };
+        auto join = [](std::int64_t a, std::int64_t b)
+        { return a == -1 ? b : (b == -1 || a == b ? a : -2); };
         ParallelFor(static_cast<std::int64_t>(TAlive.size()), 50000,
           [&](int worker, std::int64_t t0, std::int64_t t1)
           {
@@ -1822,7 +1857,8 @@ struct Remesher
                 const std::int64_t k0 = RegionOf(q[0], colour);
                 if (k0 >= 0 && RegionOf(q[1], colour) == k0 && RegionOf(q[2], colour) == k0)
                 {
-                  const std::size_t pt = static_cast<std::size_t>(TPatch[static_cast<std::size_t>(t)]);
+                  const std::size_t pt =
+                    static_cast<std::size_t>(TPatch[static_cast<std::size_t>(t)]);
                   ++owned[pt];
                   owner[pt] = join(owner[pt], k0);
                 }
@@ -1844,12 +1880,9 @@ struct Remesher
         {
           CurrentWorker = worker;
           const std::size_t c = todo[static_cast<std::size_t>(ti)];
-          const std::size_t ix = c % Cells.N[0], iy = (c / Cells.N[0]) % Cells.N[1],
-                            iz = c / (static_cast<std::size_t>(Cells.N[0]) * Cells.N[1]);
-          const std::int64_t K =
-            (static_cast<std::int64_t>(iz + 1) * (Cells.N[1] + 2) + static_cast<std::int64_t>(iy + 1)) *
-              (Cells.N[0] + 2) +
-            static_cast<std::int64_t>(ix + 1);
+          std::size_t ijk[3];
+          CellOf(c, ijk);
+          const std::int64_t K = RegionId(ijk);
           for (std::int64_t q = start[c]; q < start[c + 1]; ++q)
           {
             const std::size_t i = items[static_cast<std::size_t>(q)];
@@ -1983,15 +2016,13 @@ struct Remesher
         std::fprintf(stderr,
           "remesh: collapse refusals: class %lld link %lld curve %lld patch %lld long %lld guard "
           "%lld copy %lld centre %lld fold %lld\n",
-          (long long)Total([](const Scratch& w) { return w.Why[0]; }), (long long)Total([](const Scratch& w) { return w.Why[1]; }), (long long)Total([](const Scratch& w) { return w.Why[2]; }), (long long)Total([](const Scratch& w) { return w.Why[3]; }),
-          (long long)Total([](const Scratch& w) { return w.Why[4]; }), (long long)Total([](const Scratch& w) { return w.Why[5]; }), (long long)Total([](const Scratch& w) { return w.Why[6]; }), (long long)Total([](const Scratch& w) { return w.Why[7]; }),
-          (long long)Total([](const Scratch& w) { return w.Why[8]; }));
+          WhyTotal(0), WhyTotal(1), WhyTotal(2), WhyTotal(3), WhyTotal(4), WhyTotal(5), WhyTotal(6),
+          WhyTotal(7), WhyTotal(8));
       if (std::getenv("MM_REMESH_TIMING"))
         std::fprintf(stderr,
           "remesh: guard refusals (all ops): degenerate %lld turned %lld off-input %lld angle "
           "%lld\n",
-          (long long)Total([](const Scratch& w) { return w.GuardWhy[0]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[1]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[2]; }),
-          (long long)Total([](const Scratch& w) { return w.GuardWhy[3]; }));
+          GuardTotal(0), GuardTotal(1), GuardTotal(2), GuardTotal(3));
       timer.Lap(("collapse, centre refusals " + std::to_string(CentreRejections())).c_str());
       if (!report(2))
         return false;
@@ -2070,7 +2101,8 @@ struct Remesher
       }
       constexpr std::int64_t block = 65536;
       const std::int64_t nt = static_cast<std::int64_t>(TAlive.size());
-      std::vector<std::vector<std::int32_t>> found(static_cast<std::size_t>((nt + block - 1) / block));
+      std::vector<std::vector<std::int32_t>> found(
+        static_cast<std::size_t>((nt + block - 1) / block));
       ParallelForEach(static_cast<std::int64_t>(found.size()),
         [&](int, std::int64_t b)
         {
@@ -2136,8 +2168,8 @@ struct Remesher
           "clean-up pass %d: flips %lld collapses %lld relax %lld; guard: deg %lld turned %lld off "
           "%lld angle %lld; centre %lld fold %lld\n",
           pass, (long long)Res.Flips, (long long)Res.Collapses, (long long)Res.Relaxations,
-          (long long)Total([](const Scratch& w) { return w.GuardWhy[0]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[1]; }), (long long)Total([](const Scratch& w) { return w.GuardWhy[2]; }),
-          (long long)Total([](const Scratch& w) { return w.GuardWhy[3]; }), (long long)CentreRejections(), (long long)Total([](const Scratch& w) { return w.FoldRefusals; }));
+          GuardTotal(0), GuardTotal(1), GuardTotal(2), GuardTotal(3), (long long)CentreRejections(),
+          FoldTotal());
       if (!any)
         break;
     }
@@ -2147,7 +2179,7 @@ struct Remesher
       std::fprintf(stderr, "remesh: %lld items in the cells, %lld in the serial passes\n",
         static_cast<long long>(Res.CellItems), static_cast<long long>(Res.SerialItems));
     timer.Lap(("clean-up, centre refusals " + std::to_string(CentreRejections()) +
-      ", fold refusals " + std::to_string(Total([](const Scratch& w) { return w.FoldRefusals; })))
+      ", fold refusals " + std::to_string(FoldTotal()))
                 .c_str());
     return ReportProgress(progress, hi);
   }
@@ -2197,7 +2229,7 @@ std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> EdgeTriangles(
   for (std::size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k)
       ++start[static_cast<std::size_t>(
-               std::min(in.Triangles[3 * t + k], in.Triangles[3 * t + (k + 1) % 3])) +
+                std::min(in.Triangles[3 * t + k], in.Triangles[3 * t + (k + 1) % 3])) +
         1];
   for (std::size_t v = 0; v < np; ++v)
     start[v + 1] += start[v];
