@@ -98,11 +98,8 @@ void Flow::FindFaces()
       FacePartner[t] = -1;
 }
 
-std::int64_t Flow::FlipDiagonals()
+bool Flow::FlipFace(std::size_t t)
 {
-  const std::size_t nt = C.NumberOfTriangles();
-  if (FacePartner.size() != nt)
-    return 0;
   // The smallest angle's sine squared of triangle (a, b, c) at the current positions.
   auto sin2 = [&](std::int32_t a, std::int32_t b, std::int32_t c)
   {
@@ -113,6 +110,59 @@ std::int64_t Flow::FlipDiagonals()
     const double den = LongerEdgesProduct(X(a), X(b), X(c));
     return den > 0 ? Dot(n, n) / den : 0.0;
   };
+  const std::int32_t partner = FacePartner[t];
+  if (partner < static_cast<std::int32_t>(t))
+    return false; // no face, or handled from its first triangle
+  std::int32_t* T1 = &C.Triangles[3 * t];
+  std::int32_t* T2 = &C.Triangles[3 * static_cast<std::size_t>(partner)];
+  // t = (p, q, r) with (p, q) the diagonal; the partner (q, p, s), by the shared orientation.
+  int k = 0;
+  while (k < 3 && (T1[k] == T2[0] || T1[k] == T2[1] || T1[k] == T2[2]))
+    ++k;
+  if (k == 3)
+    return false;
+  const std::int32_t r = T1[k], p = T1[(k + 1) % 3], q = T1[(k + 2) % 3];
+  int m = 0;
+  while (m < 3 && T2[m] != q)
+    ++m;
+  if (m == 3 || T2[(m + 1) % 3] != p)
+    return false; // not the orientation of one face (never from the partition)
+  const std::int32_t s = T2[(m + 2) % 3];
+  const double before = std::min(sin2(p, q, r), sin2(q, p, s));
+  const double after = std::min(sin2(p, s, r), sin2(s, q, r));
+  // Only to a pair at or above the guard (a flip never hands the step control a triangle it
+  // must then hold against its start's worse shape), and only if strictly better.
+  if (!(after > before * (1 + 1e-6)) || after < Sin2Guard)
+    return false;
+  const std::int32_t old1[3] = { T1[0], T1[1], T1[2] }, old2[3] = { T2[0], T2[1], T2[2] };
+  if (Flipped[t])
+  {
+    // Back to the start diagonal: the start triangles, in their slots.
+    std::copy_n(&StartTriangles[3 * t], 3, T1);
+    std::copy_n(&StartTriangles[3 * static_cast<std::size_t>(partner)], 3, T2);
+  }
+  else
+  {
+    T1[0] = p, T1[1] = s, T1[2] = r;
+    T2[0] = s, T2[1] = q, T2[2] = r;
+  }
+  if (TriangleBad(C.Points, X0, static_cast<std::int32_t>(t), StepControlLimits::QualitySlack) ||
+    TriangleBad(C.Points, X0, partner, StepControlLimits::QualitySlack))
+  {
+    std::copy_n(old1, 3, T1);
+    std::copy_n(old2, 3, T2);
+    return false;
+  }
+  Flipped[t] ^= 1;
+  Flipped[static_cast<std::size_t>(partner)] ^= 1;
+  return true;
+}
+
+std::int64_t Flow::FlipDiagonals()
+{
+  const std::size_t nt = C.NumberOfTriangles();
+  if (FacePartner.size() != nt)
+    return 0;
   // Each face decides on its own two triangles from positions no face changes: the faces run
   // on all threads, the same result for any thread count.
   constexpr std::int64_t block = 32768;
@@ -120,59 +170,9 @@ std::int64_t Flow::FlipDiagonals()
   ParallelForEach(static_cast<std::int64_t>(counts.size()),
     [&](int, std::int64_t b)
     {
-      std::int64_t flips = 0;
-      for (std::size_t t = static_cast<std::size_t>(b * block);
-           t < std::min(nt, static_cast<std::size_t>((b + 1) * block)); ++t)
-      {
-        const std::int32_t partner = FacePartner[t];
-        if (partner < static_cast<std::int32_t>(t))
-          continue; // no face, or handled from its first triangle
-        std::int32_t* T1 = &C.Triangles[3 * t];
-        std::int32_t* T2 = &C.Triangles[3 * static_cast<std::size_t>(partner)];
-        // t = (p, q, r) with (p, q) the diagonal; the partner (q, p, s), by the shared orientation.
-        int k = 0;
-        while (k < 3 && (T1[k] == T2[0] || T1[k] == T2[1] || T1[k] == T2[2]))
-          ++k;
-        if (k == 3)
-          continue;
-        const std::int32_t r = T1[k], p = T1[(k + 1) % 3], q = T1[(k + 2) % 3];
-        int m = 0;
-        while (m < 3 && T2[m] != q)
-          ++m;
-        if (m == 3 || T2[(m + 1) % 3] != p)
-          continue; // not the orientation of one face (never from the partition)
-        const std::int32_t s = T2[(m + 2) % 3];
-        const double before = std::min(sin2(p, q, r), sin2(q, p, s));
-        const double after = std::min(sin2(p, s, r), sin2(s, q, r));
-        // Only to a pair at or above the guard (a flip never hands the step control a triangle it
-        // must then hold against its start's worse shape), and only if strictly better.
-        if (!(after > before * (1 + 1e-6)) || after < Sin2Guard)
-          continue;
-        const std::int32_t old1[3] = { T1[0], T1[1], T1[2] }, old2[3] = { T2[0], T2[1], T2[2] };
-        if (Flipped[t])
-        {
-          // Back to the start diagonal: the start triangles, in their slots.
-          std::copy_n(&StartTriangles[3 * t], 3, T1);
-          std::copy_n(&StartTriangles[3 * static_cast<std::size_t>(partner)], 3, T2);
-        }
-        else
-        {
-          T1[0] = p, T1[1] = s, T1[2] = r;
-          T2[0] = s, T2[1] = q, T2[2] = r;
-        }
-        if (TriangleBad(
-              C.Points, X0, static_cast<std::int32_t>(t), StepControlLimits::QualitySlack) ||
-          TriangleBad(C.Points, X0, partner, StepControlLimits::QualitySlack))
-        {
-          std::copy_n(old1, 3, T1);
-          std::copy_n(old2, 3, T2);
-          continue;
-        }
-        Flipped[t] ^= 1;
-        Flipped[static_cast<std::size_t>(partner)] ^= 1;
-        ++flips;
-      }
-      counts[static_cast<std::size_t>(b)] = flips;
+      const std::size_t t1 = std::min(nt, static_cast<std::size_t>((b + 1) * block));
+      for (std::size_t t = static_cast<std::size_t>(b * block); t < t1; ++t)
+        counts[static_cast<std::size_t>(b)] += FlipFace(t);
     });
   std::int64_t flips = 0;
   for (const std::int64_t c : counts)

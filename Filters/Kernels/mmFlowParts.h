@@ -177,6 +177,8 @@ struct Flow
   // the labels and start normals; a face flipping back gets its two start triangles, in their
   // slots, as they were. Returns the number of flips.
   std::int64_t FlipDiagonals();
+  // One face of FlipDiagonals (t its first triangle): whether it took the other diagonal.
+  bool FlipFace(std::size_t t);
 
   // mmFlowClassify.cxx: vertex classes and curve neighbours; start positions, normals, volumes,
   // the voxel size h.
