@@ -1029,15 +1029,30 @@ struct Remesher
     ++W().Why[why];
     return false;
   }
-  /// Collapse a into b, the kept vertex b ending at x.
-  /// Scratch of Collapse (not re-entrant: one collapse at a time).
+  /// The part of collapsing a into b that does not depend on where b ends: the edge's
+  /// triangles, the triangles that change (and what they become), the smallest angle they
+  /// replace, and the guards that read only the connectivity (classes, frozen vertices, the link
+  /// condition, curve loops, vanishing patches, copies). TryCollapse tries up to nine positions
+  /// for one edge; each (a, b, whether b moves) is planned once per TryCollapse.
+  struct CollapsePlan
+  {
+    std::int32_t A = -1, B = -1;
+    bool MoveB = false;
+    int Why = -1;         // the refusal (Reject's reason), -1: the plan holds
+    bool Checked = false; // CheckCollapse has run
+    std::vector<std::int32_t> E, Changed, Old;
+    std::vector<NewTriangle> Added;
+    double OldMin = 0;
+  };
   /// Per worker (the thread running one share of a parallel phase; 0 outside them): the
   /// scratch of the operations (none allocates per attempt) and the counters they keep, summed
   /// where they are reported.
   struct Scratch
   {
-    // Collapse and MoveTo.
-    std::vector<std::int32_t> E, Changed, Old, Na, Nb, Common, Opposite;
+    // Collapse (its plans: moved b, kept b, b into a) and MoveTo.
+    std::array<CollapsePlan, 3> Plans;
+    int NextPlan = 0;
+    std::vector<std::int32_t> Na, Nb, Common, Opposite, Oa, Ob;
     std::vector<Candidate> Cands;
     std::vector<NewTriangle> Added;
     // The fold guard (FanCosine, FanCrosses, Folds).
@@ -1098,55 +1113,40 @@ struct Remesher
   {
     return static_cast<long long>(Total([](const Scratch& w) { return w.FoldRefusals; }));
   }
-  bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
+  /// Plan (a, b, moveB) into p, the cheap part: false (p.Why set) when the classes or frozen
+  /// vertices refuse; the triangles that change and the smallest angle they replace.
+  bool PlanCollapse(std::int32_t a, std::int32_t b, bool moveB, CollapsePlan& p)
   {
+    p.A = a;
+    p.B = b;
+    p.MoveB = moveB;
+    p.Why = 0;
     if (Cls[a] == Fixed || Frozen[a] || Frozen[b])
-      return Reject(0);
-    std::vector<std::int32_t>& e = W().E;
+      return false;
+    std::vector<std::int32_t>& e = p.E;
     EdgeTris(a, b, e);
     if (e.empty())
-      return Reject(0);
+      return false;
     const bool feature = IsFeature(e);
     if (Cls[a] == Curve)
     {
       if (!feature || Cls[b] == Surface)
-        return Reject(0);
+        return false;
       if (Cls[b] == Curve && Id[b] != Id[a])
-        return Reject(0);
+        return false;
       if (CurveOf(e) != Id[a])
-        return Reject(0);
+        return false;
     }
     else if (feature)
-      return Reject(0);
-    const bool moveB = x != X(b);
+      return false;
     if (moveB && Cls[b] == Fixed)
-      return Reject(0);
+      return false;
     if (AnyFrozen(VT[a]) || (moveB && AnyFrozen(VT[b])))
-      return Reject(0);
-    // Surface vertex a must keep a valence >= 3 around each opposite vertex: checked by the
-    // link condition below; no edge may grow longer than Hi (adaptive: of the mean of the kept
-    // vertex's length, b's or, moved, the mean of both, and the neighbour's).
-    const double kept = S.empty() ? 0 : moveB ? 0.5 * (S[a] + S[b]) : S[b];
-    auto tooLong = [&](std::int32_t v)
-    {
-      const double hi = S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[v] + kept));
-      return Dist2(X(v), x) > hi * hi;
-    };
-    // (These guards refuse most collapses and are cheap: before the link condition.)
-    for (const std::int32_t t : VT[a])
-      for (int k = 0; k < 3; ++k)
-        if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
-          return Reject(4);
-    if (moveB)
-      for (const std::int32_t t : VT[b])
-        for (int k = 0; k < 3; ++k)
-          if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
-            return Reject(4);
-    std::vector<Candidate>& cands = W().Cands;
-    std::vector<std::int32_t>& changed = W().Changed;
-    cands.clear();
+      return false;
+    p.Why = -1;
+    p.Checked = false;
+    std::vector<std::int32_t>& changed = p.Changed;
     changed.clear();
-    auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
     for (const std::int32_t t : VT[a])
       if (std::find(e.begin(), e.end(), t) == e.end())
         changed.push_back(t);
@@ -1154,17 +1154,21 @@ struct Remesher
       for (const std::int32_t t : VT[b])
         if (std::find(e.begin(), e.end(), t) == e.end())
           changed.push_back(t);
-    for (const std::int32_t t : changed)
-    {
-      const std::int32_t* q = Tri(t);
-      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
-    }
-    std::vector<std::int32_t>& old = W().Old;
-    old.assign(changed.begin(), changed.end());
-    old.insert(old.end(), e.begin(), e.end());
-    if (!Acceptable(cands, MinAngleOf(old), OpGuard))
-      return Reject(5);
+    p.Old.assign(changed.begin(), changed.end());
+    p.Old.insert(p.Old.end(), e.begin(), e.end());
+    p.OldMin = MinAngleOf(p.Old);
+    return true;
+  }
+  /// The rest of the plan, when a position has passed the cheap guards: false (p.Why set)
+  /// when the link condition, a curve loop, a vanishing patch or a copy refuses; what the
+  /// changed triangles become.
+  bool CheckCollapse(CollapsePlan& p)
+  {
+    const std::int32_t a = p.A, b = p.B;
+    const std::vector<std::int32_t>& e = p.E;
+    p.Checked = true;
     // Link condition: the common neighbours of a and b are the opposite vertices of the edge.
+    p.Why = 1;
     Scratch& w = W();
     std::vector<std::int32_t>&na = w.Na, &nb = w.Nb, &common = w.Common, &opposite = w.Opposite;
     common.clear();
@@ -1178,61 +1182,37 @@ struct Remesher
           opposite.push_back(Tri(t)[k]);
     std::sort(opposite.begin(), opposite.end());
     if (std::adjacent_find(opposite.begin(), opposite.end()) != opposite.end())
-      return Reject(1);
+      return false;
     if (common != opposite)
-      return Reject(1);
+      return false;
     // A curve loop of 3 edges (a-b, a-o, b-o all on curves) would degenerate.
+    p.Why = 2;
     if (Cls[a] == Curve)
       for (const std::int32_t o : opposite)
         if (Cls[o] != Surface)
         {
-          std::vector<std::int32_t> oa, ob;
+          std::vector<std::int32_t>&oa = w.Oa, &ob = w.Ob;
           EdgeTris(a, o, oa);
           EdgeTris(b, o, ob);
           if (IsFeature(oa) && IsFeature(ob))
-            return Reject(2);
+            return false;
         }
     // No patch may vanish.
+    p.Why = 3;
+    for (const std::int32_t t : e)
     {
-      for (const std::int32_t t : e)
-      {
-        int lost = 0;
-        for (const std::int32_t u : e)
-          lost += TPatch[u] == TPatch[t];
-        // (In a parallel phase the count at the colour's start less what this worker removed
-        // since: exact where one cell owns all the patch's removable triangles, and where
-        // several do, never below the 2 that PatchSafe leaves.)
-        const std::size_t pt = static_cast<std::size_t>(TPatch[t]);
-        if (PatchTriangles[pt] - (Colour >= 0 ? W().PatchRemoved[pt] : 0) - lost < 2)
-          return Reject(3);
-      }
-    }
-    // (Before the fold guard: it refuses about 7 times as often and costs half as much.)
-    // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
-    // triangles of b but the edge's, which are flat by then).
-    if (Centres.On)
-    {
-      AddTets(VT[a], x);
-      if (moveB)
-        AddTets(VT[b], x, &e);
-      if (Swept())
-        return Reject(7);
-    }
-    {
-      std::vector<NewTriangle>& added = W().Added;
-      added.clear();
-      for (const std::int32_t t : changed)
-      {
-        NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
-        for (auto& v : n.V)
-          if (v == a)
-            v = b;
-        added.push_back(n);
-      }
-      if (Folds(old, added, pos))
-        return Reject(8);
+      int lost = 0;
+      for (const std::int32_t u : e)
+        lost += TPatch[u] == TPatch[t];
+      // (In a parallel phase the count at the colour's start less what this worker removed
+      // since: exact where one cell owns all the patch's removable triangles, and where
+      // several do, never below the 2 that PatchSafe leaves.)
+      const std::size_t pt = static_cast<std::size_t>(TPatch[t]);
+      if (PatchTriangles[pt] - (Colour >= 0 ? W().PatchRemoved[pt] : 0) - lost < 2)
+        return false;
     }
     // No triangle may become a copy of another.
+    p.Why = 6;
     for (const std::int32_t t : VT[a])
     {
       if (std::find(e.begin(), e.end(), t) != e.end())
@@ -1247,15 +1227,91 @@ struct Remesher
         std::array<std::int32_t, 3> r{ Tri(u)[0], Tri(u)[1], Tri(u)[2] };
         std::sort(r.begin(), r.end());
         if (r == s)
-          return Reject(6);
+          return false;
       }
     }
+    p.Why = -1;
+    p.Added.clear();
+    for (const std::int32_t t : p.Changed)
+    {
+      NewTriangle n{ { Tri(t)[0], Tri(t)[1], Tri(t)[2] }, TPatch[t] };
+      for (auto& v : n.V)
+        if (v == a)
+          v = b;
+      p.Added.push_back(n);
+    }
+    return true;
+  }
+  /// Collapse a into b, the kept vertex b ending at x (only inside TryCollapse: its plans are
+  /// valid until the mesh changes).
+  bool Collapse(std::int32_t a, std::int32_t b, const P3& x)
+  {
+    const bool moveB = x != X(b);
+    Scratch& w = W();
+    CollapsePlan* plan = nullptr;
+    for (CollapsePlan& p : w.Plans)
+      if (p.A == a && p.B == b && p.MoveB == moveB)
+        plan = &p;
+    if (!plan)
+    {
+      plan = &w.Plans[static_cast<std::size_t>(w.NextPlan)];
+      w.NextPlan = (w.NextPlan + 1) % static_cast<int>(w.Plans.size());
+      PlanCollapse(a, b, moveB, *plan);
+    }
+    if (plan->Why >= 0)
+      return Reject(plan->Why);
+    const std::vector<std::int32_t>& e = plan->E;
+    // No edge may grow longer than Hi (adaptive: of the mean of the kept vertex's length, b's
+    // or, moved, the mean of both, and the neighbour's).
+    const double kept = S.empty() ? 0 : moveB ? 0.5 * (S[a] + S[b]) : S[b];
+    auto tooLong = [&](std::int32_t v)
+    {
+      const double hi = S.empty() ? Hi : 4.0 / 3.0 * (0.5 * (S[v] + kept));
+      return Dist2(X(v), x) > hi * hi;
+    };
+    // (These guards refuse most collapses and are cheap: before the angles.)
+    for (const std::int32_t t : VT[a])
+      for (int k = 0; k < 3; ++k)
+        if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
+          return Reject(4);
+    if (moveB)
+      for (const std::int32_t t : VT[b])
+        for (int k = 0; k < 3; ++k)
+          if (Tri(t)[k] != a && Tri(t)[k] != b && tooLong(Tri(t)[k]))
+            return Reject(4);
+    std::vector<Candidate>& cands = w.Cands;
+    cands.clear();
+    auto pos = [&](std::int32_t v) { return (v == a || v == b) ? x : X(v); };
+    for (const std::int32_t t : plan->Changed)
+    {
+      const std::int32_t* q = Tri(t);
+      cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
+    }
+    if (!Acceptable(cands, plan->OldMin, OpGuard))
+      return Reject(5);
+    if (!plan->Checked && !CheckCollapse(*plan))
+      return Reject(plan->Why);
+    if (plan->Why >= 0)
+      return Reject(plan->Why);
+    // (Before the fold guard: it refuses about 7 times as often and costs half as much.)
+    // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
+    // triangles of b but the edge's, which are flat by then).
+    if (Centres.On)
+    {
+      AddTets(VT[a], x);
+      if (moveB)
+        AddTets(VT[b], x, &e);
+      if (Swept())
+        return Reject(7);
+    }
+    if (Folds(plan->Old, plan->Added, pos))
+      return Reject(8);
     // Apply.
     for (const std::int32_t t : e)
     {
       TAlive[t] = 0;
       if (Colour >= 0)
-        ++W().PatchRemoved[static_cast<std::size_t>(TPatch[t])]; // summed after the phase
+        ++w.PatchRemoved[static_cast<std::size_t>(TPatch[t])]; // summed after the phase
       else
         --PatchTriangles[TPatch[t]];
       for (int k = 0; k < 3; ++k)
@@ -1279,6 +1335,8 @@ struct Remesher
 
   bool TryCollapse(std::int32_t a, std::int32_t b)
   {
+    for (CollapsePlan& p : W().Plans)
+      p.A = -1; // the plans of the last edge are stale
     if (Cls[a] > Cls[b])
       std::swap(a, b);
     if (Cls[a] == Fixed)
