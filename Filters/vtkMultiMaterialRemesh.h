@@ -80,7 +80,9 @@ public:
 
   ///@{
   /// Quality guard in degrees: no operation takes a triangle's smallest angle below this
-  /// unless the triangles it replaces were already worse. Default 20; range [0, 40].
+  /// unless the triangles it replaces were already worse. Above it every operation also holds a
+  /// soft 30-degree target, but for the collapses along junction curves in all rounds but the
+  /// last two (which then repair around them). Default 20; range [0, 40].
   vtkSetClampMacro(MinimumAngle, double, 0.0, 40.0);
   vtkGetMacro(MinimumAngle, double);
   ///@}

@@ -182,7 +182,7 @@
       </IntVectorProperty>
       <DoubleVectorProperty name="MinimumAngle" label="Minimum Angle" command="SetMinimumAngle" number_of_elements="1" default_values="20" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="40" />
-        <Documentation>Quality guard in degrees: no operation takes a triangle's smallest angle below this unless the triangles it replaces were already worse. Default 20.</Documentation>
+        <Documentation>Quality guard in degrees: no operation takes a triangle's smallest angle below this unless the triangles it replaces were already worse. Above it every operation also holds a soft 30-degree target, but for the collapses along junction curves in all rounds but the last two (which then repair around them). Default 20.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumDistance" label="Maximum Distance" command="SetMaximumDistance" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.01" max="2.0" />

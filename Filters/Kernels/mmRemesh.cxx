@@ -489,6 +489,8 @@ struct Remesher
   double Guard = 20;
   double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
   double OpGuard = 20;    // the guard in force
+  // The guard of collapses along junction curves: EarlyGuard in the first rounds (see Run).
+  double CurveCollapseGuard = 20;
   double Improve = 0;     // > 0 (the clean-up): an operation must raise the smallest angle
   /// The clean-up's target: triangles below it get flips, collapses and relaxations that
   /// raise the smallest angle around them (or reach the target) and keep every guard.
@@ -1287,7 +1289,7 @@ struct Remesher
       const std::int32_t* q = Tri(t);
       cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
     }
-    if (!Acceptable(cands, plan->OldMin, OpGuard))
+    if (!Acceptable(cands, plan->OldMin, Cls[a] == Curve ? CurveCollapseGuard : OpGuard))
       return Reject(5);
     if (!plan->Checked && !CheckCollapse(*plan))
       return Reject(plan->Why);
@@ -1995,6 +1997,12 @@ struct Remesher
       // No operation leaves a changed triangle below the smaller of QualityTarget and the
       // smallest angle it replaces (MinimumAngle is the hard floor under that).
       OpGuard = std::max(it < n - 2 ? std::min(Guard, EarlyGuard) : Guard, QualityTarget);
+      // A junction curve's vertices move only along it and its edges never flip, so a curve
+      // refuses most collapses under the 30-degree target and keeps edges well under L (on AAL
+      // at L = 2: 1.51 on average). The first rounds hold collapses along curves only to
+      // EarlyGuard (the MinimumAngle floor); the last two rounds and the clean-up, with the
+      // target again, repair the patches around them.
+      CurveCollapseGuard = it < n - 2 ? std::min(Guard, EarlyGuard) : OpGuard;
       auto report = [&](int phase)
       { return ReportProgress(progress, lo + (hi - lo) * (it * 4 + phase) / (4.0 * n)); };
       if (!report(0))
@@ -2147,6 +2155,7 @@ struct Remesher
     // angle it replaces plus Improve (so the worst around it rises, or all reach the target),
     // and every guard holds (MinimumAngle, fold, voxel centres, distance).
     OpGuard = std::max(Guard, QualityTarget);
+    CurveCollapseGuard = OpGuard;
     Improve = 0.1;
     for (int pass = 0; pass < 8; ++pass)
     {
@@ -2233,6 +2242,7 @@ struct Remesher
     }
     Improve = 0;
     OpGuard = Guard;
+    CurveCollapseGuard = OpGuard;
     if (std::getenv("MM_REMESH_TIMING"))
       std::fprintf(stderr, "remesh: %lld items in the cells, %lld in the serial passes\n",
         static_cast<long long>(Res.CellItems), static_cast<long long>(Res.SerialItems));

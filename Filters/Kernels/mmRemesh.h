@@ -75,7 +75,10 @@ struct RemeshParameters
   /// Rounds of split / collapse / flip / relax. Range [1, 100].
   int Iterations = 5;
   /// Quality guard, degrees: no operation leaves a changed triangle's smallest angle below this
-  /// unless the triangles it replaced were already worse. Range [0, 40].
+  /// unless the triangles it replaced were already worse. Above it every operation also holds a
+  /// soft target of 30 degrees (against the smallest angle it replaces), but for the collapses
+  /// along junction curves in all rounds but the last two, which this guard alone holds.
+  /// Range [0, 40].
   double MinimumAngle = 20.0;
   /// Every vertex stays within this distance of the input surface, in voxels. Range (0, 2].
   double MaximumDistance = 0.5;

@@ -765,8 +765,8 @@ TEST(Remesh, EmptyAndBadInput)
 
 // An atlas at 2 voxels: every guarantee, issue 15's quality target (under 1 % below 30
 // degrees), one run, every voxel centre in its own material; and the triangle count against the
-// issue's cap (a quarter of the voxel-face mesh's triangles), asserted where `assertCap`.
-void CheckAtlasAtTwoVoxels(const std::string& file, vtkIdType cap, bool assertCap)
+// issue's cap (a quarter of the voxel-face mesh's triangles).
+void CheckAtlasAtTwoVoxels(const std::string& file, vtkIdType cap)
 {
   const std::string path = std::string(MM_ATLAS_DIR) + "/" + file;
   if (!std::ifstream(path).good())
@@ -789,10 +789,7 @@ void CheckAtlasAtTwoVoxels(const std::string& file, vtkIdType cap, bool assertCa
             << f.MinimumAngle << ", below 30: " << 100 * c.Remesh->GetShareBelow30Degrees()
             << " %, worst volume error " << 100 * f.WorstVolumeError << " %, max distance "
             << c.Remesh->GetMaximumDistanceDone() << " voxel\n";
-  if (assertCap)
-  {
-    EXPECT_LE(f.TrianglesAfter, cap);
-  }
+  EXPECT_LE(f.TrianglesAfter, cap);
   EXPECT_LT(c.Remesh->GetShareBelow30Degrees(), 0.01);
   // One run: no re-run to clear intersections (each costs the whole remesh again). Until the
   // volume correction tested its moves against the fans of junction vertices, it left 4 crossing
@@ -812,14 +809,13 @@ void CheckAtlasAtTwoVoxels(const std::string& file, vtkIdType cap, bool assertCa
 // The cap: a quarter of 1,230,068.
 TEST(Remesh, Brodmann)
 {
-  CheckAtlasAtTwoVoxels("brodmann.nii.gz", 307517, true);
+  CheckAtlasAtTwoVoxels("brodmann.nii.gz", 307517);
 }
 
-// The same guarantees on AAL (116 regions, more junction curves per area). Its cap, a quarter of
-// 1,354,864, is missed by 2.4 % (346,828; see the README's Remeshing section): printed, not
-// asserted.
+// The same guarantees on AAL (116 regions, more junction curves per area). The cap: a quarter of
+// 1,354,864.
 TEST(Remesh, AAL)
 {
-  CheckAtlasAtTwoVoxels("aal.nii.gz", 338716, false);
+  CheckAtlasAtTwoVoxels("aal.nii.gz", 338716);
 }
 } // namespace
