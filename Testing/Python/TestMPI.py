@@ -1,6 +1,6 @@
 """The filters under MPI: what the ranks output together must be what one rank outputs.
 
-Run by TestMPI.sh in three steps:
+Run by TestMPI.sh in these steps:
   pvbatch TestMPI.py prepare DIR
       writes DIR/phantom.vti (mm_synthetic.three_materials) and, when the atlas is installed,
       DIR/brodmann.vti (binary inline data: Debian's expat rejects large appended sections);
@@ -9,6 +9,10 @@ Run by TestMPI.sh in three steps:
       rank's piece of the extent when asked for one), runs the one-click Multi-Material Mesh and
       the four-step chain, and writes DIR/TAG-rank<R>.json: per output, every leaf block of its
       local piece (name, cells, points, md5 of points + connectivity) and table rows;
+  pvpython TestMPI.py client PLUGIN DIR TAG PORT
+      a client of `mpirun -np N pvserver --server-port=PORT` on this machine: builds the same
+      pipelines on the server and fetches each rank's piece of every output (what that rank's
+      representation renders), written as N rank files like run's;
   /usr/bin/python3 TestMPI.py compare DIR SERIAL_TAG PARALLEL_TAG
       the union over the parallel ranks against the serial run: same blocks (count, names) on
       every rank, per-block and total cells, and the non-empty pieces' digests equal the serial
@@ -72,34 +76,14 @@ def summarize_blocks(mb):
     return blocks
 
 
-def run(plugin, d, tag):
-    from paraview.simple import LoadPlugin, XMLImageDataReader
-    from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    LoadPlugin(plugin, remote=False, ns=globals())
-    ctrl = vtkMultiProcessController.GetGlobalController()
-    rank, size = ctrl.GetLocalProcessId(), ctrl.GetNumberOfProcesses()
-    out = {'rank': rank, 'size': size, 'outputs': {}}
-
-    def local(proxy, port=0):
-        proxy.UpdatePipeline()
-        # What a representation asks for: this rank's piece. ParaView skips UpdatePipeline()
-        # for a proxy it updated before, though a consumer may have asked its algorithm for
-        # another piece since (the flow asks the partition for piece 0 of 1).
-        alg = proxy.GetClientSideObject()
-        alg.UpdatePiece(rank, size, 0)
-        return alg.GetOutputDataObject(port)
-
-    def record(key, proxy, port=0):
-        out['outputs'][key] = {'blocks': summarize_blocks(local(proxy, port))}
-
-    def record_table(key, proxy, port=0):
-        out['outputs'][key] = {'rows': local(proxy, port).GetNumberOfRows()}
-
+def build(d, record, record_table):
+    """The pipelines of the comparison, each output handed to record / record_table (key, proxy,
+    port)."""
     cases = [('phantom', 'labels', 8, 10)]
     if os.path.exists(os.path.join(d, 'brodmann.vti')):
         cases.append(('brodmann', 'NIFTI', 64, 8))
     for name, array, min_region, iterations in cases:
-        reader = XMLImageDataReader(FileName=[os.path.join(d, name + '.vti')])
+        reader = XMLImageDataReader(FileName=[os.path.join(d, name + '.vti')])  # noqa: F821
         mesh = MultiMaterialMesh(Input=reader)  # noqa: F821 (from the plugin)
         mesh.Labels = ['POINTS', array]
         mesh.MinimumRegionSize = min_region
@@ -122,11 +106,72 @@ def run(plugin, d, tag):
             record(name + ' chain partition patches', part, 1)
             quality = MultiMaterialMeshQuality(Input=flow)  # noqa: F821
             record_table(name + ' chain quality', quality)
-    with open(os.path.join(d, '%s-rank%d.json' % (tag, rank)), 'w') as f:
+
+
+def save(d, tag, out):
+    with open(os.path.join(d, '%s-rank%d.json' % (tag, out['rank'])), 'w') as f:
         json.dump(out, f, indent=1)
-    print('rank %d of %d: %s' % (rank, size, ', '.join(
+    print('rank %d of %d: %s' % (out['rank'], out['size'], ', '.join(
         '%s %d blocks/%d cells' % (k, len(v['blocks']), sum(b['cells'] for b in v['blocks']))
         if 'blocks' in v else '%s %d rows' % (k, v['rows']) for k, v in out['outputs'].items())))
+
+
+def run(plugin, d, tag):
+    global XMLImageDataReader
+    from paraview.simple import LoadPlugin, XMLImageDataReader
+    from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    LoadPlugin(plugin, remote=False, ns=globals())
+    ctrl = vtkMultiProcessController.GetGlobalController()
+    rank, size = ctrl.GetLocalProcessId(), ctrl.GetNumberOfProcesses()
+    out = {'rank': rank, 'size': size, 'outputs': {}}
+
+    def local(proxy, port=0):
+        proxy.UpdatePipeline()
+        # What a representation asks for: this rank's piece. ParaView skips UpdatePipeline()
+        # for a proxy it updated before, though a consumer may have asked its algorithm for
+        # another piece since (the flow asks the partition for piece 0 of 1).
+        alg = proxy.GetClientSideObject()
+        alg.UpdatePiece(rank, size, 0)
+        return alg.GetOutputDataObject(port)
+
+    def record(key, proxy, port=0):
+        out['outputs'][key] = {'blocks': summarize_blocks(local(proxy, port))}
+
+    def record_table(key, proxy, port=0):
+        out['outputs'][key] = {'rows': local(proxy, port).GetNumberOfRows()}
+
+    build(d, record, record_table)
+    save(d, tag, out)
+
+
+def client(plugin, d, tag, port):
+    """A client of `mpirun -np N pvserver` on localhost:port: the same pipelines built on the
+    server, each rank's piece of every output fetched (what that rank's representation shows),
+    written as N rank files for compare."""
+    global XMLImageDataReader
+    from paraview import servermanager
+    from paraview.simple import Connect, Disconnect, LoadPlugin, XMLImageDataReader
+    Connect('localhost', int(port))
+    LoadPlugin(plugin, remote=True, ns=globals())
+    size = servermanager.ActiveConnection.GetNumberOfDataPartitions()
+    outs = [{'rank': r, 'size': size, 'outputs': {}} for r in range(size)]
+
+    def piece(proxy, r, port):
+        proxy.UpdatePipeline()
+        return servermanager.Fetch(proxy, r, None, port)
+
+    def record(key, proxy, port=0):
+        for r in range(size):
+            outs[r]['outputs'][key] = {'blocks': summarize_blocks(piece(proxy, r, port))}
+
+    def record_table(key, proxy, port=0):
+        for r in range(size):
+            outs[r]['outputs'][key] = {'rows': piece(proxy, r, port).GetNumberOfRows()}
+
+    build(d, record, record_table)
+    for out in outs:
+        save(d, tag, out)
+    Disconnect()
 
 
 def load(d, tag):
@@ -185,7 +230,10 @@ if __name__ == '__main__':
         prepare(sys.argv[2])
     elif what == 'run':
         run(*sys.argv[2:5])
+    elif what == 'client':
+        client(*sys.argv[2:6])
     elif what == 'compare':
         sys.exit(compare(*sys.argv[2:5]))
     else:
-        sys.exit('usage: TestMPI.py prepare DIR | run PLUGIN DIR TAG | compare DIR SERIAL PARALLEL')
+        sys.exit('usage: TestMPI.py prepare DIR | run PLUGIN DIR TAG | client PLUGIN DIR TAG PORT | '
+                 'compare DIR SERIAL PARALLEL')
