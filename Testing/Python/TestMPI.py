@@ -101,11 +101,20 @@ def build(d, record, record_table):
         flow = ConstrainedGeometricFlow(Input=part)  # noqa: F821
         flow.NumberOfIterations = iterations
         record(name + ' chain flow', flow)
-        if name == 'phantom':  # the partition and the report alone (each re-runs upstream)
+        if name == 'phantom':  # the partition, the report and the remesh (each re-runs upstream)
             record(name + ' chain partition', part)
             record(name + ' chain partition patches', part, 1)
             quality = MultiMaterialMeshQuality(Input=flow)  # noqa: F821
             record_table(name + ' chain quality', quality)
+            remesh = MultiMaterialRemesh(Input=flow)  # noqa: F821
+            remesh.TargetEdgeLength = 2.0
+            record(name + ' chain remesh', remesh)
+            remeshed = MultiMaterialMesh(Input=reader)  # noqa: F821
+            remeshed.Labels = ['POINTS', array]
+            remeshed.MinimumRegionSize = min_region
+            remeshed.NumberOfIterations = iterations
+            remeshed.RemeshEdgeLength = 2.0
+            record(name + ' one-click remeshed', remeshed)
 
 
 def save(d, tag, out):
