@@ -8,7 +8,8 @@ Run by TestMPI.sh in these steps:
       every rank reads the .vti files with XMLImageDataReader (which really reads only the
       rank's piece of the extent when asked for one), runs the one-click Multi-Material Mesh and
       the four-step chain, and writes DIR/TAG-rank<R>.json: per output, every leaf block of its
-      local piece (name, cells, points, md5 of points + connectivity) and table rows;
+      local piece (name, cells, points, md5 of points + connectivity) and table rows; then
+      SaveData writes the phantom's one-click output on all ranks as DIR/TAG-saved.vtm;
   pvpython TestMPI.py client PLUGIN DIR TAG PORT
       a client of `mpirun -np N pvserver --server-port=PORT` on this machine: builds the same
       pipelines on the server and fetches each rank's piece of every output (what that rank's
@@ -16,7 +17,8 @@ Run by TestMPI.sh in these steps:
   /usr/bin/python3 TestMPI.py compare DIR SERIAL_TAG PARALLEL_TAG
       the union over the parallel ranks against the serial run: same blocks (count, names) on
       every rank, per-block and total cells, and the non-empty pieces' digests equal the serial
-      block's, table rows in total. Exit 1 with the differences.
+      block's, table rows in total; and the two TAG-saved.vtm sets, when both exist, read back
+      whole and equal block for block. Exit 1 with the differences.
 """
 import glob
 import hashlib
@@ -78,7 +80,8 @@ def summarize_blocks(mb):
 
 def build(d, record, record_table):
     """The pipelines of the comparison, each output handed to record / record_table (key, proxy,
-    port)."""
+    port). Returns the phantom's one-click filter."""
+    first = None
     cases = [('phantom', 'labels', 8, 10)]
     if os.path.exists(os.path.join(d, 'brodmann.vti')):
         cases.append(('brodmann', 'NIFTI', 64, 8))
@@ -89,6 +92,7 @@ def build(d, record, record_table):
         mesh.MinimumRegionSize = min_region
         mesh.NumberOfIterations = iterations
         record(name + ' one-click', mesh)
+        first = first or mesh
         record_table(name + ' one-click quality', mesh, 2)
         tiny = TinyRegionCure(Input=reader)  # noqa: F821
         tiny.Labels = ['POINTS', array]
@@ -115,6 +119,7 @@ def build(d, record, record_table):
             remeshed.NumberOfIterations = iterations
             remeshed.RemeshEdgeLength = 2.0
             record(name + ' one-click remeshed', remeshed)
+    return first
 
 
 def save(d, tag, out):
@@ -149,8 +154,11 @@ def run(plugin, d, tag):
     def record_table(key, proxy, port=0):
         out['outputs'][key] = {'rows': local(proxy, port).GetNumberOfRows()}
 
-    build(d, record, record_table)
+    mesh = build(d, record, record_table)
     save(d, tag, out)
+    # ParaView's own writer on all ranks: one .vtm set of the whole mesh (compare reads it).
+    from paraview.simple import SaveData
+    SaveData(os.path.join(d, '%s-saved.vtm' % tag), proxy=mesh)
 
 
 def client(plugin, d, tag, port):
@@ -226,6 +234,22 @@ def compare(d, serial_tag, parallel_tag):
                 failures.append('%s: block %s: %d cells in %d pieces, serial %d (points or '
                                 'connectivity differ)' % (key, b['name'], sum(m['cells'] for m in mine),
                                                           len(mine), b['cells']))
+    # The .vtm sets SaveData wrote on all ranks (run): read back whole, block for block.
+    saved = [os.path.join(d, '%s-saved.vtm' % t) for t in (serial_tag, parallel_tag)]
+    if all(os.path.exists(p) for p in saved):
+        from vtkmodules.vtkIOXML import vtkXMLMultiBlockDataReader
+        sets = []
+        for p in saved:
+            reader = vtkXMLMultiBlockDataReader()
+            reader.SetFileName(p)
+            reader.Update()
+            sets.append(summarize_blocks(reader.GetOutput()))
+        print('%-34s serial %d blocks/%d cells; written on %d ranks %d blocks/%d cells' % (
+            'phantom one-click, SaveData', len(sets[0]), sum(b['cells'] for b in sets[0]),
+            len(ranks), len(sets[1]), sum(b['cells'] for b in sets[1])))
+        if sets[0] != sets[1]:
+            failures.append('the .vtm set SaveData wrote on %d ranks differs from the serial one'
+                            % len(ranks))
     for f in failures[:40]:
         print('FAIL ' + f)
     if len(failures) > 40:
