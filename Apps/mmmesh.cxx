@@ -71,7 +71,7 @@ const char* Usage =
   "                       X.nii.txt or X.txt and X.nii.lut or X.lut beside X.nii.gz\n"
   "  --no-labels-table    no label table (blocks and files named by label number)\n"
   "  --stats FILE.json    write per-stage times, cure loops, per-material statistics\n"
-  "  --threads N          threads (default: all cores)\n"
+  "  --threads N          threads (default: the cores this process may run on)\n"
   "  --quiet              print nothing but errors and warnings\n"
   "  -h, --help           this help\n";
 
@@ -132,7 +132,7 @@ struct Options
   bool Smooth = true, Cure = true, Quiet = false, NoLabelTables = false;
   std::vector<std::string> LabelTables; // --labels-table, in order
   long long Background = 0;
-  int Threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int Threads = mm::AvailableCores(); // the cores this process may run on
   std::string Format, LabelsFile, StatsFile, Input, Output;
 };
 

@@ -4,6 +4,9 @@
 #include <atomic>
 #include <condition_variable>
 #include <unistd.h> // For getpid
+#if defined(__linux__)
+#include <sched.h> // For sched_getaffinity
+#endif
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -91,13 +94,26 @@ Pool& ThePool()
 }
 } // namespace
 
+int AvailableCores()
+{
+#if defined(__linux__)
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0)
+  {
+    const int n = CPU_COUNT(&set);
+    if (n > 0)
+      return n;
+  }
+#endif
+  const unsigned h = std::thread::hardware_concurrency();
+  return h ? static_cast<int>(h) : 1;
+}
+
 int GetNumberOfThreads()
 {
   const int t = Threads.load();
-  if (t > 0)
-    return t;
-  const unsigned h = std::thread::hardware_concurrency();
-  return h ? static_cast<int>(h) : 1;
+  return t > 0 ? t : AvailableCores();
 }
 
 void SetNumberOfThreads(int n)

@@ -5,7 +5,8 @@
  *
  * The range [0, n) is cut into contiguous chunks, one per thread; results that each chunk writes
  * to its own slot are merged in chunk order, so output does not depend on the thread count.
- * The thread count is process-wide: SetNumberOfThreads (default: hardware concurrency).
+ * The thread count is process-wide: SetNumberOfThreads (default: AvailableCores(), the cores
+ * the process may run on).
  *
  * The chunks run on a process-wide pool of threads, started on first use and kept (a flow on
  * Brodmann makes about 3,000 parallel calls: starting threads for each cost more than some of
@@ -23,7 +24,12 @@
 
 namespace mm
 {
+/// The cores this process may run on: its CPU affinity mask (under `mpirun`, which binds each
+/// rank to its cores, or `taskset`), else std::thread::hardware_concurrency(); at least 1.
+int AvailableCores();
+/// The threads the kernels use: SetNumberOfThreads's count, or AvailableCores() when unset.
 int GetNumberOfThreads();
+/// n > 0: use n threads; 0 (or less): the default, AvailableCores().
 void SetNumberOfThreads(int n);
 
 /// Runs job(0) on the calling thread and job(1) ... job(workers - 1) on others; returns when

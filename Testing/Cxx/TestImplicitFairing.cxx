@@ -259,8 +259,12 @@ TEST(ImplicitFairing, CurveTimeScaleMatchesThePatchDamping)
   const double w = n * e / waves;
   const double expected = 1 / (1 + tau * std::pow(2 * pi / w, 4));
   for (int r = 0; r < n; ++r)
+  {
     if (std::fabs(p[3 * r + 1]) > 0.2)
+    {
       EXPECT_NEAR(q[3 * r + 1] / p[3 * r + 1], expected, 0.01) << r;
+    }
+  }
   // Without the scale (tau alone, as the curves had before) the sine would keep 99.6 %.
   q = p;
   mm::ImplicitFairingStep(g, q, tau, 500, 1e-12);

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -154,4 +155,31 @@ TEST(Parallel, ChildOfAForkAfterThePoolStarted)
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+// The default thread count follows the CPU affinity (mpirun binds each rank to its cores): with
+// the calling thread bound to one CPU, one thread; unbound again, its former mask's count.
+TEST(Parallel, DefaultFollowsTheAffinity)
+{
+  cpu_set_t before;
+  CPU_ZERO(&before);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(before), &before), 0);
+  const int cores = CPU_COUNT(&before);
+  mm::SetNumberOfThreads(0);
+  EXPECT_EQ(mm::AvailableCores(), cores);
+  EXPECT_EQ(mm::GetNumberOfThreads(), cores);
+  int first = 0;
+  while (!CPU_ISSET(first, &before))
+    ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof(one), &one), 0);
+  EXPECT_EQ(mm::AvailableCores(), 1);
+  EXPECT_EQ(mm::GetNumberOfThreads(), 1);
+  mm::SetNumberOfThreads(3); // an explicit count wins
+  EXPECT_EQ(mm::GetNumberOfThreads(), 3);
+  mm::SetNumberOfThreads(0);
+  ASSERT_EQ(sched_setaffinity(0, sizeof(before), &before), 0);
+  EXPECT_EQ(mm::GetNumberOfThreads(), cores);
 }
