@@ -489,8 +489,7 @@ struct Remesher
   double Guard = 20;
   double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
   double OpGuard = 20;    // the guard in force
-  // The guard of collapses along junction curves: EarlyGuard in the first rounds (see Run).
-  double CurveCollapseGuard = 20;
+  bool EarlyRound = false; // a round but the last two (see Run)
   double Improve = 0;     // > 0 (the clean-up): an operation must raise the smallest angle
   /// The clean-up's target: triangles below it get flips, collapses and relaxations that
   /// raise the smallest angle around them (or reach the target) and keep every guard.
@@ -1053,7 +1052,6 @@ struct Remesher
   {
     // Collapse (its plans: moved b, kept b, b into a) and MoveTo.
     std::array<CollapsePlan, 3> Plans;
-    int NextPlan = 0;
     std::vector<std::int32_t> Na, Nb, Common, Opposite, Oa, Ob;
     std::vector<Candidate> Cands;
     std::vector<NewTriangle> Added;
@@ -1250,16 +1248,14 @@ struct Remesher
   {
     const bool moveB = x != X(b);
     Scratch& w = W();
+    // This (a, b, moveB)'s plan, else the first free one (TryCollapse frees all three, and
+    // plans at most three).
     CollapsePlan* plan = nullptr;
     for (CollapsePlan& p : w.Plans)
-      if (p.A == a && p.B == b && p.MoveB == moveB)
+      if ((p.A == a && p.B == b && p.MoveB == moveB) || (!plan && p.A < 0))
         plan = &p;
-    if (!plan)
-    {
-      plan = &w.Plans[static_cast<std::size_t>(w.NextPlan)];
-      w.NextPlan = (w.NextPlan + 1) % static_cast<int>(w.Plans.size());
+    if (plan->A < 0)
       PlanCollapse(a, b, moveB, *plan);
-    }
     if (plan->Why >= 0)
       return Reject(plan->Why);
     const std::vector<std::int32_t>& e = plan->E;
@@ -1289,11 +1285,15 @@ struct Remesher
       const std::int32_t* q = Tri(t);
       cands.push_back({ pos(q[0]), pos(q[1]), pos(q[2]), Unit(TriCross(t)), TRef[t] });
     }
-    if (!Acceptable(cands, plan->OldMin, Cls[a] == Curve ? CurveCollapseGuard : OpGuard))
+    // A junction curve's vertices move only along it and its edges never flip, so a curve
+    // refuses most collapses under the 30-degree target and keeps edges well under L (on AAL
+    // at L = 2: 1.51 on average). The early rounds hold collapses along curves only to
+    // EarlyGuard (the MinimumAngle floor); the last two rounds and the clean-up, with the
+    // target again, repair the patches around them.
+    const double guard = Cls[a] == Curve && EarlyRound ? std::min(Guard, EarlyGuard) : OpGuard;
+    if (!Acceptable(cands, plan->OldMin, guard))
       return Reject(5);
     if (!plan->Checked && !CheckCollapse(*plan))
-      return Reject(plan->Why);
-    if (plan->Why >= 0)
       return Reject(plan->Why);
     // (Before the fold guard: it refuses about 7 times as often and costs half as much.)
     // No voxel centre changes side: a moves to x (every triangle of a), then b does (the
@@ -1996,13 +1996,8 @@ struct Remesher
     {
       // No operation leaves a changed triangle below the smaller of QualityTarget and the
       // smallest angle it replaces (MinimumAngle is the hard floor under that).
-      OpGuard = std::max(it < n - 2 ? std::min(Guard, EarlyGuard) : Guard, QualityTarget);
-      // A junction curve's vertices move only along it and its edges never flip, so a curve
-      // refuses most collapses under the 30-degree target and keeps edges well under L (on AAL
-      // at L = 2: 1.51 on average). The first rounds hold collapses along curves only to
-      // EarlyGuard (the MinimumAngle floor); the last two rounds and the clean-up, with the
-      // target again, repair the patches around them.
-      CurveCollapseGuard = it < n - 2 ? std::min(Guard, EarlyGuard) : OpGuard;
+      EarlyRound = it < n - 2;
+      OpGuard = std::max(EarlyRound ? std::min(Guard, EarlyGuard) : Guard, QualityTarget);
       auto report = [&](int phase)
       { return ReportProgress(progress, lo + (hi - lo) * (it * 4 + phase) / (4.0 * n)); };
       if (!report(0))
@@ -2154,8 +2149,8 @@ struct Remesher
     // only if no changed triangle ends below the smaller of QualityTarget and the smallest
     // angle it replaces plus Improve (so the worst around it rises, or all reach the target),
     // and every guard holds (MinimumAngle, fold, voxel centres, distance).
+    EarlyRound = false;
     OpGuard = std::max(Guard, QualityTarget);
-    CurveCollapseGuard = OpGuard;
     Improve = 0.1;
     for (int pass = 0; pass < 8; ++pass)
     {
@@ -2242,7 +2237,6 @@ struct Remesher
     }
     Improve = 0;
     OpGuard = Guard;
-    CurveCollapseGuard = OpGuard;
     if (std::getenv("MM_REMESH_TIMING"))
       std::fprintf(stderr, "remesh: %lld items in the cells, %lld in the serial passes\n",
         static_cast<long long>(Res.CellItems), static_cast<long long>(Res.SerialItems));

@@ -81,12 +81,13 @@ def summarize_blocks(mb):
 def build(d, record, record_table):
     """The pipelines of the comparison, each output handed to record / record_table (key, proxy,
     port). Returns the phantom's one-click filter."""
+    from paraview.simple import XMLImageDataReader
     first = None
     cases = [('phantom', 'labels', 8, 10)]
     if os.path.exists(os.path.join(d, 'brodmann.vti')):
         cases.append(('brodmann', 'NIFTI', 64, 8))
     for name, array, min_region, iterations in cases:
-        reader = XMLImageDataReader(FileName=[os.path.join(d, name + '.vti')])  # noqa: F821
+        reader = XMLImageDataReader(FileName=[os.path.join(d, name + '.vti')])
         mesh = MultiMaterialMesh(Input=reader)  # noqa: F821 (from the plugin)
         mesh.Labels = ['POINTS', array]
         mesh.MinimumRegionSize = min_region
@@ -131,8 +132,7 @@ def save(d, tag, out):
 
 
 def run(plugin, d, tag):
-    global XMLImageDataReader
-    from paraview.simple import LoadPlugin, XMLImageDataReader
+    from paraview.simple import LoadPlugin
     from vtkmodules.vtkParallelCore import vtkMultiProcessController
     LoadPlugin(plugin, remote=False, ns=globals())
     ctrl = vtkMultiProcessController.GetGlobalController()
@@ -165,9 +165,8 @@ def client(plugin, d, tag, port):
     """A client of `mpirun -np N pvserver` on localhost:port: the same pipelines built on the
     server, each rank's piece of every output fetched (what that rank's representation shows),
     written as N rank files for compare."""
-    global XMLImageDataReader
     from paraview import servermanager
-    from paraview.simple import Connect, Disconnect, LoadPlugin, XMLImageDataReader
+    from paraview.simple import Connect, Disconnect, LoadPlugin
     Connect('localhost', int(port))
     LoadPlugin(plugin, remote=True, ns=globals())
     size = servermanager.ActiveConnection.GetNumberOfDataPartitions()
