@@ -1043,7 +1043,7 @@ struct Remesher
     bool Checked = false; // CheckCollapse has run
     std::vector<std::int32_t> E, Changed, Old;
     std::vector<NewTriangle> Added;
-    double OldMin = 0;
+    double OldMin = -1; // the smallest angle of Old, once needed (-1: not yet)
   };
   /// Per worker (the thread running one share of a parallel phase; 0 outside them): the
   /// scratch of the operations (none allocates per attempt) and the counters they keep, summed
@@ -1114,7 +1114,7 @@ struct Remesher
     return static_cast<long long>(Total([](const Scratch& w) { return w.FoldRefusals; }));
   }
   /// Plan (a, b, moveB) into p, the cheap part: false (p.Why set) when the classes or frozen
-  /// vertices refuse; the triangles that change and the smallest angle they replace.
+  /// vertices refuse; the triangles that change (the smallest angle they replace: on first need).
   bool PlanCollapse(std::int32_t a, std::int32_t b, bool moveB, CollapsePlan& p)
   {
     p.A = a;
@@ -1156,7 +1156,7 @@ struct Remesher
           changed.push_back(t);
     p.Old.assign(changed.begin(), changed.end());
     p.Old.insert(p.Old.end(), e.begin(), e.end());
-    p.OldMin = MinAngleOf(p.Old);
+    p.OldMin = -1; // found when a position first passes the length guard
     return true;
   }
   /// The rest of the plan, when a position has passed the cheap guards: false (p.Why set)
@@ -1291,6 +1291,8 @@ struct Remesher
     // EarlyGuard (the MinimumAngle floor); the last two rounds and the clean-up, with the
     // target again, repair the patches around them.
     const double guard = Cls[a] == Curve && EarlyRound ? std::min(Guard, EarlyGuard) : OpGuard;
+    if (plan->OldMin < 0)
+      plan->OldMin = MinAngleOf(plan->Old);
     if (!Acceptable(cands, plan->OldMin, guard))
       return Reject(5);
     if (!plan->Checked && !CheckCollapse(*plan))
