@@ -487,6 +487,60 @@ def junction_metrics(ph, P, T, pair, lc):
                 vrms=float(np.sqrt(np.mean(vd ** 2))), vmax=float(vd.max()))
 
 
+def patch_dihedrals(P, T, pair, sign, lc):
+    """Angles (degrees) between the normals of the two triangles at each edge inside one
+    interface patch (both triangles of one pair; junction edges, both ends LabelCount >= 3, left
+    out), and those edges' lengths."""
+    a, b, c = P[T[:, 0]], P[T[:, 1]], P[T[:, 2]]
+    cr = np.cross(b - a, c - a) * sign[:, None]  # oriented out of the smaller label of the pair
+    nrm = cr / np.maximum(rownorm(cr), 1e-300)[:, None]
+    nt = len(T)
+    E = np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]])
+    E.sort(1)
+    tri = np.tile(np.arange(nt), 3)
+    key = E[:, 0] * (len(P) + 1) + E[:, 1]
+    o = np.argsort(key, kind="stable")
+    ks = key[o]
+    starts = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
+    counts = np.diff(np.r_[starts, len(ks)])
+    s2 = starts[counts == 2]
+    t1, t2 = tri[o[s2]], tri[o[s2 + 1]]
+    same = (pair[t1, 0] == pair[t2, 0]) & (pair[t1, 1] == pair[t2, 1])
+    e = E[o[s2]]
+    keep = same & ~((lc[e[:, 0]] >= 3) & (lc[e[:, 1]] >= 3))
+    t1, t2, e = t1[keep], t2[keep], e[keep]
+    ang = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", nrm[t1], nrm[t2]), -1, 1)))
+    return ang, rownorm(P[e[:, 1]] - P[e[:, 0]])
+
+
+def on_truth(ph, P, T, pair, lc, curves=True):
+    """Our vertices moved onto the truth, our triangles kept: surface vertices (LabelCount 2) to
+    the closest point of a true interface their triangles may lie on, junction-curve vertices
+    (LabelCount 3, on phantoms with junction circles) to the closest point of the nearest true
+    circle; junction points stay. The normal error of that mesh is what our triangles allow at
+    best (about: closest points are not the optimal placement): the rest is where the flow put
+    the vertices. curves=False moves only the surface vertices."""
+    pieces = [pc for pr in sorted(ph.pieces) for pc in ph.pieces[pr]]
+    A = allowed_by_pair(ph, pair)
+    va = np.zeros((len(P), len(pieces)), np.int64)
+    for k in range(3):
+        np.add.at(va, T[:, k], A.astype(np.int64))
+    Q = P.copy()
+    s = (lc == 2) & (va.sum(1) > 0)
+    _, q, _ = nearest_on(pieces, va[s] > 0, P[s])
+    Q[s] = q
+    if curves and ph.junctions:
+        c = np.flatnonzero(lc == 3)
+        best = np.full(len(c), np.inf)
+        for _, circ in ph.junctions:
+            q, _ = circ.closest(P[c])
+            d = rownorm(P[c] - q)
+            take = d < best
+            best[take] = d[take]
+            Q[c[take]] = q[take]
+    return Q, A
+
+
 def min_filter(a, r):
     for ax in range(3):
         p = np.pad(a, [(r, r) if i == ax else (0, 0) for i in range(3)], mode="edge")
@@ -601,7 +655,7 @@ def benchmark(argv):
     vtkSMPTools.Initialize(2)
     if "ours" in tools and not os.path.exists(MMMESH):
         raise SystemExit("no %s (build it first)" % MMMESH)
-    rows, jrows, results = [], [], []
+    rows, jrows, frows, results = [], [], [], []
     for ph in make_phantoms(["lo"] if quick else ["lo", "hi"]):
         X, labels = ph.grid()
         vti = os.path.join(WORK, "%s-%s.vti" % (ph.name, ph.res))
@@ -625,6 +679,14 @@ def benchmark(argv):
                 j = junction_metrics(ph, P, T, pair, lc)
                 if j:
                     jrows.append((ph, j))
+                Q, A = on_truth(ph, P, T, pair, lc)
+                mq = surface_metrics(ph, Q, T, A)
+                ms = surface_metrics(ph, on_truth(ph, P, T, pair, lc, curves=False)[0], T, A)
+                d0, d1 = patch_dihedrals(P, T, pair, sign, lc)[0], patch_dihedrals(Q, T, pair, sign, lc)[0]
+                frows.append("| %s | %s | %.2f / %.2f | %s | %.2f / %.2f | %.2f | %.2f |" % (
+                    ph.name, ph.res, m["nmean"], m["np90"],
+                    "%.2f / %.2f" % (ms["nmean"], ms["np90"]) if ph.junctions else "-",
+                    mq["nmean"], mq["np90"], d0.mean(), d1.mean()))
             elif tool in ("slicer", "dmc"):
                 surfs = run_slicer(img, values) if tool == "slicer" else run_dmc(img, values)
                 secs = time.time() - t0
@@ -669,6 +731,16 @@ def benchmark(argv):
             else:
                 lines.append("| %s | %s | 0 | - | - | - | - |" % (ph.name, ph.res))
         lines.append("")
+    if frows:
+        lines += ["Our triangles with their vertices on the truth (surface vertices to the closest "
+                  "point of their true interface, junction-curve vertices to the true circle, "
+                  "junction points kept): the normal error our connectivity allows, and the mean "
+                  "angle between the normals across edges inside patches (as `brodmann` measures "
+                  "it) for our mesh and for that one.", "",
+                  "| phantom | res | ours mean / p90 (deg) | surface vertices on the truth, "
+                  "curves ours | all on the truth | dihedral ours (deg) | dihedral on the truth |",
+                  "|---|---|---|---|---|---|---|"]
+        lines += frows + [""]
     lines += ["Summary per tool (over all phantom rows):", ""]
     for tool in tools:
         ms = [m for _, t, m in results if t == tool]
@@ -686,27 +758,8 @@ def benchmark(argv):
 def brodmann(vtm):
     t0 = time.time()
     P, T, pair, sign, lc, _ = read_ours(vtm)
-    a, b, c = P[T[:, 0]], P[T[:, 1]], P[T[:, 2]]
-    cr = np.cross(b - a, c - a) * sign[:, None]  # oriented out of the smaller label of the pair
-    nrm = cr / np.maximum(rownorm(cr), 1e-300)[:, None]
-    nt = len(T)
-    E = np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]])
-    E.sort(1)
-    tri = np.tile(np.arange(nt), 3)
-    key = E[:, 0] * (len(P) + 1) + E[:, 1]
-    o = np.argsort(key, kind="stable")
-    ks = key[o]
-    starts = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
-    counts = np.diff(np.r_[starts, len(ks)])
-    s2 = starts[counts == 2]
-    t1, t2 = tri[o[s2]], tri[o[s2 + 1]]
-    same = (pair[t1, 0] == pair[t2, 0]) & (pair[t1, 1] == pair[t2, 1])
-    e = E[o[s2]]
-    notj = ~((lc[e[:, 0]] >= 3) & (lc[e[:, 1]] >= 3))
-    keep = same & notj
-    t1, t2 = t1[keep], t2[keep]
-    ang = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", nrm[t1], nrm[t2]), -1, 1)))
-    print("%s: %d interface triangles, %d patch edges (junction edges left out)" % (vtm, nt, len(ang)))
+    ang, _ = patch_dihedrals(P, T, pair, sign, lc)
+    print("%s: %d interface triangles, %d patch edges (junction edges left out)" % (vtm, len(T), len(ang)))
     print("dihedral normal angle across patch edges: mean %.2f deg, median %.2f deg, over 20 deg %.2f%%"
           % (ang.mean(), np.median(ang), 100.0 * np.mean(ang > 20)))
     print("(%.1f s)" % (time.time() - t0))
