@@ -164,6 +164,7 @@ void Flow::BuildGraphs()
   const double e = CurveVertices.empty() ? H : curveLength / CurveVertices.size();
   CurveTimeScale = e > 0 ? 4 * std::pow(H / e, 4) : 1.0;
   ChooseSheets();
+  FindWalls();
   SurfaceGraph.Offsets.assign(1, 0);
   std::vector<std::int32_t> nbrs;
   for (std::size_t v = 0; v < np; ++v)
@@ -281,6 +282,134 @@ void Flow::ChooseSheets()
     if (Sheet[v] != NoSheet)
       SheetRows.push_back(v);
   }
+}
+
+void Flow::FindWalls()
+{
+  WallOffsets.assign(1, 0);
+  WallTriangles.clear();
+  if (SheetRows.empty())
+    return;
+  const std::size_t np = C.NumberOfPoints();
+  // Distance (in edges, over surface vertices) of each surface vertex from the nearest curve or
+  // fixed vertex, up to WallFar.
+  constexpr std::int32_t far = INT32_MAX;
+  std::vector<std::int32_t> dist(np, far), front, next;
+  for (std::size_t v = 0; v < np; ++v)
+    if (Class[v] != Surface && VT.Offsets[v] != VT.Offsets[v + 1])
+    {
+      dist[v] = 0;
+      front.push_back(static_cast<std::int32_t>(v));
+    }
+  for (std::int32_t d = 0; d < WallFar && !front.empty(); ++d)
+  {
+    next.clear();
+    for (const std::int32_t v : front)
+      for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(VT.Triangles[q]) + a];
+          if (Class[u] == Surface && dist[u] == far)
+          {
+            dist[u] = d + 1;
+            next.push_back(u);
+          }
+        }
+    front.swap(next);
+  }
+  // Per sheet row: the wall's triangles with every corner WallNear..WallFar from the curves,
+  // within WallReach edges of the row over the wall's surface vertices (breadth first, so the
+  // order is fixed).
+  std::vector<std::uint32_t> seenV(np, 0), seenT(C.NumberOfTriangles(), 0);
+  std::uint32_t stamp = 0;
+  std::vector<std::int32_t> ring;
+  for (const std::int32_t v : SheetRows)
+  {
+    ++stamp;
+    const std::size_t start = WallTriangles.size();
+    bool found = false;
+    std::int32_t in = 0, out = 0;
+    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1] && !found; ++q)
+    {
+      const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+      if (!InSheet(static_cast<std::size_t>(v), t))
+      {
+        found = true;
+        in = C.Inner[t];
+        out = C.Outer[t];
+      }
+    }
+    if (found)
+    {
+      ring.assign(1, v);
+      seenV[v] = stamp;
+      for (int depth = 0; depth < WallReach && !ring.empty(); ++depth)
+      {
+        next.clear();
+        for (const std::int32_t u : ring)
+          for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
+          {
+            const std::int32_t t = VT.Triangles[q];
+            if (C.Inner[t] != in || C.Outer[t] != out)
+              continue;
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+            if (seenT[t] != stamp)
+            {
+              seenT[t] = stamp;
+              bool fit = true;
+              for (int a = 0; a < 3; ++a)
+                fit = fit && dist[tri[a]] >= WallNear && dist[tri[a]] <= WallFar;
+              if (fit)
+                WallTriangles.push_back(t);
+            }
+            for (int a = 0; a < 3; ++a)
+              if (Class[tri[a]] == Surface && seenV[tri[a]] != stamp)
+              {
+                seenV[tri[a]] = stamp;
+                next.push_back(tri[a]);
+              }
+          }
+        ring.swap(next);
+      }
+    }
+    if (WallTriangles.size() - start < static_cast<std::size_t>(WallMinTriangles))
+      WallTriangles.resize(start);
+    WallOffsets.push_back(static_cast<std::int64_t>(WallTriangles.size()));
+  }
+  // The drag: (surface vertex, sheet row) pairs of the rows' sheet triangles, grouped by vertex.
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  for (std::size_t r = 0; r < SheetRows.size(); ++r)
+  {
+    const std::size_t v = static_cast<std::size_t>(SheetRows[r]);
+    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+    {
+      const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+      if (!InSheet(v, t))
+        continue;
+      for (int a = 0; a < 3; ++a)
+      {
+        const std::int32_t u = C.Triangles[3 * t + a];
+        if (Class[u] == Surface)
+          pairs.emplace_back(u, static_cast<std::int32_t>(r));
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  DragVertices.clear();
+  DragRows.clear();
+  DragOffsets.assign(1, 0);
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+  {
+    if (i == 0 || pairs[i].first != pairs[i - 1].first)
+    {
+      if (i > 0)
+        DragOffsets.push_back(static_cast<std::int64_t>(DragRows.size()));
+      DragVertices.push_back(pairs[i].first);
+    }
+    DragRows.push_back(pairs[i].second);
+  }
+  if (!pairs.empty())
+    DragOffsets.push_back(static_cast<std::int64_t>(DragRows.size()));
 }
 
 void Flow::SheetNormal(std::size_t v, double* n) const

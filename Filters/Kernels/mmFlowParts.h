@@ -241,6 +241,36 @@ struct Flow
   // Unit normal of v's sheet triangles at the current positions (zero if degenerate).
   void SheetNormal(std::size_t v, double* n) const;
 
+  // Where the wall meets the sheet. At a sheet row v the third patch (the wall) ends on the
+  // curve, its fixed boundary in the patch solve: nothing there says where, across the wall,
+  // the wall runs, and the curve kept the voxel staircase's offset (on the phantoms 0.2-0.3
+  // voxel RMS off the true junction, mostly across the wall). A few rings in, a flat wall is
+  // smooth and close to the truth. So each step moves v within the sheet, across the curve,
+  // WallWeight of the way onto the plane of its wall-fit triangles (the wall's triangles with
+  // every corner WallNear..WallFar edges from the nearest curve or fixed vertex, within
+  // WallReach edges of v; their area-weighted normal and centroid at the solved positions), at
+  // most WallStep voxels per step, and the surface vertices of v's sheet triangles follow by
+  // WallDrag of the mean move of their sheet rows (so that the triangles beside the curve keep
+  // their shape instead of thinning under the quality guard). Only where that extrapolation is
+  // sound: at least WallMinTriangles fit triangles, their normals coherent (|sum of area
+  // normals| >= WallCoherence times their area: a flat wall; on a curved one a plane misplaces
+  // the curve, Brodmann's in-patch dihedral angle rose 9.80 -> 10.15 degrees without the
+  // test), and the wall within 60 degrees of across the sheet.
+  static constexpr int WallNear = 2, WallFar = 4, WallReach = 6, WallMinTriangles = 6;
+  static constexpr double WallWeight = 0.5, WallDrag = 0.5, WallStep = 0.25,
+                          WallCoherence = 0.995;
+  // Per sheet row (SheetRows order): its wall-fit triangles (CSR; empty: no wall to follow).
+  std::vector<std::int64_t> WallOffsets;
+  std::vector<std::int32_t> WallTriangles;
+  // The surface vertices of the sheet rows' sheet triangles (ascending), each with its sheet
+  // rows (indices into SheetRows, ascending; CSR).
+  std::vector<std::int32_t> DragVertices;
+  std::vector<std::int64_t> DragOffsets;
+  std::vector<std::int32_t> DragRows;
+  std::vector<double> WorkWall;
+  void FindWalls();
+  void MeetWalls(std::vector<double>& x);
+
   // Cotangent weights (clamped to [0, 5], half per triangle) and vertex areas (a third of
   // each incident triangle's) of the patch interiors at the current positions.
   std::vector<double> TriangleCot;

@@ -105,6 +105,92 @@ void Flow::UpdateDirections()
     });
 }
 
+void Flow::MeetWalls(std::vector<double>& x)
+{
+  if (SheetRows.empty() || WallTriangles.empty())
+    return;
+  std::vector<double>& shift = WorkWall;
+  shift.assign(3 * SheetRows.size(), 0.0);
+  ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
+    [&](int, std::int64_t i0, std::int64_t i1)
+    {
+      for (std::int64_t i = i0; i < i1; ++i)
+      {
+        const std::size_t r = static_cast<std::size_t>(i);
+        if (WallOffsets[r] == WallOffsets[r + 1])
+          continue;
+        const std::size_t v = static_cast<std::size_t>(SheetRows[r]);
+        // The wall's plane: area-weighted normal and centroid of the fit triangles.
+        double nw[3] = { 0, 0, 0 }, c[3] = { 0, 0, 0 }, area = 0;
+        for (std::int64_t q = WallOffsets[r]; q < WallOffsets[r + 1]; ++q)
+        {
+          const std::int32_t* tri =
+            &C.Triangles[3 * static_cast<std::size_t>(WallTriangles[static_cast<std::size_t>(q)])];
+          const double* a = &x[3 * static_cast<std::size_t>(tri[0])];
+          const double* b = &x[3 * static_cast<std::size_t>(tri[1])];
+          const double* d = &x[3 * static_cast<std::size_t>(tri[2])];
+          double e1[3], e2[3], cr[3];
+          Sub(b, a, e1);
+          Sub(d, a, e2);
+          Cross(e1, e2, cr);
+          const double w = Norm(cr);
+          for (int k = 0; k < 3; ++k)
+          {
+            nw[k] += cr[k];
+            c[k] += w * (a[k] + b[k] + d[k]) / 3;
+          }
+          area += w;
+        }
+        const double lw = Norm(nw);
+        if (!(lw > 0 && area > 0) || lw < WallCoherence * area)
+          continue;
+        // Across the curve within the sheet: the sheet normal crossed with the curve tangent.
+        double n[3], t[3], d[3];
+        SheetNormal(v, n);
+        Sub(&x[3 * static_cast<std::size_t>(CurveB[v])],
+          &x[3 * static_cast<std::size_t>(CurveA[v])], t);
+        Cross(n, t, d);
+        const double ld = Norm(d);
+        if (!(ld > 0))
+          continue;
+        double off[3];
+        for (int k = 0; k < 3; ++k)
+        {
+          nw[k] /= lw;
+          d[k] /= ld;
+          off[k] = x[3 * v + k] - c[k] / area;
+        }
+        const double dn = Dot(d, nw);
+        if (std::fabs(dn) < 0.5) // a wall within 60 degrees of the sheet: no crossing to follow
+          continue;
+        const double s =
+          std::max(-WallStep * H, std::min(WallStep * H, -WallWeight * Dot(off, nw) / dn));
+        for (int k = 0; k < 3; ++k)
+          shift[3 * r + k] = s * d[k];
+      }
+    });
+  // The sheet rows' surface neighbours follow (the mean over their sheet rows), then the rows.
+  ParallelFor(static_cast<std::int64_t>(DragVertices.size()), 20000,
+    [&](int, std::int64_t i0, std::int64_t i1)
+    {
+      for (std::int64_t i = i0; i < i1; ++i)
+      {
+        const std::size_t u = static_cast<std::size_t>(DragVertices[static_cast<std::size_t>(i)]);
+        const std::int64_t q0 = DragOffsets[static_cast<std::size_t>(i)],
+                           q1 = DragOffsets[static_cast<std::size_t>(i) + 1];
+        double m[3] = { 0, 0, 0 };
+        for (std::int64_t q = q0; q < q1; ++q)
+          for (int k = 0; k < 3; ++k)
+            m[k] += shift[3 * static_cast<std::size_t>(DragRows[static_cast<std::size_t>(q)]) + k];
+        for (int k = 0; k < 3; ++k)
+          x[3 * u + k] += WallDrag * m[k] / static_cast<double>(q1 - q0);
+      }
+    });
+  for (std::size_t r = 0; r < SheetRows.size(); ++r)
+    for (int k = 0; k < 3; ++k)
+      x[3 * static_cast<std::size_t>(SheetRows[r]) + k] += shift[3 * r + k];
+}
+
 double Flow::Step()
 {
   PhaseTimer stopwatch("flow step", nullptr);
@@ -144,6 +230,7 @@ double Flow::Step()
           x[3 * v + k] = xc[3 * static_cast<std::size_t>(i) + k] + across * n[k];
       }
     });
+  MeetWalls(x);
   // Proposals: the solves' positions plus the tangential regularisation (the paper's v t: a
   // share of the tangential offset to the ring's centroid, at the solved positions, tangential
   // to the current surface). The volume correction is computed at the proposed positions

@@ -17,7 +17,11 @@
  *   patches at a curve vertex continue each other (one material's two patches, start normals
  *   within 60 degrees: a T-junction, a wall meeting a smooth sheet) the vertex is also a row of
  *   the patches' solve over that sheet's triangles, and takes its motion across the sheet from
- *   it: the curve lies where the smooth sheet runs, not where the voxel staircase put it;
+ *   it: the curve lies where the smooth sheet runs, not where the voxel staircase put it.
+ *   Where the third patch (the wall) is flat a few rings from the curve, the vertex also moves
+ *   within the sheet, across the curve, toward the plane of that part of the wall, and the
+ *   sheet's vertices beside it follow by half: the curve lies where the wall meets the sheet
+ *   (Flow::MeetWalls in mmFlowParts.h);
  * - fixed vertices (4 or more labels, or curve vertices without exactly 2 curve neighbours).
  * Each vertex of the complex moves once, so every material sharing it sees the same position.
  *

@@ -316,6 +316,70 @@ TEST(Flow, FlatInterfaceStaysFlat)
   CheckVoxelCentres(c.Cure->GetOutput(), c.Flow->GetOutput());
 }
 
+TEST(Flow, CurvesFollowAFlatWall)
+{
+  // A box split by a tilted plane (the wall, n.x = n.c) into 1 | 2, background around: the wall
+  // meets the box's faces (each a sheet of the background's two patches) on four junction
+  // lines. The voxel staircase puts them up to ~0.7 voxel off the plane; a curve vertex that
+  // follows the wall's plane a few rings in lies close to it (0.046 voxel RMS measured; before
+  // the curves followed their walls 0.139, the wall's own vertices 0.046 against 0.024 now).
+  const double n[3] = { 1.0 / std::sqrt(1.1625), 0.35 / std::sqrt(1.1625), 0.2 / std::sqrt(1.1625) };
+  const double c[3] = { 13, 9, 9 };
+  mmdata::LabelVolume v(26, 18, 18, 0);
+  for (int k = 2; k < 16; ++k)
+    for (int j = 2; j < 16; ++j)
+      for (int i = 2; i < 24; ++i)
+        v.Labels[(k * 18 + j) * 26 + i] =
+          (i - c[0]) * n[0] + (j - c[1]) * n[1] + (k - c[2]) * n[2] < 0 ? 1 : 2;
+  auto img = ToImage(v);
+  Chain ch(img);
+  ch.Flow->Update();
+  vtkPolyData* one = vtkPolyData::SafeDownCast(ch.Flow->GetOutput()->GetBlock(0));
+  ASSERT_NE(one, nullptr);
+  vtkDataArray* bl = one->GetCellData()->GetArray("BoundaryLabels");
+  vtkDataArray* lc = one->GetPointData()->GetArray("LabelCount");
+  // Each vertex of material 1's wall triangles once: curve vertices (3 labels) and the wall's
+  // own (2 labels), by their signed distance to the plane.
+  std::set<vtkIdType> seen;
+  double curve2 = 0, wall2 = 0;
+  int curves = 0, walls = 0;
+  for (vtkIdType t = 0; t < one->GetNumberOfCells(); ++t)
+  {
+    if (bl->GetComponent(t, 0) + bl->GetComponent(t, 1) != 3)
+      continue;
+    vtkIdType npts;
+    const vtkIdType* pts;
+    one->GetCellPoints(t, npts, pts);
+    for (int a = 0; a < 3; ++a)
+    {
+      if (!seen.insert(pts[a]).second)
+        continue;
+      const double* x = one->GetPoint(pts[a]);
+      const double d = (x[0] - c[0]) * n[0] + (x[1] - c[1]) * n[1] + (x[2] - c[2]) * n[2];
+      const int labels = static_cast<int>(lc->GetComponent(pts[a], 0));
+      if (labels == 3)
+      {
+        curve2 += d * d;
+        ++curves;
+      }
+      else if (labels == 2)
+      {
+        wall2 += d * d;
+        ++walls;
+      }
+    }
+  }
+  ASSERT_GT(curves, 40);
+  ASSERT_GT(walls, 150);
+  const double curveRms = std::sqrt(curve2 / curves), wallRms = std::sqrt(wall2 / walls);
+  std::cout << curves << " curve vertices " << curveRms << " voxel RMS off the wall's plane, "
+            << walls << " wall vertices " << wallRms << "\n";
+  EXPECT_LT(curveRms, 0.08);
+  EXPECT_LT(wallRms, 0.035);
+  CheckFlowOutput(ch.Partition->GetOutput(0), ch.Flow->GetOutput(), 1.0, 1.0, true);
+  CheckVoxelCentres(ch.Cure->GetOutput(), ch.Flow->GetOutput());
+}
+
 TEST(Flow, JunctionPointsDoNotMove)
 {
   mmdata::LabelVolume v = mmdata::RandomBlobs(20, 20, 20, 5, 7);
