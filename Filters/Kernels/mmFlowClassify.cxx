@@ -320,62 +320,83 @@ void Flow::FindWalls()
   // Per sheet row: the wall's triangles with every corner WallNear..WallFar from the curves,
   // within WallReach edges of the row over the wall's surface vertices (breadth first, so the
   // order is fixed).
-  std::vector<std::uint32_t> seenV(np, 0), seenT(C.NumberOfTriangles(), 0);
-  std::uint32_t stamp = 0;
-  std::vector<std::int32_t> ring;
-  for (const std::int32_t v : SheetRows)
-  {
-    ++stamp;
-    const std::size_t start = WallTriangles.size();
-    bool found = false;
-    std::int32_t in = 0, out = 0;
-    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1] && !found; ++q)
+  // Each row on its own (the rows split between the threads, each with its own marks), its
+  // triangles then appended in row order.
+  const std::int64_t rows = static_cast<std::int64_t>(SheetRows.size());
+  std::vector<std::vector<std::int32_t>> fits(SheetRows.size());
+  ParallelFor(rows, 512,
+    [&](int, std::int64_t r0, std::int64_t r1)
     {
-      const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
-      if (!InSheet(static_cast<std::size_t>(v), t))
+      std::vector<std::uint32_t> seenV(np, 0), seenT(C.NumberOfTriangles(), 0);
+      std::uint32_t stamp = 0;
+      std::vector<std::int32_t> ring, nextRing;
+      for (std::int64_t r = r0; r < r1; ++r)
       {
-        found = true;
-        in = C.Inner[t];
-        out = C.Outer[t];
-      }
-    }
-    if (found)
-    {
-      ring.assign(1, v);
-      seenV[v] = stamp;
-      for (int depth = 0; depth < WallReach && !ring.empty(); ++depth)
-      {
-        next.clear();
-        for (const std::int32_t u : ring)
-          for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
+        const std::int32_t v = SheetRows[static_cast<std::size_t>(r)];
+        std::vector<std::int32_t>& fit = fits[static_cast<std::size_t>(r)];
+        ++stamp;
+        bool found = false;
+        std::int32_t in = 0, out = 0;
+        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1] && !found; ++q)
+        {
+          const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+          if (!InSheet(static_cast<std::size_t>(v), t))
           {
-            const std::int32_t t = VT.Triangles[q];
-            if (C.Inner[t] != in || C.Outer[t] != out)
-              continue;
-            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-            if (seenT[t] != stamp)
-            {
-              seenT[t] = stamp;
-              bool fit = true;
-              for (int a = 0; a < 3; ++a)
-                fit = fit && dist[tri[a]] >= WallNear && dist[tri[a]] <= WallFar;
-              if (fit)
-                WallTriangles.push_back(t);
-            }
-            for (int a = 0; a < 3; ++a)
-              if (Class[tri[a]] == Surface && seenV[tri[a]] != stamp)
-              {
-                seenV[tri[a]] = stamp;
-                next.push_back(tri[a]);
-              }
+            found = true;
+            in = C.Inner[t];
+            out = C.Outer[t];
           }
-        ring.swap(next);
+        }
+        if (!found)
+          continue;
+        ring.assign(1, v);
+        seenV[v] = stamp;
+        for (int depth = 0; depth < WallReach && !ring.empty(); ++depth)
+        {
+          nextRing.clear();
+          for (const std::int32_t u : ring)
+            for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
+            {
+              const std::int32_t t = VT.Triangles[q];
+              if (C.Inner[t] != in || C.Outer[t] != out)
+                continue;
+              const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+              if (seenT[t] != stamp)
+              {
+                seenT[t] = stamp;
+                bool inRange = true;
+                for (int k = 0; k < 3; ++k)
+                  inRange = inRange && dist[tri[k]] >= WallNear && dist[tri[k]] <= WallFar;
+                if (inRange)
+                  fit.push_back(t);
+              }
+              for (int k = 0; k < 3; ++k)
+                if (Class[tri[k]] == Surface && seenV[tri[k]] != stamp)
+                {
+                  seenV[tri[k]] = stamp;
+                  nextRing.push_back(tri[k]);
+                }
+            }
+          ring.swap(nextRing);
+        }
+        if (fit.size() < static_cast<std::size_t>(WallMinTriangles))
+          fit.clear();
       }
-    }
-    if (WallTriangles.size() - start < static_cast<std::size_t>(WallMinTriangles))
-      WallTriangles.resize(start);
+    });
+  for (const std::vector<std::int32_t>& fit : fits)
+  {
+    WallTriangles.insert(WallTriangles.end(), fit.begin(), fit.end());
     WallOffsets.push_back(static_cast<std::int64_t>(WallTriangles.size()));
   }
+  // The fit triangles once each (ascending), the rows' entries as indices into them.
+  WallFitTriangles = WallTriangles;
+  std::sort(WallFitTriangles.begin(), WallFitTriangles.end());
+  WallFitTriangles.erase(
+    std::unique(WallFitTriangles.begin(), WallFitTriangles.end()), WallFitTriangles.end());
+  for (std::int32_t& t : WallTriangles)
+    t = static_cast<std::int32_t>(
+      std::lower_bound(WallFitTriangles.begin(), WallFitTriangles.end(), t) -
+      WallFitTriangles.begin());
   // The drag: (surface vertex, sheet row) pairs of the rows' sheet triangles, grouped by vertex.
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
   for (std::size_t r = 0; r < SheetRows.size(); ++r)

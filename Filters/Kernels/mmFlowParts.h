@@ -259,7 +259,9 @@ struct Flow
   static constexpr int WallNear = 2, WallFar = 4, WallReach = 6, WallMinTriangles = 6;
   static constexpr double WallWeight = 0.5, WallDrag = 0.5, WallStep = 0.25,
                           WallCoherence = 0.995;
-  // Per sheet row (SheetRows order): its wall-fit triangles (CSR; empty: no wall to follow).
+  // The wall-fit triangles (ascending ids), and per sheet row (SheetRows order) its fit
+  // triangles as indices into them (CSR; empty: no wall to follow).
+  std::vector<std::int32_t> WallFitTriangles;
   std::vector<std::int64_t> WallOffsets;
   std::vector<std::int32_t> WallTriangles;
   // The surface vertices of the sheet rows' sheet triangles (ascending), each with its sheet
@@ -267,7 +269,7 @@ struct Flow
   std::vector<std::int32_t> DragVertices;
   std::vector<std::int64_t> DragOffsets;
   std::vector<std::int32_t> DragRows;
-  std::vector<double> WorkWall;
+  std::vector<double> WorkWall, WorkWallFit; // per fit triangle: area normal, area x centroid, area
   void FindWalls();
   void MeetWalls(std::vector<double>& x);
 

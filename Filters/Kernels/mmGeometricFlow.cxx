@@ -109,6 +109,33 @@ void Flow::MeetWalls(std::vector<double>& x)
 {
   if (SheetRows.empty() || WallTriangles.empty())
     return;
+  // Each fit triangle's area normal, area times centroid and area, at the solved positions.
+  std::vector<double>& fit = WorkWallFit;
+  fit.resize(7 * WallFitTriangles.size());
+  ParallelFor(static_cast<std::int64_t>(WallFitTriangles.size()), 20000,
+    [&](int, std::int64_t i0, std::int64_t i1)
+    {
+      for (std::int64_t i = i0; i < i1; ++i)
+      {
+        const std::int32_t* tri =
+          &C.Triangles[3 * static_cast<std::size_t>(WallFitTriangles[static_cast<std::size_t>(i)])];
+        const double* a = &x[3 * static_cast<std::size_t>(tri[0])];
+        const double* b = &x[3 * static_cast<std::size_t>(tri[1])];
+        const double* d = &x[3 * static_cast<std::size_t>(tri[2])];
+        double e1[3], e2[3], cr[3];
+        Sub(b, a, e1);
+        Sub(d, a, e2);
+        Cross(e1, e2, cr);
+        const double w = Norm(cr);
+        double* f = &fit[7 * static_cast<std::size_t>(i)];
+        for (int k = 0; k < 3; ++k)
+        {
+          f[k] = cr[k];
+          f[3 + k] = w * (a[k] + b[k] + d[k]) / 3;
+        }
+        f[6] = w;
+      }
+    });
   std::vector<double>& shift = WorkWall;
   shift.assign(3 * SheetRows.size(), 0.0);
   ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
@@ -124,22 +151,14 @@ void Flow::MeetWalls(std::vector<double>& x)
         double nw[3] = { 0, 0, 0 }, c[3] = { 0, 0, 0 }, area = 0;
         for (std::int64_t q = WallOffsets[r]; q < WallOffsets[r + 1]; ++q)
         {
-          const std::int32_t* tri =
-            &C.Triangles[3 * static_cast<std::size_t>(WallTriangles[static_cast<std::size_t>(q)])];
-          const double* a = &x[3 * static_cast<std::size_t>(tri[0])];
-          const double* b = &x[3 * static_cast<std::size_t>(tri[1])];
-          const double* d = &x[3 * static_cast<std::size_t>(tri[2])];
-          double e1[3], e2[3], cr[3];
-          Sub(b, a, e1);
-          Sub(d, a, e2);
-          Cross(e1, e2, cr);
-          const double w = Norm(cr);
+          const double* f =
+            &fit[7 * static_cast<std::size_t>(WallTriangles[static_cast<std::size_t>(q)])];
           for (int k = 0; k < 3; ++k)
           {
-            nw[k] += cr[k];
-            c[k] += w * (a[k] + b[k] + d[k]) / 3;
+            nw[k] += f[k];
+            c[k] += f[3 + k];
           }
-          area += w;
+          area += f[6];
         }
         const double lw = Norm(nw);
         if (!(lw > 0 && area > 0) || lw < WallCoherence * area)
