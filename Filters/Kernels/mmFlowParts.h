@@ -257,8 +257,7 @@ struct Flow
   // the curve, Brodmann's in-patch dihedral angle rose 9.80 -> 10.15 degrees without the
   // test), and the wall within 60 degrees of across the sheet.
   static constexpr int WallNear = 2, WallFar = 4, WallReach = 6, WallMinTriangles = 6;
-  static constexpr double WallWeight = 0.5, WallDrag = 0.5, WallStep = 0.25,
-                          WallCoherence = 0.995;
+  static constexpr double WallWeight = 0.5, WallDrag = 0.5, WallStep = 0.25, WallCoherence = 0.995;
   // The wall-fit triangles (ascending ids), and per sheet row (SheetRows order) its fit
   // triangles as indices into them (CSR; empty: no wall to follow).
   std::vector<std::int32_t> WallFitTriangles;

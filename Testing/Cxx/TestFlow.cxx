@@ -323,7 +323,8 @@ TEST(Flow, CurvesFollowAFlatWall)
   // lines. The voxel staircase puts them up to ~0.7 voxel off the plane; a curve vertex that
   // follows the wall's plane a few rings in lies close to it (0.046 voxel RMS measured; before
   // the curves followed their walls 0.139, the wall's own vertices 0.046 against 0.024 now).
-  const double n[3] = { 1.0 / std::sqrt(1.1625), 0.35 / std::sqrt(1.1625), 0.2 / std::sqrt(1.1625) };
+  const double n[3] = { 1.0 / std::sqrt(1.1625), 0.35 / std::sqrt(1.1625),
+    0.2 / std::sqrt(1.1625) };
   const double c[3] = { 13, 9, 9 };
   mmdata::LabelVolume v(26, 18, 18, 0);
   for (int k = 2; k < 16; ++k)
