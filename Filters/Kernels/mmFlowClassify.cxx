@@ -165,56 +165,36 @@ void Flow::BuildGraphs()
   CurveTimeScale = e > 0 ? 4 * std::pow(H / e, 4) : 1.0;
   ChooseSheets();
   FindWalls();
-  // Vertices in contiguous chunks on the threads, each chunk's rows appended in order.
-  const int chunks = ParallelChunks(static_cast<std::int64_t>(np), 65536);
-  std::vector<FairingGraph> part(static_cast<std::size_t>(chunks));
-  ParallelFor(static_cast<std::int64_t>(np), 65536,
-    [&](int chunk, std::int64_t v0, std::int64_t v1)
-    {
-      FairingGraph& out = part[static_cast<std::size_t>(chunk)];
-      out.Offsets.assign(1, 0);
-      std::vector<std::int32_t> nbrs;
-      for (std::size_t v = static_cast<std::size_t>(v0); v < static_cast<std::size_t>(v1); ++v)
-      {
-        if (Class[v] != Surface && !(Class[v] == Curve && Sheet[v] != NoSheet))
-          continue;
-        nbrs.clear();
-        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
-        {
-          const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
-          if (!InSheet(v, t))
-            continue;
-          // Every corner of the voxel face t lies on (when it is one): the face may flip its
-          // diagonal, the connectivity analysed once must hold both (weights of non-edges are 0).
-          const std::int32_t face[2] = { static_cast<std::int32_t>(t),
-            FacePartner.empty() ? -1 : FacePartner[t] };
-          for (const std::int32_t f : face)
-            if (f >= 0)
-              for (int a = 0; a < 3; ++a)
-              {
-                const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(f) + a];
-                if (u != static_cast<std::int32_t>(v))
-                  nbrs.push_back(u);
-              }
-        }
-        std::sort(nbrs.begin(), nbrs.end());
-        nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
-        out.Rows.push_back(static_cast<std::int32_t>(v));
-        out.Neighbours.insert(out.Neighbours.end(), nbrs.begin(), nbrs.end());
-        out.Offsets.push_back(static_cast<std::int64_t>(out.Neighbours.size()));
-      }
-    });
-  SurfaceGraph.Rows.clear();
-  SurfaceGraph.Neighbours.clear();
   SurfaceGraph.Offsets.assign(1, 0);
-  for (const FairingGraph& q : part)
+  std::vector<std::int32_t> nbrs;
+  for (std::size_t v = 0; v < np; ++v)
   {
-    const std::int64_t base = static_cast<std::int64_t>(SurfaceGraph.Neighbours.size());
-    SurfaceGraph.Rows.insert(SurfaceGraph.Rows.end(), q.Rows.begin(), q.Rows.end());
-    SurfaceGraph.Neighbours.insert(
-      SurfaceGraph.Neighbours.end(), q.Neighbours.begin(), q.Neighbours.end());
-    for (std::size_t r = 1; r < q.Offsets.size(); ++r)
-      SurfaceGraph.Offsets.push_back(base + q.Offsets[r]);
+    if (Class[v] != Surface && !(Class[v] == Curve && Sheet[v] != NoSheet))
+      continue;
+    nbrs.clear();
+    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+    {
+      const std::size_t t = static_cast<std::size_t>(VT.Triangles[q]);
+      if (!InSheet(v, t))
+        continue;
+      // Every corner of the voxel face t lies on (when it is one): the face may flip its
+      // diagonal, the connectivity analysed once must hold both (weights of non-edges are 0).
+      const std::int32_t face[2] = { static_cast<std::int32_t>(t),
+        FacePartner.empty() ? -1 : FacePartner[t] };
+      for (const std::int32_t f : face)
+        if (f >= 0)
+          for (int a = 0; a < 3; ++a)
+          {
+            const std::int32_t u = C.Triangles[3 * static_cast<std::size_t>(f) + a];
+            if (u != static_cast<std::int32_t>(v))
+              nbrs.push_back(u);
+          }
+    }
+    std::sort(nbrs.begin(), nbrs.end());
+    nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+    SurfaceGraph.Rows.push_back(static_cast<std::int32_t>(v));
+    SurfaceGraph.Neighbours.insert(SurfaceGraph.Neighbours.end(), nbrs.begin(), nbrs.end());
+    SurfaceGraph.Offsets.push_back(static_cast<std::int64_t>(SurfaceGraph.Neighbours.size()));
   }
   CurveSystem.SetGraph(CurveGraph, np);
   SurfaceSystem.SetGraph(SurfaceGraph, np);
@@ -225,90 +205,83 @@ void Flow::ChooseSheets()
   const std::size_t np = C.NumberOfPoints();
   Sheet.assign(np, NoSheet);
   SheetRows.clear();
-  // Each curve vertex on its own (contiguous chunks on the threads, each with its own marks).
-  ParallelFor(static_cast<std::int64_t>(CurveVertices.size()), 4096,
-    [&](int, std::int64_t i0, std::int64_t i1)
-    {
-      std::vector<std::int32_t> ring, next, tris;
-      std::vector<std::uint32_t> seen(np, 0), seenT(C.NumberOfTriangles(), 0);
-      std::uint32_t stamp = 0;
-      for (std::int64_t i = i0; i < i1; ++i)
-      {
-        const std::int32_t v = CurveVertices[static_cast<std::size_t>(i)];
-        // The triangles within two rings of v.
-        ++stamp;
-        ring.assign(1, v);
-        seen[v] = stamp;
-        tris.clear();
-        for (int depth = 0; depth < 2; ++depth)
-        {
-          next.clear();
-          for (const std::int32_t u : ring)
-            for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
-            {
-              const std::int32_t t = VT.Triangles[q];
-              if (seenT[t] != stamp)
-              {
-                seenT[t] = stamp;
-                tris.push_back(t);
-              }
-              for (int a = 0; a < 3; ++a)
-              {
-                const std::int32_t w = C.Triangles[3 * static_cast<std::size_t>(t) + a];
-                if (seen[w] != stamp)
-                {
-                  seen[w] = stamp;
-                  next.push_back(w);
-                }
-              }
-            }
-          ring.swap(next);
-        }
-        // v's three labels, and per label the summed normals (outward of it) of its two patches.
-        std::int32_t labels[3];
-        int nl = 0;
-        for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
-          for (const std::int32_t l : { C.Inner[VT.Triangles[q]], C.Outer[VT.Triangles[q]] })
-            if (std::find(labels, labels + nl, l) == labels + nl && nl < 3)
-              labels[nl++] = l;
-        if (nl != 3)
-          continue;
-        double bestCos = SheetCos;
-        for (int i = 0; i < 3; ++i)
-        {
-          const std::int32_t m = labels[i];
-          double n[2][3] = { { 0, 0, 0 }, { 0, 0, 0 } };
-          for (const std::int32_t t : tris)
-          {
-            const std::int32_t in = C.Inner[t], out = C.Outer[t];
-            if (in != m && out != m)
-              continue;
-            const std::int32_t other = in == m ? out : in;
-            const int which =
-              other == labels[(i + 1) % 3] ? 0 : (other == labels[(i + 2) % 3] ? 1 : -1);
-            if (which < 0)
-              continue;
-            double e1[3], e2[3], e3[3], c[3];
-            Edges(&C.Triangles[3 * static_cast<std::size_t>(t)], e1, e2, e3, c);
-            const double s = in == m ? 1.0 : -1.0;
-            for (int k = 0; k < 3; ++k)
-              n[which][k] += s * c[k];
-          }
-          const double l0 = Norm(n[0]), l1 = Norm(n[1]);
-          if (!(l0 > 0 && l1 > 0))
-            continue;
-          const double cs = Dot(n[0], n[1]) / (l0 * l1);
-          if (cs > bestCos)
-          {
-            bestCos = cs;
-            Sheet[v] = m;
-          }
-        }
-      }
-    });
+  std::vector<std::int32_t> ring, next, tris;
+  std::vector<std::uint32_t> seen(np, 0), seenT(C.NumberOfTriangles(), 0);
+  std::uint32_t stamp = 0;
   for (const std::int32_t v : CurveVertices)
+  {
+    // The triangles within two rings of v.
+    ++stamp;
+    ring.assign(1, v);
+    seen[v] = stamp;
+    tris.clear();
+    for (int depth = 0; depth < 2; ++depth)
+    {
+      next.clear();
+      for (const std::int32_t u : ring)
+        for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
+        {
+          const std::int32_t t = VT.Triangles[q];
+          if (seenT[t] != stamp)
+          {
+            seenT[t] = stamp;
+            tris.push_back(t);
+          }
+          for (int a = 0; a < 3; ++a)
+          {
+            const std::int32_t w = C.Triangles[3 * static_cast<std::size_t>(t) + a];
+            if (seen[w] != stamp)
+            {
+              seen[w] = stamp;
+              next.push_back(w);
+            }
+          }
+        }
+      ring.swap(next);
+    }
+    // v's three labels, and per label the summed normals (outward of it) of its two patches.
+    std::int32_t labels[3];
+    int nl = 0;
+    for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1]; ++q)
+      for (const std::int32_t l : { C.Inner[VT.Triangles[q]], C.Outer[VT.Triangles[q]] })
+        if (std::find(labels, labels + nl, l) == labels + nl && nl < 3)
+          labels[nl++] = l;
+    if (nl != 3)
+      continue;
+    double bestCos = SheetCos;
+    for (int i = 0; i < 3; ++i)
+    {
+      const std::int32_t m = labels[i];
+      double n[2][3] = { { 0, 0, 0 }, { 0, 0, 0 } };
+      for (const std::int32_t t : tris)
+      {
+        const std::int32_t in = C.Inner[t], out = C.Outer[t];
+        if (in != m && out != m)
+          continue;
+        const std::int32_t other = in == m ? out : in;
+        const int which =
+          other == labels[(i + 1) % 3] ? 0 : (other == labels[(i + 2) % 3] ? 1 : -1);
+        if (which < 0)
+          continue;
+        double e1[3], e2[3], e3[3], c[3];
+        Edges(&C.Triangles[3 * static_cast<std::size_t>(t)], e1, e2, e3, c);
+        const double s = in == m ? 1.0 : -1.0;
+        for (int k = 0; k < 3; ++k)
+          n[which][k] += s * c[k];
+      }
+      const double l0 = Norm(n[0]), l1 = Norm(n[1]);
+      if (!(l0 > 0 && l1 > 0))
+        continue;
+      const double cs = Dot(n[0], n[1]) / (l0 * l1);
+      if (cs > bestCos)
+      {
+        bestCos = cs;
+        Sheet[v] = m;
+      }
+    }
     if (Sheet[v] != NoSheet)
       SheetRows.push_back(v);
+  }
 }
 
 void Flow::FindWalls()

@@ -219,9 +219,10 @@ double Flow::Step()
   // in edges: CurveTimeScale gives it the same damping per wavelength.
   const double tau = P.TimeStep;
   if (P.CurveSmoothing > 0)
-    SolverIterations +=
-      CurveSystem.Step(CurveGraph, x, P.CurveSmoothing * tau * CurveTimeScale, 100, SolverTolerance)
-        .Iterations;
+    SolverIterations += CurveSystem
+                          .Step(CurveGraph, x, P.CurveSmoothing * tau * CurveTimeScale, 100,
+                            SolverTolerance)
+                          .Iterations;
   UpdateSurfaceWeights();
   // Curve vertices in a sheet are rows of the surface solve too: keep their curve-solve
   // positions, then take from the surface solve only the part across the sheet.

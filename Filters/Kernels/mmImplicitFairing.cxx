@@ -141,89 +141,57 @@ void FairingSystem::SetGraph(const FairingGraph& g, std::size_t numberOfVertices
   s.Vertices = numberOfVertices;
   s.Entries = g.Neighbours.size();
   std::vector<std::int32_t> rowOf(numberOfVertices, -1);
-  ParallelFor(static_cast<std::int64_t>(n), 65536,
-    [&](int, std::int64_t r0, std::int64_t r1)
-    {
-      for (std::int64_t r = r0; r < r1; ++r)
-        rowOf[static_cast<std::size_t>(g.Rows[static_cast<std::size_t>(r)])] =
-          static_cast<std::int32_t>(r);
-    });
+  for (std::size_t r = 0; r < n; ++r)
+    rowOf[static_cast<std::size_t>(g.Rows[r])] = static_cast<std::int32_t>(r);
   // B's off-diagonal pattern (one entry per unknown neighbour, in the graph's order) and the
-  // row of each graph entry; rows in contiguous chunks, each chunk counting the entries of
-  // every column it holds, so that the transpose below fills each column in row order (the
-  // arrays are the same for any thread count).
+  // row of each graph entry.
   s.EntryRow.resize(s.Entries);
   s.Off.assign(n + 1, 0);
-  const int chunks = ParallelChunks(static_cast<std::int64_t>(n), 32768);
-  std::vector<std::vector<std::int64_t>> ccount(static_cast<std::size_t>(chunks));
-  ParallelFor(static_cast<std::int64_t>(n), 32768,
-    [&](int chunk, std::int64_t r0, std::int64_t r1)
-    {
-      std::vector<std::int64_t>& cc = ccount[static_cast<std::size_t>(chunk)];
-      cc.assign(n, 0);
-      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
-      {
-        std::int64_t unknown = 0;
-        for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
-        {
-          const std::size_t qq = static_cast<std::size_t>(q);
-          const std::int32_t c = rowOf[static_cast<std::size_t>(g.Neighbours[qq])];
-          s.EntryRow[qq] = c;
-          if (c >= 0)
-          {
-            ++unknown;
-            ++cc[static_cast<std::size_t>(c)];
-          }
-        }
-        s.Off[r + 1] = unknown;
-      }
-    });
+  std::vector<std::int64_t> tcount(n + 1, 0);
   for (std::size_t r = 0; r < n; ++r)
-    s.Off[r + 1] += s.Off[r];
-  s.Col.resize(static_cast<std::size_t>(s.Off[n]));
-  ParallelFor(static_cast<std::int64_t>(n), 32768,
-    [&](int, std::int64_t r0, std::int64_t r1)
-    {
-      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
-      {
-        std::int64_t w = s.Off[r];
-        for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
-        {
-          const std::int32_t c = s.EntryRow[static_cast<std::size_t>(q)];
-          if (c >= 0)
-            s.Col[static_cast<std::size_t>(w++)] = c;
-        }
-      }
-    });
-  // Transpose: for each unknown, the rows that list it (in row order); TPos maps B's entries
-  // to it, so that a step fills its weights by one scatter. Chunk k starts its part of column
-  // c after the entries of chunks 0 .. k-1 there.
-  s.TOff.assign(n + 1, 0);
-  for (std::size_t c = 0; c < n; ++c)
   {
-    std::int64_t total = 0;
-    for (int k = 0; k < chunks; ++k)
+    std::int64_t unknown = 0;
+    for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
     {
-      const std::int64_t here = ccount[static_cast<std::size_t>(k)][c];
-      ccount[static_cast<std::size_t>(k)][c] = s.TOff[c] + total; // chunk k's first slot
-      total += here;
+      const std::size_t qq = static_cast<std::size_t>(q);
+      const std::int32_t c = rowOf[static_cast<std::size_t>(g.Neighbours[qq])];
+      s.EntryRow[qq] = c;
+      if (c >= 0)
+      {
+        ++unknown;
+        ++tcount[static_cast<std::size_t>(c) + 1];
+      }
     }
-    s.TOff[c + 1] = s.TOff[c] + total;
+    s.Off[r + 1] = s.Off[r] + unknown;
   }
+  s.Col.resize(static_cast<std::size_t>(s.Off[n]));
+  for (std::size_t r = 0; r < n; ++r)
+  {
+    std::int64_t w = s.Off[r];
+    for (std::int64_t q = g.Offsets[r]; q < g.Offsets[r + 1]; ++q)
+    {
+      const std::int32_t c = s.EntryRow[static_cast<std::size_t>(q)];
+      if (c >= 0)
+        s.Col[static_cast<std::size_t>(w++)] = c;
+    }
+  }
+  // Transpose: for each unknown, the rows that list it (in row order); TPos maps B's entries
+  // to it, so that a step fills its weights by one scatter.
+  s.TOff.assign(n + 1, 0);
+  for (std::size_t r = 0; r < n; ++r)
+    s.TOff[r + 1] = s.TOff[r] + tcount[r + 1];
   s.TCol.resize(static_cast<std::size_t>(s.TOff[n]));
   s.TPos.resize(static_cast<std::size_t>(s.Off[n]));
-  ParallelFor(static_cast<std::int64_t>(n), 32768,
-    [&](int chunk, std::int64_t r0, std::int64_t r1)
-    {
-      std::vector<std::int64_t>& fill = ccount[static_cast<std::size_t>(chunk)];
-      for (std::size_t r = static_cast<std::size_t>(r0); r < static_cast<std::size_t>(r1); ++r)
-        for (std::int64_t q = s.Off[r]; q < s.Off[r + 1]; ++q)
-        {
-          const std::size_t c = static_cast<std::size_t>(s.Col[static_cast<std::size_t>(q)]);
-          s.TPos[static_cast<std::size_t>(q)] = fill[c];
-          s.TCol[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(r);
-        }
-    });
+  {
+    std::vector<std::int64_t> fill(s.TOff.begin(), s.TOff.end() - 1);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::int64_t q = s.Off[r]; q < s.Off[r + 1]; ++q)
+      {
+        const std::size_t c = static_cast<std::size_t>(s.Col[static_cast<std::size_t>(q)]);
+        s.TPos[static_cast<std::size_t>(q)] = fill[c];
+        s.TCol[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(r);
+      }
+  }
   s.SymmetricPattern = s.TOff == s.Off && s.TCol == s.Col;
   s.W.resize(s.Col.size());
   s.TW.resize(s.TCol.size());
