@@ -299,8 +299,13 @@ struct CentreGuard
           for (long i = lo[0]; i <= hi[0]; ++i)
           {
             const P3 p{ i + 0.5, j + 0.5, k + 0.5 };
+            // The side of the old triangle's plane first: most centres in the box are beyond it
+            // (a thin tetrahedron), and one face that has p outside decides.
+            const double v3 = Orient(q[0], q[1], q[2], p);
+            if (!flat && s * v3 < -eps)
+              continue;
             const double v[4] = { Orient(p, q[1], q[2], q[3]), Orient(q[0], p, q[2], q[3]),
-              Orient(q[0], q[1], p, q[3]), Orient(q[0], q[1], q[2], p) };
+              Orient(q[0], q[1], p, q[3]), v3 };
             if (flat)
             {
               bool pos = true, neg = true;
@@ -487,10 +492,10 @@ struct Remesher
   double H = 1;                      // voxel size
   double L = 2, Lo = 1.6, Hi = 2.67; // world units
   double Guard = 20;
-  double EarlyGuard = 20; // the guard of the first rounds (all but the last two)
-  double OpGuard = 20;    // the guard in force
+  double EarlyGuard = 20;  // the guard of the first rounds (all but the last two)
+  double OpGuard = 20;     // the guard in force
   bool EarlyRound = false; // a round but the last two (see Run)
-  double Improve = 0;     // > 0 (the clean-up): an operation must raise the smallest angle
+  double Improve = 0;      // > 0 (the clean-up): an operation must raise the smallest angle
   /// The clean-up's target: triangles below it get flips, collapses and relaxations that
   /// raise the smallest angle around them (or reach the target) and keep every guard.
   static constexpr double QualityTarget = 30;
@@ -2613,6 +2618,8 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
     }
     // Unit normal offsets, one vertex at a time; a vertex whose move would take a triangle's
     // smallest angle below the guard stays (and no longer moves).
+    std::vector<P3> tets;
+    std::vector<std::int32_t> sides;
     for (std::size_t v = 0; v < np; ++v)
     {
       if (!movable[v] || vp[v] < 0)
@@ -2622,7 +2629,6 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
         movable[v] = 0;
         continue;
       }
-      const double before = ringMin(v);
       const P3 old = X(static_cast<std::int32_t>(v));
       const P3 n = Unit(g[v]);
       for (int q = 0; q < 3; ++q)
@@ -2631,8 +2637,8 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
       bool swept = false;
       if (centres.On)
       {
-        std::vector<P3> tets;
-        std::vector<std::int32_t> sides;
+        tets.clear();
+        sides.clear();
         for (std::int64_t q = vt.Offsets[v]; q < vt.Offsets[v + 1]; ++q)
         {
           const std::int32_t* t = &c.Triangles[3 * static_cast<std::size_t>(vt.Triangles[q])];
@@ -2664,7 +2670,21 @@ void CorrectVolumes(InterfaceComplex& c, const std::vector<std::uint8_t>& cls,
           }
         }
       }
-      if (swept || crosses || ringMin(v) < std::min(guard, before))
+      // The angle guard: the ring's smallest angle after the move below the guard and below
+      // its value before (found only then, at the old position).
+      bool worse = false;
+      if (!swept && !crosses)
+      {
+        const double after = ringMin(v);
+        if (after < guard)
+        {
+          std::copy(old.begin(), old.end(), &c.Points[3 * v]);
+          const double before = ringMin(v);
+          std::copy(now.begin(), now.end(), &c.Points[3 * v]);
+          worse = after < std::min(guard, before);
+        }
+      }
+      if (swept || crosses || worse)
       {
         std::copy(old.begin(), old.end(), &c.Points[3 * v]);
         movable[v] = 0;
