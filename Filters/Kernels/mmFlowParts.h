@@ -255,7 +255,8 @@ struct Flow
   // sound: at least WallMinTriangles fit triangles, their normals coherent (|sum of area
   // normals| >= WallCoherence times their area: a flat wall; on a curved one a plane misplaces
   // the curve, Brodmann's in-patch dihedral angle rose 9.80 -> 10.15 degrees without the
-  // test), and the wall within 60 degrees of across the sheet.
+  // test), and the wall at more than 30 degrees to the sheet (its normal within 60 degrees of
+  // the move's direction).
   static constexpr int WallNear = 2, WallFar = 4, WallReach = 6, WallMinTriangles = 6;
   static constexpr double WallWeight = 0.5, WallDrag = 0.5, WallStep = 0.25, WallCoherence = 0.995;
   // The wall-fit triangles (ascending ids), and per sheet row (SheetRows order) its fit

@@ -180,7 +180,7 @@ void Flow::MeetWalls(std::vector<double>& x)
           off[k] = x[3 * v + k] - c[k] / area;
         }
         const double dn = Dot(d, nw);
-        if (std::fabs(dn) < 0.5) // a wall within 60 degrees of the sheet: no crossing to follow
+        if (std::fabs(dn) < 0.5) // a wall within 30 degrees of the sheet: no crossing to follow
           continue;
         const double s =
           std::max(-WallStep * H, std::min(WallStep * H, -WallWeight * Dot(off, nw) / dn));
