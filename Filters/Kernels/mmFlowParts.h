@@ -249,10 +249,13 @@ struct Flow
   // WallWeight of the way onto the plane of its wall-fit triangles (the wall's triangles with
   // every corner WallNear..WallFar edges from the nearest curve or fixed vertex, within
   // WallReach edges of v; their area-weighted normal and centroid at the solved positions), at
-  // most WallStep voxels per step, and the surface vertices of v's sheet triangles follow by
-  // WallDrag of the mean move of their sheet rows (so that the triangles beside the curve keep
-  // their shape instead of thinning under the quality guard). Only where that extrapolation is
-  // sound: at least WallMinTriangles fit triangles, their normals coherent (|sum of area
+  // most WallStep voxels per step. And every sheet row's in-sheet position comes from the curve
+  // solve (and the wall), not from the patch solve its neighbours were solved with: the surface
+  // vertices of its sheet triangles follow by WallDrag of the mean of that difference over
+  // their sheet rows, so that the triangles beside the curve keep their shape instead of
+  // thinning under the quality guard (junction lo 1.99 -> 1.94 degrees against following the
+  // wall moves alone, Brodmann's end-phase repairs 16 -> 5 vertices). Only where that extrapolation
+  // is sound: at least WallMinTriangles fit triangles, their normals coherent (|sum of area
   // normals| >= WallCoherence times their area: a flat wall; on a curved one a plane misplaces
   // the curve, Brodmann's in-patch dihedral angle rose 9.80 -> 10.15 degrees without the
   // test), and the wall at more than 30 degrees to the sheet (its normal within 60 degrees of
@@ -269,7 +272,9 @@ struct Flow
   std::vector<std::int32_t> DragVertices;
   std::vector<std::int64_t> DragOffsets;
   std::vector<std::int32_t> DragRows;
-  std::vector<double> WorkWall, WorkWallFit; // per fit triangle: area normal, area x centroid, area
+  // Work: the rows' wall moves; per fit triangle its area normal, area x centroid and area; the
+  // sheet rows where the patch solve put them.
+  std::vector<double> WorkWall, WorkWallFit, WorkSheetSolved;
   void FindWalls();
   void MeetWalls(std::vector<double>& x);
 

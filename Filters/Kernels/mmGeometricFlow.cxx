@@ -107,7 +107,7 @@ void Flow::UpdateDirections()
 
 void Flow::MeetWalls(std::vector<double>& x)
 {
-  if (SheetRows.empty() || WallTriangles.empty())
+  if (SheetRows.empty())
     return;
   // Each fit triangle's area normal, area times centroid and area, at the solved positions.
   std::vector<double>& fit = WorkWallFit;
@@ -188,7 +188,9 @@ void Flow::MeetWalls(std::vector<double>& x)
           shift[3 * r + k] = s * d[k];
       }
     });
-  // The sheet rows' surface neighbours follow (the mean over their sheet rows), then the rows.
+  // The sheet rows' surface neighbours follow: by WallDrag of the mean in-sheet move of their
+  // sheet rows that the patch solve did not see (the curve solve's and the wall's), then the
+  // rows take their wall moves.
   ParallelFor(static_cast<std::int64_t>(DragVertices.size()), 20000,
     [&](int, std::int64_t i0, std::int64_t i1)
     {
@@ -199,8 +201,12 @@ void Flow::MeetWalls(std::vector<double>& x)
                            q1 = DragOffsets[static_cast<std::size_t>(i) + 1];
         double m[3] = { 0, 0, 0 };
         for (std::int64_t q = q0; q < q1; ++q)
+        {
+          const std::size_t r = static_cast<std::size_t>(DragRows[static_cast<std::size_t>(q)]);
+          const std::size_t v = static_cast<std::size_t>(SheetRows[r]);
           for (int k = 0; k < 3; ++k)
-            m[k] += shift[3 * static_cast<std::size_t>(DragRows[static_cast<std::size_t>(q)]) + k];
+            m[k] += x[3 * v + k] + shift[3 * r + k] - WorkSheetSolved[3 * r + k];
+        }
         for (int k = 0; k < 3; ++k)
           x[3 * u + k] += WallDrag * m[k] / static_cast<double>(q1 - q0);
       }
@@ -219,10 +225,9 @@ double Flow::Step()
   // in edges: CurveTimeScale gives it the same damping per wavelength.
   const double tau = P.TimeStep;
   if (P.CurveSmoothing > 0)
-    SolverIterations += CurveSystem
-                          .Step(CurveGraph, x, P.CurveSmoothing * tau * CurveTimeScale, 100,
-                            SolverTolerance)
-                          .Iterations;
+    SolverIterations +=
+      CurveSystem.Step(CurveGraph, x, P.CurveSmoothing * tau * CurveTimeScale, 100, SolverTolerance)
+        .Iterations;
   UpdateSurfaceWeights();
   // Curve vertices in a sheet are rows of the surface solve too: keep their curve-solve
   // positions, then take from the surface solve only the part across the sheet.
@@ -235,6 +240,11 @@ double Flow::Step()
     SurfaceSystem.Step(SurfaceGraph, x, tau * H * H * H * H, 100, SolverTolerance, Pinned.data())
       .Iterations;
   const std::size_t np = C.NumberOfPoints();
+  // The sheet rows where the patch solve put them (their neighbours were solved with that).
+  std::vector<double>& xs = WorkSheetSolved;
+  xs.resize(3 * SheetRows.size());
+  for (std::size_t i = 0; i < SheetRows.size(); ++i)
+    std::copy_n(&x[3 * static_cast<std::size_t>(SheetRows[i])], 3, &xs[3 * i]);
   ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
     [&](int, std::int64_t i0, std::int64_t i1)
     {
