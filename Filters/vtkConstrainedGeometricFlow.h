@@ -90,7 +90,8 @@ public:
   /// The junction curves' tau as a fraction of the patches' (their operator is the curve
   /// umbrella, whose explicit step of weight 0.4 is the paper's 0.2/0.6/0.2 average; its tau is
   /// scaled by 4 (h / e)^4, e the mean curve edge, so that at 1 a wavelength is damped on the
-  /// curves as on the patches); 0 keeps the curves fixed. Default 1; range [0, 1].
+  /// curves as on the patches); 0 keeps the curves fixed (also where they lie in a sheet or
+  /// meet a wall, see mmGeometricFlow.h). Default 1; range [0, 1].
   vtkSetClampMacro(CurveSmoothing, double, 0.0, 1.0);
   vtkGetMacro(CurveSmoothing, double);
   ///@}

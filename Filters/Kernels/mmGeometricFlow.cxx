@@ -144,7 +144,7 @@ void Flow::MeetWalls(std::vector<double>& x)
       for (std::int64_t i = i0; i < i1; ++i)
       {
         const std::size_t r = static_cast<std::size_t>(i);
-        if (WallOffsets[r] == WallOffsets[r + 1])
+        if (WallOffsets[r] == WallOffsets[r + 1] || !(P.CurveSmoothing > 0))
           continue;
         const std::size_t v = static_cast<std::size_t>(SheetRows[r]);
         // The wall's plane: area-weighted normal and centroid of the fit triangles.
@@ -254,7 +254,8 @@ double Flow::Step()
         double n[3], d[3];
         SheetNormal(v, n);
         Sub(&x[3 * v], &xc[3 * static_cast<std::size_t>(i)], d);
-        const double across = Dot(d, n);
+        // CurveSmoothing 0 keeps every curve where it is, the sheet rows too.
+        const double across = P.CurveSmoothing > 0 ? Dot(d, n) : 0.0;
         for (int k = 0; k < 3; ++k)
           x[3 * v + k] = xc[3 * static_cast<std::size_t>(i) + k] + across * n[k];
       }

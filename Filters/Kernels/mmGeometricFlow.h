@@ -72,7 +72,8 @@ struct FlowParameters
   double TangentialWeight = 0.2;
   /// The junction curves' tau as a fraction of the patches': at 1 the curve umbrella (tau
   /// scaled by 4 (h / e)^4, e the mean curve edge at the start) damps a wavelength as the
-  /// patches' operator does; 0 keeps the curves fixed. Range [0, 1].
+  /// patches' operator does; 0 keeps the curves fixed (their sheet rows take no motion across
+  /// their sheets and none toward their walls). Range [0, 1].
   double CurveSmoothing = 1.0;
   bool PreserveVolume = true; ///< Per-material volume correction.
   /// The voxel band: the box of this half-width (in voxels, along the lattice axes) around each

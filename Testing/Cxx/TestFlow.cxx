@@ -381,6 +381,52 @@ TEST(Flow, CurvesFollowAFlatWall)
   CheckVoxelCentres(ch.Cure->GetOutput(), ch.Flow->GetOutput());
 }
 
+TEST(Flow, CurveSmoothingZeroKeepsTheCurves)
+{
+  // The tilted wall in a box of CurvesFollowAFlatWall: with CurveSmoothing 0 no junction-curve
+  // vertex moves (not across its sheet, not toward its wall), while the patches still do.
+  const double n[3] = { 1.0, 0.35, 0.2 };
+  mmdata::LabelVolume v(26, 18, 18, 0);
+  for (int k = 2; k < 16; ++k)
+    for (int j = 2; j < 16; ++j)
+      for (int i = 2; i < 24; ++i)
+        v.Labels[(k * 18 + j) * 26 + i] =
+          (i - 13) * n[0] + (j - 9) * n[1] + (k - 9) * n[2] < 0 ? 1 : 2;
+  auto img = ToImage(v);
+  Chain ch(img);
+  ch.Flow->SetCurveSmoothing(0);
+  ch.Flow->Update();
+  for (unsigned b = 0; b < ch.Flow->GetOutput()->GetNumberOfBlocks(); ++b)
+  {
+    vtkPolyData* before = vtkPolyData::SafeDownCast(ch.Partition->GetOutput(0)->GetBlock(b));
+    vtkPolyData* after = vtkPolyData::SafeDownCast(ch.Flow->GetOutput()->GetBlock(b));
+    ASSERT_NE(before, nullptr);
+    ASSERT_NE(after, nullptr);
+    ASSERT_EQ(before->GetNumberOfPoints(), after->GetNumberOfPoints());
+    vtkDataArray* lc = after->GetPointData()->GetArray("LabelCount");
+    ASSERT_NE(lc, nullptr);
+    int curves = 0, moved = 0;
+    for (vtkIdType p = 0; p < after->GetNumberOfPoints(); ++p)
+    {
+      const double* x0 = before->GetPoint(p);
+      const double x0c[3] = { x0[0], x0[1], x0[2] };
+      const double* x1 = after->GetPoint(p);
+      const bool same = x0c[0] == x1[0] && x0c[1] == x1[1] && x0c[2] == x1[2];
+      if (lc->GetComponent(p, 0) >= 3)
+      {
+        ++curves;
+        EXPECT_TRUE(same) << "block " << b << " curve vertex " << p << " moved";
+      }
+      else
+        moved += !same;
+    }
+    EXPECT_GT(curves, 20);
+    EXPECT_GT(moved, 100);
+  }
+  CheckFlowOutput(ch.Partition->GetOutput(0), ch.Flow->GetOutput(), 1.0, 1.0, true);
+  CheckVoxelCentres(ch.Cure->GetOutput(), ch.Flow->GetOutput());
+}
+
 TEST(Flow, JunctionPointsDoNotMove)
 {
   mmdata::LabelVolume v = mmdata::RandomBlobs(20, 20, 20, 5, 7);
