@@ -316,6 +316,28 @@ TEST(Flow, FlatInterfaceStaysFlat)
   CheckVoxelCentres(c.Cure->GetOutput(), c.Flow->GetOutput());
 }
 
+namespace
+{
+// A box (voxels 2..23 x 2..15 x 2..15 of 26 x 18 x 18) split by the tilted plane
+// n.(x - c) = 0 into 1 | 2, background around; n (unit) and c returned.
+mmdata::LabelVolume TiltedWallInABox(double n[3], double c[3])
+{
+  const double raw[3] = { 1.0, 0.35, 0.2 };
+  const double len = std::sqrt(raw[0] * raw[0] + raw[1] * raw[1] + raw[2] * raw[2]);
+  for (int a = 0; a < 3; ++a)
+    n[a] = raw[a] / len;
+  c[0] = 13;
+  c[1] = c[2] = 9;
+  mmdata::LabelVolume v(26, 18, 18, 0);
+  for (int k = 2; k < 16; ++k)
+    for (int j = 2; j < 16; ++j)
+      for (int i = 2; i < 24; ++i)
+        v.Labels[(k * 18 + j) * 26 + i] =
+          (i - c[0]) * n[0] + (j - c[1]) * n[1] + (k - c[2]) * n[2] < 0 ? 1 : 2;
+  return v;
+}
+} // namespace
+
 TEST(Flow, CurvesFollowAFlatWall)
 {
   // A box split by a tilted plane (the wall, n.x = n.c) into 1 | 2, background around: the wall
@@ -323,16 +345,8 @@ TEST(Flow, CurvesFollowAFlatWall)
   // lines. The voxel staircase puts them up to ~0.7 voxel off the plane; a curve vertex that
   // follows the wall's plane a few rings in lies close to it (0.046 voxel RMS measured; before
   // the curves followed their walls 0.139, the wall's own vertices 0.046 against 0.024 now).
-  const double n[3] = { 1.0 / std::sqrt(1.1625), 0.35 / std::sqrt(1.1625),
-    0.2 / std::sqrt(1.1625) };
-  const double c[3] = { 13, 9, 9 };
-  mmdata::LabelVolume v(26, 18, 18, 0);
-  for (int k = 2; k < 16; ++k)
-    for (int j = 2; j < 16; ++j)
-      for (int i = 2; i < 24; ++i)
-        v.Labels[(k * 18 + j) * 26 + i] =
-          (i - c[0]) * n[0] + (j - c[1]) * n[1] + (k - c[2]) * n[2] < 0 ? 1 : 2;
-  auto img = ToImage(v);
+  double n[3], c[3];
+  auto img = ToImage(TiltedWallInABox(n, c));
   Chain ch(img);
   ch.Flow->Update();
   vtkPolyData* one = vtkPolyData::SafeDownCast(ch.Flow->GetOutput()->GetBlock(0));
@@ -385,14 +399,8 @@ TEST(Flow, CurveSmoothingZeroKeepsTheCurves)
 {
   // The tilted wall in a box of CurvesFollowAFlatWall: with CurveSmoothing 0 no junction-curve
   // vertex moves (not across its sheet, not toward its wall), while the patches still do.
-  const double n[3] = { 1.0, 0.35, 0.2 };
-  mmdata::LabelVolume v(26, 18, 18, 0);
-  for (int k = 2; k < 16; ++k)
-    for (int j = 2; j < 16; ++j)
-      for (int i = 2; i < 24; ++i)
-        v.Labels[(k * 18 + j) * 26 + i] =
-          (i - 13) * n[0] + (j - 9) * n[1] + (k - 9) * n[2] < 0 ? 1 : 2;
-  auto img = ToImage(v);
+  double n[3], c[3];
+  auto img = ToImage(TiltedWallInABox(n, c));
   Chain ch(img);
   ch.Flow->SetCurveSmoothing(0);
   ch.Flow->Update();
