@@ -205,6 +205,10 @@ void Flow::ChooseSheets()
   const std::size_t np = C.NumberOfPoints();
   Sheet.assign(np, NoSheet);
   SheetRows.clear();
+  // CurveSmoothing 0 fixes the curves: none is a row of a sheet's solve, all stay the patches'
+  // fixed boundary (no motion across a sheet, none toward a wall).
+  if (!(P.CurveSmoothing > 0))
+    return;
   std::vector<std::int32_t> ring, next, tris;
   std::vector<std::uint32_t> seen(np, 0), seenT(C.NumberOfTriangles(), 0);
   std::uint32_t stamp = 0;

@@ -273,8 +273,8 @@ struct Flow
   std::vector<std::int64_t> DragOffsets;
   std::vector<std::int32_t> DragRows;
   // Work: the rows' wall moves; per fit triangle its area normal, area x centroid and area; the
-  // sheet rows where the patch solve put them.
-  std::vector<double> WorkWall, WorkWallFit, WorkSheetSolved;
+  // sheet rows where the patch solve put them, and their sheet normals (SheetNormal, this step).
+  std::vector<double> WorkWall, WorkWallFit, WorkSheetSolved, WorkSheetNormal;
   void FindWalls();
   void MeetWalls(std::vector<double>& x);
 

@@ -144,7 +144,7 @@ void Flow::MeetWalls(std::vector<double>& x)
       for (std::int64_t i = i0; i < i1; ++i)
       {
         const std::size_t r = static_cast<std::size_t>(i);
-        if (WallOffsets[r] == WallOffsets[r + 1] || !(P.CurveSmoothing > 0))
+        if (WallOffsets[r] == WallOffsets[r + 1])
           continue;
         const std::size_t v = static_cast<std::size_t>(SheetRows[r]);
         // The wall's plane: area-weighted normal and centroid of the fit triangles.
@@ -163,9 +163,10 @@ void Flow::MeetWalls(std::vector<double>& x)
         const double lw = Norm(nw);
         if (!(lw > 0 && area > 0) || lw < WallCoherence * area)
           continue;
-        // Across the curve within the sheet: the sheet normal crossed with the curve tangent.
-        double n[3], t[3], d[3];
-        SheetNormal(v, n);
+        // Across the curve within the sheet: the sheet normal (the across step's) crossed with
+        // the curve tangent.
+        const double* n = &WorkSheetNormal[3 * r];
+        double t[3], d[3];
         Sub(&x[3 * static_cast<std::size_t>(CurveB[v])],
           &x[3 * static_cast<std::size_t>(CurveA[v])], t);
         Cross(n, t, d);
@@ -243,6 +244,7 @@ double Flow::Step()
   // The sheet rows where the patch solve put them (their neighbours were solved with that).
   std::vector<double>& xs = WorkSheetSolved;
   xs.resize(3 * SheetRows.size());
+  WorkSheetNormal.resize(3 * SheetRows.size());
   for (std::size_t i = 0; i < SheetRows.size(); ++i)
     std::copy_n(&x[3 * static_cast<std::size_t>(SheetRows[i])], 3, &xs[3 * i]);
   ParallelFor(static_cast<std::int64_t>(SheetRows.size()), 20000,
@@ -251,11 +253,11 @@ double Flow::Step()
       for (std::int64_t i = i0; i < i1; ++i)
       {
         const std::size_t v = static_cast<std::size_t>(SheetRows[static_cast<std::size_t>(i)]);
-        double n[3], d[3];
+        double* n = &WorkSheetNormal[3 * static_cast<std::size_t>(i)];
+        double d[3];
         SheetNormal(v, n);
         Sub(&x[3 * v], &xc[3 * static_cast<std::size_t>(i)], d);
-        // CurveSmoothing 0 keeps every curve where it is, the sheet rows too.
-        const double across = P.CurveSmoothing > 0 ? Dot(d, n) : 0.0;
+        const double across = Dot(d, n);
         for (int k = 0; k < 3; ++k)
           x[3 * v + k] = xc[3 * static_cast<std::size_t>(i) + k] + across * n[k];
       }
