@@ -200,6 +200,58 @@ void Flow::BuildGraphs()
   SurfaceSystem.SetGraph(SurfaceGraph, np);
 }
 
+namespace
+{
+// Breadth-first rings around a vertex: each triangle that a vertex of the current ring lies on
+// and `enter` accepts is handed to `visit` once, and its corners that `follow` accepts make the
+// next ring. Marks are stamps, kept from walk to walk.
+struct RingWalk
+{
+  std::vector<std::uint32_t> SeenV, SeenT;
+  std::uint32_t Stamp = 0;
+  std::vector<std::int32_t> Ring, Next;
+  RingWalk(std::size_t vertices, std::size_t triangles)
+    : SeenV(vertices, 0)
+    , SeenT(triangles, 0)
+  {
+  }
+  template <typename Enter, typename Visit, typename Follow>
+  void Walk(const VertexTriangles& vt, const std::vector<std::int32_t>& triangles, std::int32_t v,
+    int depth, Enter enter, Visit visit, Follow follow)
+  {
+    ++Stamp;
+    Ring.assign(1, v);
+    SeenV[v] = Stamp;
+    for (int d = 0; d < depth && !Ring.empty(); ++d)
+    {
+      Next.clear();
+      for (const std::int32_t u : Ring)
+        for (std::int64_t q = vt.Offsets[u]; q < vt.Offsets[u + 1]; ++q)
+        {
+          const std::int32_t t = vt.Triangles[q];
+          if (!enter(t))
+            continue;
+          if (SeenT[t] != Stamp)
+          {
+            SeenT[t] = Stamp;
+            visit(t);
+          }
+          for (int a = 0; a < 3; ++a)
+          {
+            const std::int32_t w = triangles[3 * static_cast<std::size_t>(t) + a];
+            if (follow(w) && SeenV[w] != Stamp)
+            {
+              SeenV[w] = Stamp;
+              Next.push_back(w);
+            }
+          }
+        }
+      Ring.swap(Next);
+    }
+  }
+};
+} // namespace
+
 void Flow::ChooseSheets()
 {
   const std::size_t np = C.NumberOfPoints();
@@ -209,40 +261,15 @@ void Flow::ChooseSheets()
   // fixed boundary (no motion across a sheet, none toward a wall).
   if (!(P.CurveSmoothing > 0))
     return;
-  std::vector<std::int32_t> ring, next, tris;
-  std::vector<std::uint32_t> seen(np, 0), seenT(C.NumberOfTriangles(), 0);
-  std::uint32_t stamp = 0;
+  std::vector<std::int32_t> tris;
+  RingWalk walk(np, C.NumberOfTriangles());
   for (const std::int32_t v : CurveVertices)
   {
     // The triangles within two rings of v.
-    ++stamp;
-    ring.assign(1, v);
-    seen[v] = stamp;
     tris.clear();
-    for (int depth = 0; depth < 2; ++depth)
-    {
-      next.clear();
-      for (const std::int32_t u : ring)
-        for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
-        {
-          const std::int32_t t = VT.Triangles[q];
-          if (seenT[t] != stamp)
-          {
-            seenT[t] = stamp;
-            tris.push_back(t);
-          }
-          for (int a = 0; a < 3; ++a)
-          {
-            const std::int32_t w = C.Triangles[3 * static_cast<std::size_t>(t) + a];
-            if (seen[w] != stamp)
-            {
-              seen[w] = stamp;
-              next.push_back(w);
-            }
-          }
-        }
-      ring.swap(next);
-    }
+    walk.Walk(
+      VT, C.Triangles, v, 2, [](std::int32_t) { return true; },
+      [&](std::int32_t t) { tris.push_back(t); }, [](std::int32_t) { return true; });
     // v's three labels, and per label the summed normals (outward of it) of its two patches.
     std::int32_t labels[3];
     int nl = 0;
@@ -323,22 +350,18 @@ void Flow::FindWalls()
   }
   // Per sheet row: the wall's triangles with every corner WallNear..WallFar from the curves,
   // within WallReach edges of the row over the wall's surface vertices (breadth first, so the
-  // order is fixed).
-  // Each row on its own (the rows split between the threads, each with its own marks), its
+  // order is fixed); the rows split between the threads, each with its own marks, the rows'
   // triangles then appended in row order.
   const std::int64_t rows = static_cast<std::int64_t>(SheetRows.size());
   std::vector<std::vector<std::int32_t>> fits(SheetRows.size());
   ParallelFor(rows, 512,
     [&](int, std::int64_t r0, std::int64_t r1)
     {
-      std::vector<std::uint32_t> seenV(np, 0), seenT(C.NumberOfTriangles(), 0);
-      std::uint32_t stamp = 0;
-      std::vector<std::int32_t> ring, nextRing;
+      RingWalk walk(np, C.NumberOfTriangles());
       for (std::int64_t r = r0; r < r1; ++r)
       {
         const std::int32_t v = SheetRows[static_cast<std::size_t>(r)];
         std::vector<std::int32_t>& fit = fits[static_cast<std::size_t>(r)];
-        ++stamp;
         bool found = false;
         std::int32_t in = 0, out = 0;
         for (std::int64_t q = VT.Offsets[v]; q < VT.Offsets[v + 1] && !found; ++q)
@@ -353,36 +376,19 @@ void Flow::FindWalls()
         }
         if (!found)
           continue;
-        ring.assign(1, v);
-        seenV[v] = stamp;
-        for (int depth = 0; depth < WallReach && !ring.empty(); ++depth)
-        {
-          nextRing.clear();
-          for (const std::int32_t u : ring)
-            for (std::int64_t q = VT.Offsets[u]; q < VT.Offsets[u + 1]; ++q)
-            {
-              const std::int32_t t = VT.Triangles[q];
-              if (C.Inner[t] != in || C.Outer[t] != out)
-                continue;
-              const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
-              if (seenT[t] != stamp)
-              {
-                seenT[t] = stamp;
-                bool inRange = true;
-                for (int k = 0; k < 3; ++k)
-                  inRange = inRange && dist[tri[k]] >= WallNear && dist[tri[k]] <= WallFar;
-                if (inRange)
-                  fit.push_back(t);
-              }
-              for (int k = 0; k < 3; ++k)
-                if (Class[tri[k]] == Surface && seenV[tri[k]] != stamp)
-                {
-                  seenV[tri[k]] = stamp;
-                  nextRing.push_back(tri[k]);
-                }
-            }
-          ring.swap(nextRing);
-        }
+        walk.Walk(
+          VT, C.Triangles, v, WallReach,
+          [&](std::int32_t t) { return C.Inner[t] == in && C.Outer[t] == out; },
+          [&](std::int32_t t)
+          {
+            const std::int32_t* tri = &C.Triangles[3 * static_cast<std::size_t>(t)];
+            bool inRange = true;
+            for (int k = 0; k < 3; ++k)
+              inRange = inRange && dist[tri[k]] >= WallNear && dist[tri[k]] <= WallFar;
+            if (inRange)
+              fit.push_back(t);
+          },
+          [&](std::int32_t w) { return Class[w] == Surface; });
         if (fit.size() < static_cast<std::size_t>(WallMinTriangles))
           fit.clear();
       }
